@@ -1,0 +1,97 @@
+#!/usr/bin/python3
+"""Builds and runs every gtest and rostest of the workspace (catkin's run_tests), then
+counts the test cases in the result files and ends with one line:
+    N passed, N failed[, N skipped]
+Exit status is non-zero on any failure, or when no test ran at all."""
+import argparse
+import glob
+import os
+import shutil
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+
+
+def catkin_make(root, build, args):
+    cmd = ["catkin_make", "--source", root, "--build", os.path.join(build, "build"),
+           "-DCATKIN_DEVEL_PREFIX=" + os.path.join(build, "devel"), "-DCMAKE_BUILD_TYPE=Release",
+           "-DPYTHON_EXECUTABLE=/usr/bin/python3", "-DCATKIN_ENABLE_TESTING=ON"] + args
+    return subprocess.call(cmd, cwd=root)
+
+
+def count(results_dir):
+    passed, failed, skipped, failures = 0, 0, 0, []
+    paths = sorted(glob.glob(os.path.join(results_dir, "**", "*.xml"), recursive=True))
+    # rostest writes a summary (rostest-*.xml, one case per <test> node) beside the test
+    # node's own results (rosunit-<test-name>.xml): count a summary case only when its
+    # node left no results of its own (it crashed or timed out)
+    have_own = {os.path.join(os.path.dirname(p), os.path.basename(p)[len("rosunit-"):-len(".xml")])
+                for p in paths if os.path.basename(p).startswith("rosunit-")}
+    for path in paths:
+        summary = os.path.basename(path).startswith("rostest-")
+        try:
+            root = ET.parse(path).getroot()
+        except ET.ParseError as e:
+            failed += 1
+            failures.append("%s: unreadable result file (%s)" % (os.path.relpath(path, results_dir), e))
+            continue
+        cases = root.iter("testcase")
+        seen = 0
+        for case in cases:
+            seen += 1
+            if summary and case.get("name", "").startswith("test") and \
+                    os.path.join(os.path.dirname(path), case.get("name")[4:]) in have_own:
+                continue
+            name = "%s.%s" % (case.get("classname", "?"), case.get("name", "?"))
+            if case.find("failure") is not None or case.find("error") is not None:
+                failed += 1
+                node = case.find("failure") if case.find("failure") is not None else case.find("error")
+                msg = (node.get("message") or node.text or "").strip().splitlines()
+                failures.append("%s: %s%s" % (os.path.relpath(path, results_dir), name,
+                                              (" - " + msg[0][:200]) if msg else ""))
+            elif case.find("skipped") is not None or case.get("status") == "notrun":
+                skipped += 1
+            else:
+                passed += 1
+        if seen == 0:
+            # a suite that recorded errors but no test case (e.g. a launch that failed)
+            errs = sum(int(root.get(k, "0") or 0) for k in ("errors", "failures"))
+            if errs:
+                failed += errs
+                failures.append("%s: %d error(s) outside any test case" % (os.path.relpath(path, results_dir), errs))
+    return passed, failed, skipped, failures
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--root", required=True)
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--jobs", default="2")
+    args = ap.parse_args()
+    results = os.path.join(args.build, "build", "test_results")
+    shutil.rmtree(results, ignore_errors=True)
+    t0 = time.time()
+    if catkin_make(args.root, args.build, ["tests", "-j" + args.jobs]) != 0:
+        print("vsnav test: building the tests failed")
+        print("0 passed, 1 failed")
+        return 1
+    t1 = time.time()
+    # one test at a time: rostests start their own master and simulator
+    catkin_make(args.root, args.build, ["run_tests", "-j1"])
+    t2 = time.time()
+    passed, failed, skipped, failures = count(results)
+    print("\nvsnav test: built tests in %.0f s, ran them in %.0f s" % (t1 - t0, t2 - t1))
+    if failures:
+        print("failures:")
+        for f in failures:
+            print("  " + f)
+    line = "%d passed, %d failed" % (passed, failed)
+    if skipped:
+        line += ", %d skipped" % skipped
+    print(line)
+    return 0 if failed == 0 and passed > 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,13 @@
+cmake_minimum_required(VERSION 3.16)
+project(vs_nav_msgs)
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs sensor_msgs)
+add_message_files(FILES
+  CollisionEvent.msg
+  SimulatorStats.msg
+)
+add_service_files(FILES
+  SetRobotPose.srv
+  RenderCamera.srv
+)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs)
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs sensor_msgs)

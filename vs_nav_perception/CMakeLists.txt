@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.16)
+project(vs_nav_perception)
+find_package(catkin REQUIRED)
+# No code yet: see README.md for what this package will hold.
+catkin_package()

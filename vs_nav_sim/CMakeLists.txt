@@ -1,0 +1,77 @@
+cmake_minimum_required(VERSION 3.16)
+project(vs_nav_sim)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp rosgraph_msgs std_msgs std_srvs sensor_msgs nav_msgs geometry_msgs
+  tf2 tf2_ros tf2_msgs visualization_msgs vs_nav_msgs)
+find_package(Eigen3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
+find_package(Bullet REQUIRED)
+find_package(mrpt-opengl REQUIRED)
+find_package(mrpt-poses REQUIRED)
+find_package(mrpt-img REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES vs_nav_sim_core
+  CATKIN_DEPENDS roscpp sensor_msgs nav_msgs geometry_msgs vs_nav_msgs
+)
+
+# ---- ROS-free core -------------------------------------------------------------------
+add_library(vs_nav_sim_core
+  src/core/world.cpp
+  src/core/geometry.cpp
+  src/core/camera.cpp
+  src/core/unicycle.cpp
+  src/core/odometry.cpp
+  src/core/physics.cpp
+  src/core/renderer.cpp
+  src/core/simulation.cpp
+)
+target_include_directories(vs_nav_sim_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS})
+target_link_libraries(vs_nav_sim_core PUBLIC
+  ${OpenCV_LIBS} yaml-cpp ${BULLET_LIBRARIES} mrpt::opengl mrpt::poses mrpt::img)
+
+# ---- ROS node ------------------------------------------------------------------------
+add_executable(simulator src/ros/simulator_node.cpp)
+target_include_directories(simulator PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(simulator vs_nav_sim_core ${catkin_LIBRARIES})
+add_dependencies(simulator ${catkin_EXPORTED_TARGETS})
+
+# ---- benchmark -----------------------------------------------------------------------
+add_executable(bench_sim bench/bench_sim.cpp)
+target_link_libraries(bench_sim vs_nav_sim_core)
+
+install(TARGETS vs_nav_sim_core simulator
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(DIRECTORY config launch worlds rviz scripts DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---- tests ---------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  catkin_add_gtest(test_sim_core
+    test/main.cpp
+    test/test_world.cpp
+    test/test_unicycle.cpp
+    test/test_laser.cpp
+    test/test_camera.cpp
+    test/test_odometry.cpp
+    test/test_simulation.cpp
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_compile_definitions(test_sim_core PRIVATE VS_NAV_SIM_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(test_sim_core vs_nav_sim_core)
+
+  add_rostest(test/sim_topics.test)
+  add_rostest(test/sim_drive.test)
+endif()

@@ -1,0 +1,13 @@
+<launch>
+  <!-- Records what rviz shows into one bag. The camera goes in at 5 Hz under
+       /camera/image_raw/throttled (30 Hz raw images would make ~1.6 GB a minute);
+       docs/replay.md says how to play it back into rviz. -->
+  <arg name="bag"/>
+  <arg name="camera_rate" default="5.0"/>
+  <node pkg="topic_tools" type="throttle" name="camera_throttle"
+        args="messages /camera/image_raw $(arg camera_rate) /camera/image_raw/throttled"/>
+  <node pkg="vs_nav_sim" type="record_bag.sh" name="record" output="screen"
+        args="$(arg bag) /tf /tf_static /scan /odom /ground_truth/odom /ground_truth/path
+              /camera/image_raw/throttled /camera/camera_info /simulator/markers /simulator/collision
+              /simulator/stats /cmd_vel"/>
+</launch>

@@ -1,0 +1,578 @@
+// ROS node around vs_nav_sim::Simulation: reads parameters, publishes the sensors, /clock,
+// odometry, tf and ground truth, takes /cmd_vel, offers reset / set_pose / render_camera.
+// All maths lives in the core library; this file only converts and schedules.
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include <geometry_msgs/TransformStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_srvs/Empty.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2_msgs/TFMessage.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
+#include <vs_nav_msgs/CollisionEvent.h>
+#include <vs_nav_msgs/RenderCamera.h>
+#include <vs_nav_msgs/SetRobotPose.h>
+#include <vs_nav_msgs/SimulatorStats.h>
+
+#include "vs_nav_sim/simulation.h"
+
+namespace {
+
+using namespace vs_nav_sim;
+
+/// Reads private parameters with defaults and collects type errors by name.
+class Params {
+ public:
+  explicit Params(ros::NodeHandle& pnh) : pnh_(pnh) {}
+  template <typename T>
+  T get(const std::string& name, T def) {
+    if (!pnh_.hasParam(name)) return def;
+    T v;
+    if (!pnh_.getParam(name, v)) {
+      errors_ << "~" << name << " has the wrong type; ";
+      return def;
+    }
+    return v;
+  }
+  double getD(const std::string& name, double def) {
+    if (!pnh_.hasParam(name)) return def;
+    double d;
+    int i;
+    if (pnh_.getParam(name, d)) return d;
+    if (pnh_.getParam(name, i)) return i;
+    errors_ << "~" << name << " must be a number; ";
+    return def;
+  }
+  std::string errors() const { return errors_.str(); }
+
+ private:
+  ros::NodeHandle& pnh_;
+  std::ostringstream errors_;
+};
+
+void readIntrinsics(Params& p, const std::string& ns, PinholeIntrinsics& K) {
+  K.width = p.get<int>(ns + "/width", K.width);
+  K.height = p.get<int>(ns + "/height", K.height);
+  K.fx = p.getD(ns + "/fx", K.fx);
+  K.fy = p.getD(ns + "/fy", K.fy);
+  K.cx = p.getD(ns + "/cx", (K.width - 1) / 2.0);
+  K.cy = p.getD(ns + "/cy", (K.height - 1) / 2.0);
+}
+
+void readMount(Params& p, const std::string& ns, Mount& m) {
+  m.x = p.getD(ns + "/x", m.x);
+  m.y = p.getD(ns + "/y", m.y);
+  m.z = p.getD(ns + "/z", m.z);
+  m.yaw = p.getD(ns + "/yaw", m.yaw);
+}
+
+SimConfig readConfig(Params& p) {
+  SimConfig c;
+  c.physics_rate = p.getD("physics_rate", c.physics_rate);
+  c.odom_rate = p.getD("odom_rate", c.odom_rate);
+  c.cmd_timeout = p.getD("cmd_timeout", c.cmd_timeout);
+  c.seed = p.get<int>("seed", -1);
+  c.near_clip = p.getD("near_clip", c.near_clip);
+  c.far_clip = p.getD("far_clip", c.far_clip);
+  c.limits.max_v = p.getD("robot/max_v", c.limits.max_v);
+  c.limits.max_w = p.getD("robot/max_w", c.limits.max_w);
+  c.limits.max_acc_v = p.getD("robot/max_acc_v", c.limits.max_acc_v);
+  c.limits.max_acc_w = p.getD("robot/max_acc_w", c.limits.max_acc_w);
+  c.odometry.linear_scale = p.getD("odometry/linear_scale", c.odometry.linear_scale);
+  c.odometry.angular_scale = p.getD("odometry/angular_scale", c.odometry.angular_scale);
+  c.odometry.heading_drift = p.getD("odometry/heading_drift", c.odometry.heading_drift);
+  c.odometry.linear_noise = p.getD("odometry/linear_noise", c.odometry.linear_noise);
+  c.odometry.angular_noise = p.getD("odometry/angular_noise", c.odometry.angular_noise);
+  c.camera.enabled = p.get<bool>("camera/enabled", c.camera.enabled);
+  c.camera.rate = p.getD("camera/rate", c.camera.rate);
+  c.camera.noise_stddev = p.getD("camera/noise_stddev", c.camera.noise_stddev);
+  readIntrinsics(p, "camera", c.camera.K);
+  readMount(p, "camera", c.camera.mount);
+  c.stereo.enabled = p.get<bool>("stereo/enabled", c.stereo.enabled);
+  c.stereo.rate = p.getD("stereo/rate", c.stereo.rate);
+  c.stereo.noise_stddev = p.getD("stereo/noise_stddev", c.stereo.noise_stddev);
+  c.stereo.baseline = p.getD("stereo/baseline", c.stereo.baseline);
+  c.stereo.mono = p.get<bool>("stereo/mono", c.stereo.mono);
+  readIntrinsics(p, "stereo", c.stereo.K);
+  c.stereo.mount.y = c.stereo.baseline / 2;  // default: the pair centred on the robot's axis
+  readMount(p, "stereo", c.stereo.mount);
+  c.laser.enabled = p.get<bool>("laser/enabled", c.laser.enabled);
+  c.laser.rate = p.getD("laser/rate", c.laser.rate);
+  auto& L = c.laser.model;
+  L.beams = p.get<int>("laser/beams", L.beams);
+  L.angle_increment = p.getD("laser/angle_increment", L.angle_increment);
+  L.angle_min = p.getD("laser/angle_min", -0.5 * (L.beams - 1) * L.angle_increment);
+  L.range_min = p.getD("laser/range_min", L.range_min);
+  L.range_max = p.getD("laser/range_max", L.range_max);
+  L.range_noise = p.getD("laser/range_noise", L.range_noise);
+  L.outlier_rate = p.getD("laser/outlier_rate", L.outlier_rate);
+  readMount(p, "laser", L.mount);
+  return c;
+}
+
+geometry_msgs::Quaternion yawQuat(double yaw) {
+  geometry_msgs::Quaternion q;
+  q.z = std::sin(yaw / 2);
+  q.w = std::cos(yaw / 2);
+  return q;
+}
+
+geometry_msgs::TransformStamped transform(const ros::Time& t, const std::string& parent, const std::string& child,
+                                          const Eigen::Isometry3d& T) {
+  geometry_msgs::TransformStamped m;
+  m.header.stamp = t;
+  m.header.frame_id = parent;
+  m.child_frame_id = child;
+  m.transform.translation.x = T.translation().x();
+  m.transform.translation.y = T.translation().y();
+  m.transform.translation.z = T.translation().z();
+  const Eigen::Quaterniond q(T.linear());
+  m.transform.rotation.x = q.x();
+  m.transform.rotation.y = q.y();
+  m.transform.rotation.z = q.z();
+  m.transform.rotation.w = q.w();
+  return m;
+}
+
+Eigen::Isometry3d planar(const Pose2D& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(p.x, p.y, 0);
+  T.linear() = Eigen::AngleAxisd(p.theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+sensor_msgs::CameraInfo cameraInfo(const PinholeIntrinsics& K, const ros::Time& t, const std::string& frame,
+                                   double tx = 0.0) {
+  sensor_msgs::CameraInfo ci;
+  ci.header.stamp = t;
+  ci.header.frame_id = frame;
+  ci.width = static_cast<uint32_t>(K.width);
+  ci.height = static_cast<uint32_t>(K.height);
+  ci.distortion_model = "plumb_bob";
+  ci.D = {0, 0, 0, 0, 0};
+  ci.K = {K.fx, 0, K.cx, 0, K.fy, K.cy, 0, 0, 1};
+  ci.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  ci.P = {K.fx, 0, K.cx, tx, 0, K.fy, K.cy, 0, 0, 0, 1, 0};
+  return ci;
+}
+
+sensor_msgs::ImagePtr toImage(const cv::Mat& m, const ros::Time& t, const std::string& frame) {
+  auto img = boost::make_shared<sensor_msgs::Image>();
+  img->header.stamp = t;
+  img->header.frame_id = frame;
+  img->height = static_cast<uint32_t>(m.rows);
+  img->width = static_cast<uint32_t>(m.cols);
+  img->encoding = m.channels() == 1 ? "mono8" : "bgr8";
+  img->is_bigendian = 0;
+  img->step = static_cast<uint32_t>(m.cols * m.elemSize());
+  img->data.resize(img->step * img->height);
+  for (int r = 0; r < m.rows; ++r) std::memcpy(&img->data[r * img->step], m.ptr(r), img->step);
+  return img;
+}
+
+class SimulatorNode : public SensorSink {
+ public:
+  SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, Simulation& sim, double rate_factor, bool map_tf,
+                bool ground_truth)
+      : nh_(nh), sim_(sim), rate_factor_(rate_factor), map_tf_(map_tf), ground_truth_(ground_truth) {
+    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    const auto& c = sim.config();
+    if (c.camera.enabled) {
+      cam_pub_ = nh.advertise<sensor_msgs::Image>("camera/image_raw", 2);
+      cam_info_pub_ = nh.advertise<sensor_msgs::CameraInfo>("camera/camera_info", 2);
+    }
+    if (c.stereo.enabled) {
+      left_pub_ = nh.advertise<sensor_msgs::Image>("stereo/left/image_raw", 2);
+      right_pub_ = nh.advertise<sensor_msgs::Image>("stereo/right/image_raw", 2);
+      left_info_pub_ = nh.advertise<sensor_msgs::CameraInfo>("stereo/left/camera_info", 2);
+      right_info_pub_ = nh.advertise<sensor_msgs::CameraInfo>("stereo/right/camera_info", 2);
+    }
+    if (c.laser.enabled) scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 5);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 20);
+    tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
+    if (ground_truth_) {
+      gt_pub_ = nh.advertise<nav_msgs::Odometry>("ground_truth/odom", 20);
+      path_pub_ = nh.advertise<nav_msgs::Path>("ground_truth/path", 1, true);
+    }
+    collision_pub_ = nh.advertise<vs_nav_msgs::CollisionEvent>("simulator/collision", 10);
+    stats_pub_ = nh.advertise<vs_nav_msgs::SimulatorStats>("simulator/stats", 1);
+    markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("simulator/markers", 1, true);
+    cmd_sub_ = nh.subscribe("cmd_vel", 10, &SimulatorNode::onCmd, this, ros::TransportHints().tcpNoDelay());
+    reset_srv_ = pnh.advertiseService("reset", &SimulatorNode::onReset, this);
+    pose_srv_ = pnh.advertiseService("set_pose", &SimulatorNode::onSetPose, this);
+    render_srv_ = pnh.advertiseService("render_camera", &SimulatorNode::onRender, this);
+    publishStatic();
+    publishWorldMarkers();
+  }
+
+  void spin() {
+    auto* queue = ros::getGlobalCallbackQueue();
+    resetPacing();
+    auto last_stats = std::chrono::steady_clock::now();
+    SimTiming t0 = sim_.timing();
+    double sim0 = stamp(sim_.now()).toSec();
+    while (ros::ok()) {
+      const std::int64_t next = sim_.nextEventTime();
+      if (rate_factor_ > 0) {
+        const auto due = wall_origin_ + std::chrono::nanoseconds(static_cast<std::int64_t>((next - sim_origin_) / rate_factor_));
+        for (;;) {
+          const auto now = std::chrono::steady_clock::now();
+          if (now >= due) break;
+          queue->callAvailable(ros::WallDuration(std::chrono::duration<double>(due - now).count()));
+          if (!ros::ok()) return;
+        }
+      }
+      queue->callAvailable(ros::WallDuration(0));
+      if (reset_requested_) {
+        reset_requested_ = false;
+        continue;
+      }
+      publishClock(sim_.nextEventTime());
+      sim_.processNextEvent(*this);
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_stats >= std::chrono::seconds(1)) {
+        const SimTiming& t = sim_.timing();
+        vs_nav_msgs::SimulatorStats s;
+        s.header.stamp = stamp(sim_.now());
+        s.sim_time = 1e-9 * sim_.now();
+        const double wall = std::chrono::duration<double>(now - last_stats).count();
+        s.real_time_factor = (stamp(sim_.now()).toSec() - sim0) / wall;
+        s.images = static_cast<uint32_t>(t.images - t0.images);
+        s.scans = static_cast<uint32_t>(t.scans - t0.scans);
+        s.render_ms_mean = s.images ? (t.render_ms - t0.render_ms) / s.images : 0.0;
+        s.scan_us_mean = s.scans ? (t.scan_us - t0.scan_us) / s.scans : 0.0;
+        s.collisions = sim_.collisions();
+        stats_pub_.publish(s);
+        last_stats = now;
+        t0 = t;
+        sim0 = stamp(sim_.now()).toSec();
+      }
+    }
+  }
+
+  // ---- sensor outputs -------------------------------------------------------------
+  void onCamera(std::int64_t t, const cv::Mat& im) override {
+    const auto st = stamp(t);
+    cam_pub_.publish(toImage(im, st, "camera_optical"));
+    cam_info_pub_.publish(cameraInfo(sim_.config().camera.K, st, "camera_optical"));
+  }
+
+  void onStereo(std::int64_t t, const cv::Mat& l, const cv::Mat& r) override {
+    const auto st = stamp(t);
+    const auto& s = sim_.config().stereo;
+    left_pub_.publish(toImage(l, st, "stereo_left_optical"));
+    right_pub_.publish(toImage(r, st, "stereo_right_optical"));
+    left_info_pub_.publish(cameraInfo(s.K, st, "stereo_left_optical"));
+    right_info_pub_.publish(cameraInfo(s.K, st, "stereo_right_optical", -s.K.fx * s.baseline));
+  }
+
+  void onScan(std::int64_t t, const std::vector<float>& ranges) override {
+    const auto& L = sim_.config().laser.model;
+    sensor_msgs::LaserScan s;
+    s.header.stamp = stamp(t);
+    s.header.frame_id = "laser";
+    s.angle_min = static_cast<float>(L.angle_min);
+    s.angle_increment = static_cast<float>(L.angle_increment);
+    s.angle_max = static_cast<float>(L.angleMax());
+    s.time_increment = 0.0f;  // the whole scan is taken at its stamp
+    s.scan_time = static_cast<float>(1.0 / sim_.config().laser.rate);
+    s.range_min = static_cast<float>(L.range_min);
+    s.range_max = static_cast<float>(L.range_max);
+    s.ranges = ranges;
+    scan_pub_.publish(s);
+  }
+
+  void onOdometry(std::int64_t t, const OdometryOutput& o) override {
+    const auto st = stamp(t);
+    const auto& m = sim_.config().odometry;
+    nav_msgs::Odometry od;
+    od.header.stamp = st;
+    od.header.frame_id = "odom";
+    od.child_frame_id = "base_link";
+    od.pose.pose.position.x = o.odom_pose.x;
+    od.pose.pose.position.y = o.odom_pose.y;
+    od.pose.pose.orientation = yawQuat(o.odom_pose.theta);
+    const double d = std::max(sim_.odometry().distance(), 1e-3);
+    // honest covariance: what the drift model accumulates over the distance travelled
+    const double sxy = std::pow(m.linear_noise, 2) * d + std::pow((m.linear_scale - 1) * d, 2);
+    const double sth = std::pow(m.heading_drift * d, 2) + std::pow(m.angular_noise, 2) * d;
+    od.pose.covariance[0] = od.pose.covariance[7] = sxy;
+    od.pose.covariance[14] = od.pose.covariance[21] = od.pose.covariance[28] = 1e6;  // not estimated
+    od.pose.covariance[35] = sth;
+    od.twist.twist.linear.x = o.odom_twist.v;
+    od.twist.twist.angular.z = o.odom_twist.w;
+    od.twist.covariance[0] = std::pow(0.01 + std::abs(m.linear_scale - 1) * std::abs(o.odom_twist.v), 2);
+    od.twist.covariance[35] = std::pow(0.01 + std::abs(m.angular_scale - 1) * std::abs(o.odom_twist.w), 2);
+    od.twist.covariance[7] = od.twist.covariance[14] = od.twist.covariance[21] = od.twist.covariance[28] = 1e6;
+    odom_pub_.publish(od);
+
+    tf2_msgs::TFMessage tf;
+    tf.transforms.push_back(transform(st, "odom", "base_link", planar(o.odom_pose)));
+    if (map_tf_) {
+      // map -> odom from the truth: a perfect localiser, for viewing. Algorithm nodes work
+      // in odom and never look up map.
+      const Pose2D map_odom = compose(o.true_pose, inverse(o.odom_pose));
+      tf.transforms.push_back(transform(st, "map", "odom", planar(map_odom)));
+    }
+    tf_pub_.publish(tf);
+
+    if (ground_truth_) {
+      nav_msgs::Odometry gt;
+      gt.header.stamp = st;
+      gt.header.frame_id = "map";
+      gt.child_frame_id = "base_link";
+      gt.pose.pose.position.x = o.true_pose.x;
+      gt.pose.pose.position.y = o.true_pose.y;
+      gt.pose.pose.orientation = yawQuat(o.true_pose.theta);
+      gt.twist.twist.linear.x = o.true_twist.v;
+      gt.twist.twist.angular.z = o.true_twist.w;
+      gt_pub_.publish(gt);
+      // decimated path for rviz
+      if (path_.poses.empty() || std::hypot(o.true_pose.x - path_.poses.back().pose.position.x,
+                                            o.true_pose.y - path_.poses.back().pose.position.y) > 0.05) {
+        geometry_msgs::PoseStamped ps;
+        ps.header = gt.header;
+        ps.pose = gt.pose.pose;
+        path_.poses.push_back(ps);
+        if (path_.poses.size() > 20000) path_.poses.erase(path_.poses.begin());
+        path_.header = gt.header;
+        path_pub_.publish(path_);
+      }
+    }
+  }
+
+  void onCollision(std::int64_t t, const CollisionOutput& c) override {
+    vs_nav_msgs::CollisionEvent e;
+    e.header.stamp = stamp(t);
+    e.header.frame_id = "map";
+    e.robot.x = c.robot.x;
+    e.robot.y = c.robot.y;
+    e.robot.theta = c.robot.theta;
+    e.contact.x = c.point.x();
+    e.contact.y = c.point.y();
+    e.object = c.object;
+    e.count = c.count;
+    collision_pub_.publish(e);
+    ROS_WARN("collision #%u with %s at (%.3f, %.3f): robot stopped", c.count, c.object.c_str(), c.point.x(),
+             c.point.y());
+  }
+
+ private:
+  ros::Time stamp(std::int64_t t) const {
+    ros::Time s;
+    s.fromNSec(static_cast<uint64_t>(epoch_ + t));
+    return s;
+  }
+
+  void publishClock(std::int64_t t) {
+    if (t == last_clock_) return;
+    rosgraph_msgs::Clock c;
+    c.clock = stamp(t);
+    clock_pub_.publish(c);
+    last_clock_ = t;
+  }
+
+  void resetPacing() {
+    wall_origin_ = std::chrono::steady_clock::now();
+    sim_origin_ = sim_.now();
+  }
+
+  void onCmd(const geometry_msgs::Twist::ConstPtr& m) {
+    if (!sim_.command(m->linear.x, m->angular.z))
+      ROS_WARN_THROTTLE(1.0, "cmd_vel with a non-finite value (v=%f, w=%f) ignored: the robot stops", m->linear.x,
+                        m->angular.z);
+  }
+
+  bool onReset(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
+  bool onSetPose(vs_nav_msgs::SetRobotPose::Request& req, vs_nav_msgs::SetRobotPose::Response& res) {
+    std::string why;
+    res.success = sim_.setPose({req.pose.x, req.pose.y, req.pose.theta}, &why);
+    res.message = res.success ? "ok" : why;
+    if (!res.success) ROS_WARN("set_pose refused: %s", why.c_str());
+    return true;
+  }
+  bool onRender(vs_nav_msgs::RenderCamera::Request& req, vs_nav_msgs::RenderCamera::Response& res) {
+    if (!std::isfinite(req.pose.x) || !std::isfinite(req.pose.y) || !std::isfinite(req.pose.theta)) {
+      res.success = false;
+      res.message = "pose is not finite";
+      return true;
+    }
+    const cv::Mat im = sim_.renderCamera({req.pose.x, req.pose.y, req.pose.theta});
+    const auto st = stamp(sim_.now());
+    res.image = *toImage(im, st, "camera_optical");
+    res.camera_info = cameraInfo(sim_.config().camera.K, st, "camera_optical");
+    res.success = true;
+    res.message = "ok";
+    return true;
+  }
+
+  void publishStatic() {
+    const auto& c = sim_.config();
+    std::vector<geometry_msgs::TransformStamped> st;
+    const ros::Time t0 = stamp(0);
+    st.push_back(transform(t0, "base_link", "camera_link", mountTransform(c.camera.mount)));
+    st.push_back(transform(t0, "camera_link", "camera_optical", bodyToOptical()));
+    st.push_back(transform(t0, "base_link", "laser", mountTransform(c.laser.model.mount)));
+    st.push_back(transform(t0, "base_link", "stereo_left_optical", mountTransform(c.stereo.mount) * bodyToOptical()));
+    Eigen::Isometry3d right = Eigen::Isometry3d::Identity();
+    right.translation().x() = c.stereo.baseline;
+    st.push_back(transform(t0, "stereo_left_optical", "stereo_right_optical", right));
+    static_tf_.sendTransform(st);
+  }
+
+  void publishWorldMarkers() {
+    const World& w = sim_.world();
+    visualization_msgs::MarkerArray arr;
+    int id = 0;
+    auto base = [&](const std::string& ns, int type) {
+      visualization_msgs::Marker m;
+      m.header.frame_id = "map";
+      m.ns = ns;
+      m.id = id++;
+      m.type = type;
+      m.action = visualization_msgs::Marker::ADD;
+      m.pose.orientation.w = 1;
+      m.color.a = 1.0;
+      return m;
+    };
+    for (const auto& wall : w.walls) {
+      auto m = base("walls", visualization_msgs::Marker::CUBE);
+      const Eigen::Vector2d d = wall.to - wall.from, c = (wall.from + wall.to) / 2;
+      m.pose.position.x = c.x();
+      m.pose.position.y = c.y();
+      m.pose.position.z = wall.height / 2;
+      m.pose.orientation = yawQuat(std::atan2(d.y(), d.x()));
+      m.scale.x = d.norm();
+      m.scale.y = wall.thickness;
+      m.scale.z = wall.height;
+      m.color.r = wall.surface.color.r;
+      m.color.g = wall.surface.color.g;
+      m.color.b = wall.surface.color.b;
+      m.color.a = 0.5;
+      arr.markers.push_back(m);
+    }
+    for (const auto& o : w.obstacles) {
+      auto m = base("obstacles", o.type == ObstacleType::Box ? visualization_msgs::Marker::CUBE
+                                                              : visualization_msgs::Marker::CYLINDER);
+      m.pose.position.x = o.center.x();
+      m.pose.position.y = o.center.y();
+      const double h = o.type == ObstacleType::Box ? o.size.z() : o.height;
+      m.pose.position.z = h / 2;
+      m.pose.orientation = yawQuat(o.yaw);
+      m.scale.x = o.type == ObstacleType::Box ? o.size.x() : 2 * o.radius;
+      m.scale.y = o.type == ObstacleType::Box ? o.size.y() : 2 * o.radius;
+      m.scale.z = h;
+      m.color.r = o.color.r;
+      m.color.g = o.color.g;
+      m.color.b = o.color.b;
+      arr.markers.push_back(m);
+    }
+    for (const auto& p : w.posters) {
+      auto m = base("posters", visualization_msgs::Marker::CUBE);
+      m.pose.position.x = p.center.x();
+      m.pose.position.y = p.center.y();
+      m.pose.position.z = p.center.z();
+      m.pose.orientation = yawQuat(p.yaw);
+      m.scale.x = 0.01;
+      m.scale.y = p.width;
+      m.scale.z = p.height;
+      m.color.r = 0.9;
+      m.color.g = 0.8;
+      m.color.b = 0.1;
+      arr.markers.push_back(m);
+    }
+    {
+      auto m = base("robot", visualization_msgs::Marker::CYLINDER);
+      m.header.frame_id = "base_link";
+      m.pose.position.z = 0.05;
+      m.scale.x = m.scale.y = 2 * w.robot.radius;
+      m.scale.z = 0.1;
+      m.color.r = 0.2;
+      m.color.g = 0.4;
+      m.color.b = 0.9;
+      m.color.a = 0.6;
+      m.frame_locked = true;
+      arr.markers.push_back(m);
+    }
+    markers_pub_.publish(arr);
+  }
+
+  ros::NodeHandle& nh_;
+  Simulation& sim_;
+  double rate_factor_;
+  bool map_tf_, ground_truth_;
+  std::int64_t epoch_ = 0;  // sim time of the last reset, so ROS time never goes back
+  std::int64_t last_clock_ = -1;
+  bool reset_requested_ = false;
+  std::chrono::steady_clock::time_point wall_origin_;
+  std::int64_t sim_origin_ = 0;
+  nav_msgs::Path path_;
+  ros::Publisher clock_pub_, cam_pub_, cam_info_pub_, left_pub_, right_pub_, left_info_pub_, right_info_pub_, scan_pub_,
+      odom_pub_, tf_pub_, gt_pub_, path_pub_, collision_pub_, stats_pub_, markers_pub_;
+  ros::Subscriber cmd_sub_;
+  ros::ServiceServer reset_srv_, pose_srv_, render_srv_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
+};
+
+bool SimulatorNode::onReset(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+  epoch_ += sim_.now();
+  sim_.reset();
+  path_.poses.clear();
+  resetPacing();
+  reset_requested_ = true;
+  ROS_INFO("simulator reset to the world's start");
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "simulator");
+  ros::NodeHandle nh, pnh("~");
+  Params p(pnh);
+  const std::string world_file = p.get<std::string>("world", "");
+  const double rate_factor = p.getD("rate_factor", 1.0);
+  const bool map_tf = p.get<bool>("publish_map_odom_tf", true);
+  const bool ground_truth = p.get<bool>("publish_ground_truth", true);
+  SimConfig config = readConfig(p);
+  std::string errors = p.errors();
+  if (world_file.empty()) errors += "~world is required (path to a world YAML file); ";
+  if (!(rate_factor >= 0) || !std::isfinite(rate_factor)) errors += "~rate_factor must be >= 0 (0 = as fast as possible); ";
+  const std::string cfg_errors = validate(config);
+  if (!cfg_errors.empty()) errors += cfg_errors;
+  if (!errors.empty()) {
+    ROS_FATAL("simulator: bad parameters: %s", errors.c_str());
+    return 2;
+  }
+  World world;
+  try {
+    world = loadWorld(world_file);
+  } catch (const WorldError& e) {
+    ROS_FATAL("simulator: %s", e.what());
+    return 2;
+  }
+  try {
+    Simulation sim(world, config);
+    SimulatorNode node(nh, pnh, sim, rate_factor, map_tf, ground_truth);
+    ROS_INFO("simulator: world '%s' (%zu walls, %zu obstacles, %zu posters), %zu solid triangles, rate factor %s",
+             world.name.c_str(), world.walls.size(), world.obstacles.size(), world.posters.size(),
+             sim.physics().solidTriangles(), rate_factor > 0 ? std::to_string(rate_factor).c_str() : "max");
+    node.spin();
+  } catch (const std::exception& e) {
+    ROS_FATAL("simulator: %s", e.what());
+    return 3;
+  }
+  return 0;
+}
