@@ -1,7 +1,10 @@
 #!/bin/bash
 # ./vsnav bench WHAT: benchmarks print figures, they assert nothing.
-#   sim   the simulator: core real-time factor per sensor set, ms per image, us per scan,
-#         then the ROS node itself at full speed with subscribers on every sensor topic
+#   sim        the simulator: core real-time factor per sensor set, ms per image, us per
+#              scan, then the ROS node itself at full speed with subscribers on every topic
+#   obstacles  the laser obstacle pipeline: us per stage and per scan on simulated scans
+#              (683/1081/1441 beams), accuracy against the true geometry, and real SICK
+#              scans from Debian's mrpt-common
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN="$ROOT/.build/devel/lib"
@@ -13,8 +16,20 @@ case "$what" in
     echo "simulator node (thesis world, rate_factor 0 = as fast as possible, every sensor topic subscribed):"
     roslaunch vs_nav_sim bench_node.launch 2>&1 | grep -E '^bench:' | sed 's/^bench: /  /'
     ;;
+  obstacles)
+    "$BIN/vs_nav_obstacles/bench_obstacles" "$ROOT/vs_nav_sim/worlds"
+    echo
+    echo "real SICK LMS scans (361 beams, 180 deg, 80 m) from mrpt-common's datasets:"
+    tmp=$(mktemp -d)
+    for f in "2006-01ENE-21-SENA_Telecom Faculty_one_loop_only" localization_demo; do
+      "$BIN/vs_nav_obstacles/rawlog_to_scans" "/usr/share/mrpt/datasets/$f.rawlog" "$tmp/s.txt" 2>/dev/null
+      printf '  %-50s ' "$f:"
+      "$BIN/vs_nav_obstacles/obstacles_offline" --scans "$tmp/s.txt" --out "$tmp/s.json" 2>&1 | sed 's/^obstacles_offline: //; s/, wrote.*//'
+    done
+    rm -rf "$tmp"
+    ;;
   ""|-h|--help)
-    echo "usage: ./vsnav bench sim"; exit 2 ;;
+    echo "usage: ./vsnav bench {sim|obstacles}"; exit 2 ;;
   *)
-    echo "vsnav bench: unknown benchmark '$what' (available: sim)" >&2; exit 2 ;;
+    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles)" >&2; exit 2 ;;
 esac

@@ -3,6 +3,8 @@ project(vs_nav_msgs)
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs sensor_msgs)
 add_message_files(FILES
   CollisionEvent.msg
+  Obstacle.msg
+  ObstacleArray.msg
   SimulatorStats.msg
 )
 add_service_files(FILES

@@ -1,5 +1,86 @@
 cmake_minimum_required(VERSION 3.16)
 project(vs_nav_obstacles)
-find_package(catkin REQUIRED)
-# No code yet: see README.md for what this package will hold.
-catkin_package()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp nodelet pluginlib sensor_msgs geometry_msgs visualization_msgs tf2 tf2_ros rosbag vs_nav_msgs vs_nav_sim)
+find_package(Eigen3 REQUIRED)
+find_package(mrpt-obs REQUIRED)  # rawlog_to_scans only: real scans from Debian's mrpt-common
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES vs_nav_obstacles_core
+  CATKIN_DEPENDS roscpp nodelet sensor_msgs geometry_msgs visualization_msgs vs_nav_msgs
+)
+
+# ---- ROS-free core -------------------------------------------------------------------
+set(CORE_SOURCES
+  src/core/scan.cpp
+  src/core/segmentation.cpp
+  src/core/chains.cpp
+  src/core/bspline.cpp
+  src/core/collision.cpp
+  src/core/pipeline.cpp)
+add_library(vs_nav_obstacles_core ${CORE_SOURCES})
+target_include_directories(vs_nav_obstacles_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+
+# ---- nodelet and offline tool ----------------------------------------------------------
+add_library(vs_nav_obstacles_nodelets src/ros/laser_obstacles_nodelet.cpp src/ros/conversions.cpp)
+target_include_directories(vs_nav_obstacles_nodelets PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(vs_nav_obstacles_nodelets vs_nav_obstacles_core ${catkin_LIBRARIES})
+add_dependencies(vs_nav_obstacles_nodelets ${catkin_EXPORTED_TARGETS})
+
+add_executable(obstacles_offline tools/obstacles_offline.cpp src/ros/conversions.cpp)
+target_include_directories(obstacles_offline PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(obstacles_offline vs_nav_obstacles_core ${catkin_LIBRARIES})
+add_dependencies(obstacles_offline ${catkin_EXPORTED_TARGETS})
+
+add_executable(rawlog_to_scans tools/rawlog_to_scans.cpp)
+target_link_libraries(rawlog_to_scans mrpt::obs)
+
+# ---- benchmark (realistic scans from the simulator's core) ----------------------------
+add_executable(bench_obstacles bench/bench_obstacles.cpp)
+target_include_directories(bench_obstacles PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(bench_obstacles vs_nav_obstacles_core ${catkin_LIBRARIES})
+
+install(TARGETS vs_nav_obstacles_core vs_nav_obstacles_nodelets obstacles_offline rawlog_to_scans
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---- tests -----------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  catkin_add_gtest(test_obstacles_core
+    test/main.cpp
+    test/test_scan.cpp
+    test/test_chains.cpp
+    test/test_bspline.cpp
+    test/test_collision.cpp
+    test/test_pipeline.cpp)
+  target_link_libraries(test_obstacles_core vs_nav_obstacles_core)
+
+  catkin_add_gtest(test_obstacles_ros test/main.cpp test/test_conversions.cpp test/test_offline.cpp src/ros/conversions.cpp)
+  target_compile_definitions(test_obstacles_ros PRIVATE VS_NAV_OBSTACLES_BIN="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}")
+  add_dependencies(test_obstacles_ros obstacles_offline rawlog_to_scans)
+  target_include_directories(test_obstacles_ros PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_obstacles_ros vs_nav_obstacles_core ${catkin_LIBRARIES})
+  add_dependencies(test_obstacles_ros ${catkin_EXPORTED_TARGETS})
+
+  add_rostest(test/obstacles_sim.test)
+
+  # libFuzzer over the whole core pipeline, built with clang outside this (gcc) build
+  # and run for a bounded time; writes its own JUnit result
+  catkin_run_tests_target("fuzz" "obstacles_pipeline" "fuzz-obstacles_pipeline.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/run_fuzz.sh ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz 25 ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-obstacles_pipeline.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+endif()

@@ -2,8 +2,31 @@
 <package format="2">
   <name>vs_nav_obstacles</name>
   <version>0.1.0</version>
-  <description>Laser obstacle modelling: scan -> clusters -> convex polygonal chains -> cubic B-splines; collision prediction.</description>
+  <description>
+    Laser obstacle modelling after W. Fu's thesis, chapter 2: scan -> clusters -> convex
+    polygonal chains -> cubic B-splines, envelopes and collision prediction; the
+    LaserObstacles nodelet and an offline tool.
+  </description>
   <maintainer email="dev@vs-nav.invalid">vs_nav developers</maintainer>
   <license>BSD-3-Clause</license>
+
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>rosbag</depend>
+  <depend>vs_nav_msgs</depend>
+  <!-- benchmark and tests cast realistic scans with the simulator's core -->
+  <build_depend>vs_nav_sim</build_depend>
+  <test_depend>rostest</test_depend>
+  <exec_depend>vs_nav_sim</exec_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

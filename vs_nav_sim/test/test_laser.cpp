@@ -2,14 +2,11 @@
 
 #include <gtest/gtest.h>
 
-#include "analytic.h"
+#include "vs_nav_sim/world_geometry.h"
 #include "vs_nav_sim/geometry.h"
 #include "vs_nav_sim/physics.h"
 
 using namespace vs_nav_sim;
-using vs_nav_sim::testing::analyticDistance;
-using vs_nav_sim::testing::analyticHit;
-using vs_nav_sim::testing::analyticRange;
 
 namespace {
 

@@ -212,7 +212,7 @@ TEST(Simulation, BadConfigIsRefusedWithItsName) {
     Simulation sim(loadWorld(kWorlds + "/thesis_experiment.yaml"), c);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("stereo.baseline"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("stereo/baseline"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("beams"), std::string::npos) << e.what();
   }
 }

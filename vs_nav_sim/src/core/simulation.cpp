@@ -43,28 +43,28 @@ std::string validate(const SimConfig& c) {
   checkRate(os, c.odom_rate, "odom_rate", 1000);
   if (!(c.cmd_timeout > 0) || !std::isfinite(c.cmd_timeout)) os << "cmd_timeout must be > 0 s; ";
   const auto lim = validate(c.limits);
-  if (!lim.empty()) os << "robot limits: " << lim;
+  if (!lim.empty()) os << "robot/" << lim;
   const auto odo = validate(c.odometry);
-  if (!odo.empty()) os << "odometry: " << odo;
+  if (!odo.empty()) os << "odometry/" << odo;
   if (c.camera.enabled) {
-    checkRate(os, c.camera.rate, "camera.rate", 200);
+    checkRate(os, c.camera.rate, "camera/rate", 200);
     const auto k = validate(c.camera.K);
     if (!k.empty()) os << "camera: " << k << "; ";
     checkMount(os, c.camera.mount, "camera");
   }
-  if (!(c.camera.noise_stddev >= 0 && c.camera.noise_stddev < 100)) os << "camera.noise_stddev must be in [0, 100); ";
+  if (!(c.camera.noise_stddev >= 0 && c.camera.noise_stddev < 100)) os << "camera/noise_stddev must be in [0, 100); ";
   if (c.stereo.enabled) {
-    checkRate(os, c.stereo.rate, "stereo.rate", 200);
+    checkRate(os, c.stereo.rate, "stereo/rate", 200);
     const auto k = validate(c.stereo.K);
     if (!k.empty()) os << "stereo: " << k << "; ";
-    if (!(c.stereo.baseline > 0.005 && c.stereo.baseline < 2.0)) os << "stereo.baseline must be in (0.005, 2) m (got " << c.stereo.baseline << "); ";
+    if (!(c.stereo.baseline > 0.005 && c.stereo.baseline < 2.0)) os << "stereo/baseline must be in (0.005, 2) m (got " << c.stereo.baseline << "); ";
     checkMount(os, c.stereo.mount, "stereo");
   }
-  if (!(c.stereo.noise_stddev >= 0 && c.stereo.noise_stddev < 100)) os << "stereo.noise_stddev must be in [0, 100); ";
+  if (!(c.stereo.noise_stddev >= 0 && c.stereo.noise_stddev < 100)) os << "stereo/noise_stddev must be in [0, 100); ";
   if (c.laser.enabled) {
-    checkRate(os, c.laser.rate, "laser.rate", 200);
+    checkRate(os, c.laser.rate, "laser/rate", 200);
     const auto l = validate(c.laser.model);
-    if (!l.empty()) os << "laser: " << l;
+    if (!l.empty()) os << "laser/" << l;
     checkMount(os, c.laser.model.mount, "laser");
   }
   if (!(c.near_clip >= 0.1) || !(c.far_clip > c.near_clip) || !std::isfinite(c.far_clip))

@@ -1,6 +1,9 @@
-// Analytic geometry of a World, independent of the triangles: ground truth for tests.
+// Analytic geometry of a World — walls and boxes as rectangles, cylinders as circles —
+// independent of the triangles the simulator renders and ray-casts: the ground truth for
+// tests, benchmarks and the scenario runner. No ROS.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -10,7 +13,7 @@
 
 #include "vs_nav_sim/world.h"
 
-namespace vs_nav_sim::testing {
+namespace vs_nav_sim {
 
 struct Rect {
   Eigen::Vector2d c;
@@ -106,6 +109,31 @@ inline Hit analyticHit(const World& w, const Eigen::Vector2d& o, double angle, d
   return flat.range < hit.range ? flat : hit;
 }
 
+/// Signed distance from a point to the nearest solid's boundary: > 0 outside every solid,
+/// < 0 inside one (minus the depth), in metres. Solids lower than `z` are ignored.
+inline double signedDistance(const World& w, const Eigen::Vector2d& p, double z = 0.0) {
+  double best = std::numeric_limits<double>::infinity();
+  auto rectSigned = [&](const Rect& r) {
+    const Eigen::Vector2d l = Eigen::Rotation2Dd(-r.yaw) * (p - r.c);
+    const Eigen::Vector2d q(std::abs(l.x()) - r.sx / 2, std::abs(l.y()) - r.sy / 2);
+    const double outside = q.cwiseMax(0.0).norm();
+    return outside > 0 ? outside : std::max(q.x(), q.y());
+  };
+  for (const auto& wall : w.walls) {
+    if (wall.height <= z) continue;
+    const Eigen::Vector2d d = wall.to - wall.from;
+    best = std::min(best, rectSigned({(wall.from + wall.to) / 2, d.norm(), wall.thickness, std::atan2(d.y(), d.x())}));
+  }
+  for (const auto& o : w.obstacles) {
+    if (o.type == ObstacleType::Box) {
+      if (o.size.z() > z) best = std::min(best, rectSigned({o.center, o.size.x(), o.size.y(), o.yaw}));
+    } else if (o.height > z) {
+      best = std::min(best, (p - o.center).norm() - o.radius);
+    }
+  }
+  return best;
+}
+
 /// Distance from a point to the nearest solid (rectangles and circles), 0 inside.
 inline double analyticDistance(const World& w, const Eigen::Vector2d& p) {
   double best = std::numeric_limits<double>::infinity();
@@ -119,4 +147,4 @@ inline double analyticDistance(const World& w, const Eigen::Vector2d& p) {
   return best;
 }
 
-}  // namespace vs_nav_sim::testing
+}  // namespace vs_nav_sim

@@ -1,0 +1,132 @@
+// vs_nav_obstacles/LaserObstacles: /scan -> /obstacles + /obstacles/markers.
+// Parameters, conversions and publishing only; the maths is in the core library.
+#include <memory>
+#include <mutex>
+#include <sstream>
+
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <tf2/utils.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "conversions.h"
+
+namespace vs_nav_obstacles {
+
+class LaserObstaclesNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    ExtractorParams p;
+    std::ostringstream err;
+    auto num = [&](const char* name, double& v) {
+      if (!pnh.hasParam(name)) return;
+      double d;
+      int i;
+      if (pnh.getParam(name, d)) v = d;
+      else if (pnh.getParam(name, i)) v = i;
+      else err << "~" << name << " must be a number; ";
+    };
+    num("isolated_jump", p.isolated_jump);
+    num("sef_threshold", p.sef_threshold);
+    double min_points = p.min_cluster_points;
+    num("min_cluster_points", min_points);
+    p.min_cluster_points = static_cast<int>(min_points);
+    num("merge/angle_threshold", p.merge.angle_threshold);
+    num("merge/small_distance", p.merge.small_distance);
+    num("merge/large_distance", p.merge.large_distance);
+    num("split_threshold", p.split_threshold);
+    num("convex_threshold", p.convex_threshold);
+    pnh.param("refine_segments", p.refine_segments, p.refine_segments);
+    num("envelope/d0", style_.d0);
+    num("envelope/d_plus", style_.d_plus);
+    double samples = style_.curve_samples;
+    num("curve_samples", samples);
+    style_.curve_samples = static_cast<int>(samples);
+    pnh.param<std::string>("base_frame", base_frame_, "base_link");
+    num("transform_timeout", tf_timeout_);
+    std::string errors = err.str() + validate(p);
+    if (!(style_.d0 > 0) || !(style_.d_plus > style_.d0)) errors += "need 0 < envelope/d0 < envelope/d_plus; ";
+    if (style_.curve_samples < 1 || style_.curve_samples > 100) errors += "curve_samples must be in 1..100; ";
+    if (!(tf_timeout_ >= 0)) errors += "transform_timeout must be >= 0 s; ";
+    if (!errors.empty()) {
+      NODELET_FATAL("LaserObstacles: bad parameters, not started: %s", errors.c_str());
+      return;  // nothing subscribed: no garbage published
+    }
+    extractor_ = std::make_unique<ObstacleExtractor>(p);
+    tf_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh);
+    obstacles_pub_ = nh.advertise<vs_nav_msgs::ObstacleArray>("obstacles", 5);
+    markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("obstacles/markers", 5);
+    scan_sub_ = nh.subscribe("scan", 5, &LaserObstaclesNodelet::onScan, this);
+    NODELET_INFO("LaserObstacles: SEF %.2f m, split %.3f m, convex %.3f m, envelopes %.2f / %.2f m, frame %s",
+                 p.sef_threshold, p.split_threshold, p.convex_threshold, style_.d0, style_.d_plus, base_frame_.c_str());
+  }
+
+  void onScan(const sensor_msgs::LaserScan::ConstPtr& scan) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std_msgs::Header header = scan->header;
+    header.frame_id = base_frame_;
+    Pose2D laser;
+    if (!laserPose(*scan, laser)) {
+      publishEmpty(header, "scan in frame '" + scan->header.frame_id + "' with no transform to '" + base_frame_ + "'");
+      return;
+    }
+    const Extraction ex = extractor_->extract(toScanInput(*scan), laser);
+    if (ex.status != ScanStatus::kOk) {
+      publishEmpty(header, statusText(ex.status, ex.message));
+      return;
+    }
+    obstacles_pub_.publish(toMsg(ex, header, style_.curve_samples));
+    if (markers_pub_.getNumSubscribers() > 0) markers_pub_.publish(toMarkers(ex, header, style_));
+  }
+
+  /// The laser's pose in the base frame (static: looked up once and cached).
+  bool laserPose(const sensor_msgs::LaserScan& scan, Pose2D& out) {
+    if (scan.header.frame_id == base_frame_) {
+      out = Pose2D{};
+      return true;
+    }
+    if (scan.header.frame_id == cached_frame_) {
+      out = cached_pose_;
+      return true;
+    }
+    try {
+      const auto T = tf_->lookupTransform(base_frame_, scan.header.frame_id, ros::Time(0), ros::Duration(tf_timeout_));
+      cached_pose_ = Pose2D{T.transform.translation.x, T.transform.translation.y, tf2::getYaw(T.transform.rotation)};
+      cached_frame_ = scan.header.frame_id;
+      out = cached_pose_;
+      return true;
+    } catch (const tf2::TransformException& e) {
+      return false;
+    }
+  }
+
+  void publishEmpty(const std_msgs::Header& header, const std::string& why) {
+    NODELET_WARN_THROTTLE(2.0, "LaserObstacles: %s: publishing no obstacles", why.c_str());
+    vs_nav_msgs::ObstacleArray empty;
+    empty.header = header;
+    empty.status = why;
+    obstacles_pub_.publish(empty);
+    if (markers_pub_.getNumSubscribers() > 0) markers_pub_.publish(toMarkers(Extraction{}, header, style_));
+  }
+
+  std::mutex mutex_;
+  std::unique_ptr<ObstacleExtractor> extractor_;
+  std::unique_ptr<tf2_ros::Buffer> tf_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  ros::Publisher obstacles_pub_, markers_pub_;
+  ros::Subscriber scan_sub_;
+  MarkerStyle style_;
+  std::string base_frame_ = "base_link";
+  double tf_timeout_ = 0.1;
+  std::string cached_frame_;
+  Pose2D cached_pose_;
+};
+
+}  // namespace vs_nav_obstacles
+
+PLUGINLIB_EXPORT_CLASS(vs_nav_obstacles::LaserObstaclesNodelet, nodelet::Nodelet)

@@ -1,0 +1,42 @@
+#!/bin/bash
+# run_fuzz.sh SRC_DIR BUILD_DIR SECONDS RESULT_XML
+# Builds the libFuzzer target over the obstacle core with clang (address + undefined
+# behaviour sanitizers), runs it for SECONDS, and writes a JUnit result: a crash, a
+# sanitizer report or a failed build is a failure.
+set -u
+src=$1; out=$2; secs=$3; xml=$4
+mkdir -p "$out" "$(dirname "$xml")"
+log="$out/fuzz.log"
+bin="$out/fuzz_pipeline"
+status=0; message=""
+sources=("$src"/src/core/*.cpp "$src"/test/fuzz/fuzz_pipeline.cpp)
+newest=$(ls -t "${sources[@]}" "$src"/include/vs_nav_obstacles/*.h 2>/dev/null | head -n1)
+if [ ! -x "$bin" ] || [ "$newest" -nt "$bin" ]; then
+  if ! clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+       -I"$src/include" -I/usr/include/eigen3 "${sources[@]}" -o "$bin" >"$log" 2>&1; then
+    status=1; message="the fuzz target did not build (see $log)"
+  fi
+fi
+if [ $status -eq 0 ]; then
+  mkdir -p "$out/corpus"
+  if ! "$bin" -max_total_time="$secs" -max_len=8192 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+       "$out/corpus" >"$log" 2>&1; then
+    status=1; message="crash or sanitizer report (see $log)"
+  fi
+fi
+runs=$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -oE '[0-9]+$' || echo 0)
+echo "fuzz_pipeline: ${runs:-0} inputs in ${secs} s, $([ $status -eq 0 ] && echo ok || echo FAILED: $message)"
+{
+  echo '<?xml version="1.0" encoding="UTF-8"?>'
+  echo "<testsuite name=\"fuzz\" tests=\"1\" failures=\"$status\" errors=\"0\">"
+  echo "  <testcase classname=\"vs_nav_obstacles.fuzz\" name=\"obstacles_pipeline\">"
+  echo "    <system-out>${runs:-0} inputs in ${secs} s</system-out>"
+  if [ $status -ne 0 ]; then
+    echo "    <failure message=\"$message\"><![CDATA["
+    tail -n 40 "$log" | sed 's/]]>/]] >/g'
+    echo "    ]]></failure>"
+  fi
+  echo "  </testcase>"
+  echo "</testsuite>"
+} > "$xml"
+exit 0

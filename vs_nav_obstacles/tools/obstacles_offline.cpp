@@ -1,0 +1,235 @@
+// obstacles_offline: the LaserObstacles pipeline over every scan of a bag, or of a text
+// file (one scan per line), written as JSON with per-stage times.
+//
+//   rosrun vs_nav_obstacles obstacles_offline --bag IN.bag [--topic /scan] [--out OUT.json]
+//   rosrun vs_nav_obstacles obstacles_offline --scans FILE [--out OUT.json]
+//   options: --laser-pose x,y,yaw   the laser in the base frame (default 0,0,0)
+//            --set name=value       an ExtractorParams field (isolated_jump, sef_threshold,
+//                                   min_cluster_points, merge_angle_threshold,
+//                                   merge_small_distance, merge_large_distance,
+//                                   split_threshold, convex_threshold, refine_segments)
+//
+// Text scans: `angle_min angle_increment range_min range_max n r_0 ... r_{n-1}` (rad, m,
+// whitespace-separated, inf/nan allowed); lines starting with '#' are comments.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/LaserScan.h>
+
+#include "../src/ros/conversions.h"
+
+using namespace vs_nav_obstacles;
+
+namespace {
+
+[[noreturn]] void usage(const std::string& why) {
+  std::cerr << "obstacles_offline: " << why << "\n"
+            << "usage: obstacles_offline (--bag IN.bag [--topic /scan] | --scans FILE) [--out OUT.json]\n"
+            << "                         [--laser-pose x,y,yaw] [--set name=value]...\n";
+  std::exit(2);
+}
+
+struct Item {
+  double stamp = 0.0;
+  std::string where;
+  ScanInput scan;
+  std::string parse_error;
+};
+
+std::vector<Item> readText(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) usage("cannot open scans file '" + path + "'");
+  std::vector<Item> out;
+  std::string line;
+  int lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    Item it;
+    it.where = path + ":" + std::to_string(lineno);
+    std::vector<double> v;
+    const char* p = line.c_str();
+    char* end = nullptr;
+    for (;;) {
+      while (*p == ' ' || *p == '\t' || *p == '\r') ++p;
+      if (!*p) break;
+      const double d = std::strtod(p, &end);
+      if (end == p) {
+        it.parse_error = "not a number near '" + std::string(p).substr(0, 12) + "'";
+        break;
+      }
+      v.push_back(d);
+      p = end;
+    }
+    if (it.parse_error.empty()) {
+      if (v.size() < 5) it.parse_error = "need angle_min angle_increment range_min range_max n and n ranges";
+      else if (v[4] < 0 || v[4] != static_cast<double>(static_cast<long>(v[4])) ||
+               v.size() != 5 + static_cast<std::size_t>(v[4]))
+        it.parse_error = "n = " + std::to_string(v[4]) + " but " + std::to_string(v.size() - 5) + " ranges follow";
+    }
+    if (it.parse_error.empty()) {
+      it.scan.angle_min = v[0];
+      it.scan.angle_increment = v[1];
+      it.scan.range_min = v[2];
+      it.scan.range_max = v[3];
+      const auto n = static_cast<std::size_t>(v[4]);
+      it.scan.angle_max = v[0] + (n > 0 ? (n - 1) * v[1] : 0.0);
+      for (std::size_t k = 0; k < n; ++k) it.scan.ranges.push_back(static_cast<float>(v[5 + k]));
+    }
+    it.stamp = out.size();
+    out.push_back(std::move(it));
+  }
+  return out;
+}
+
+std::vector<Item> readBag(const std::string& path, const std::string& topic) {
+  std::vector<Item> out;
+  try {
+    rosbag::Bag bag(path, rosbag::bagmode::Read);
+    rosbag::View view(bag, rosbag::TopicQuery(topic));
+    for (const auto& m : view) {
+      const auto s = m.instantiate<sensor_msgs::LaserScan>();
+      if (!s) continue;
+      Item it;
+      it.stamp = s->header.stamp.toSec();
+      it.where = topic + " @ " + std::to_string(it.stamp);
+      it.scan = toScanInput(*s);
+      out.push_back(std::move(it));
+    }
+  } catch (const rosbag::BagException& e) {
+    usage(std::string("cannot read bag: ") + e.what());
+  }
+  if (out.empty()) usage("no sensor_msgs/LaserScan on '" + topic + "' in " + path);
+  return out;
+}
+
+void points(std::ostream& os, const Points& p) {
+  os << '[';
+  for (std::size_t i = 0; i < p.size(); ++i) os << (i ? "," : "") << '[' << p[i].x() << ',' << p[i].y() << ']';
+  os << ']';
+}
+
+std::string esc(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) >= 0x20) o += c;
+  }
+  return o;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string bag, topic = "/scan", scans, out_path;
+  Pose2D laser;
+  ExtractorParams params;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) usage(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--bag") bag = next();
+    else if (a == "--topic") topic = next();
+    else if (a == "--scans") scans = next();
+    else if (a == "--out") out_path = next();
+    else if (a == "--laser-pose") {
+      if (std::sscanf(next().c_str(), "%lf,%lf,%lf", &laser.x, &laser.y, &laser.theta) != 3)
+        usage("--laser-pose wants x,y,yaw");
+    } else if (a == "--set") {
+      const std::string kv = next();
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) usage("--set wants name=value");
+      const std::string k = kv.substr(0, eq);
+      const double v = std::atof(kv.c_str() + eq + 1);
+      if (k == "isolated_jump") params.isolated_jump = v;
+      else if (k == "sef_threshold") params.sef_threshold = v;
+      else if (k == "min_cluster_points") params.min_cluster_points = static_cast<int>(v);
+      else if (k == "merge_angle_threshold") params.merge.angle_threshold = v;
+      else if (k == "merge_small_distance") params.merge.small_distance = v;
+      else if (k == "merge_large_distance") params.merge.large_distance = v;
+      else if (k == "split_threshold") params.split_threshold = v;
+      else if (k == "convex_threshold") params.convex_threshold = v;
+      else if (k == "refine_segments") params.refine_segments = v != 0;
+      else usage("unknown parameter '" + k + "'");
+    } else if (a == "-h" || a == "--help") {
+      usage("help");
+    } else {
+      usage("unknown argument '" + a + "'");
+    }
+  }
+  if (bag.empty() == scans.empty()) usage("give exactly one of --bag and --scans");
+  const std::string err = validate(params);
+  if (!err.empty()) usage("bad parameters: " + err);
+  const std::vector<Item> items = bag.empty() ? readText(scans) : readBag(bag, topic);
+
+  std::ofstream file;
+  if (!out_path.empty()) {
+    file.open(out_path);
+    if (!file) usage("cannot write '" + out_path + "'");
+  }
+  std::ostream& os = out_path.empty() ? std::cout : file;
+  os << std::setprecision(6) << "{\"source\":\"" << esc(bag.empty() ? scans : bag) << "\",\"scans\":[";
+  ObstacleExtractor ex(params);
+  std::vector<double> totals;
+  std::size_t n_obstacles = 0, n_bad = 0;
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const Item& it = items[k];
+    os << (k ? "," : "") << "\n{\"index\":" << k << ",\"stamp\":" << std::setprecision(12) << it.stamp
+       << std::setprecision(6) << ",\"beams\":" << it.scan.ranges.size();
+    if (!it.parse_error.empty()) {
+      ++n_bad;
+      os << ",\"status\":\"" << esc(it.where + ": " + it.parse_error) << "\",\"obstacles\":[]}";
+      continue;
+    }
+    const Extraction r = ex.extract(it.scan, laser);
+    if (r.status != ScanStatus::kOk) ++n_bad;
+    totals.push_back(r.times.total);
+    n_obstacles += r.obstacles.size();
+    const auto& t = r.times;
+    os << ",\"status\":\"" << esc(statusText(r.status, r.message)) << "\",\"times_us\":{\"points\":" << t.points
+       << ",\"filter\":" << t.filter << ",\"segment\":" << t.segment << ",\"merge\":" << t.merge
+       << ",\"polygon\":" << t.polygon << ",\"convex\":" << t.convex << ",\"spline\":" << t.spline
+       << ",\"total\":" << t.total << "},\"obstacles\":[";
+    for (std::size_t i = 0; i < r.obstacles.size(); ++i) {
+      const auto& o = r.obstacles[i];
+      os << (i ? "," : "") << "{\"id\":" << o.id << ",\"first_beam\":" << o.first_beam << ",\"last_beam\":"
+         << o.last_beam << ",\"points\":";
+      points(os, o.points);
+      os << ",\"polygon\":";
+      points(os, o.polygon);
+      os << ",\"convex_chain\":";
+      points(os, o.convex);
+      os << ",\"control_points\":";
+      points(os, o.spline.controlPoints());
+      os << ",\"curve\":";
+      points(os, o.spline.sample(10));
+      os << ",\"closest\":[" << o.closest.point.x() << "," << o.closest.point.y() << "],\"distance\":"
+         << o.closest.distance << ",\"free_side\":" << o.free_side << "}";
+    }
+    os << "]}";
+  }
+  os << "\n],\"summary\":{\"scans\":" << items.size() << ",\"unusable\":" << n_bad << ",\"obstacles\":" << n_obstacles
+     << ",\"median_total_us\":" << median(totals) << "}}\n";
+  std::cerr << "obstacles_offline: " << items.size() << " scans (" << n_bad << " unusable), " << n_obstacles
+            << " obstacles, median " << median(totals) << " us per scan" << (out_path.empty() ? "" : ", wrote " + out_path)
+            << "\n";
+  return 0;
+}
