@@ -2,6 +2,8 @@
 # ./vsnav bench WHAT: benchmarks print figures, they assert nothing.
 #   sim        the simulator: core real-time factor per sensor set, ms per image, us per
 #              scan, then the ROS node itself at full speed with subscribers on every topic
+#   perception detection (ms per stage, success and corner error over rendered views,
+#              2-point vs 4-point), RANSAC hypotheses to success, ESM tracking
 #   obstacles  the laser obstacle pipeline: us per stage and per scan on simulated scans
 #              (683/1081/1441 beams), accuracy against the true geometry, and real SICK
 #              scans from Debian's mrpt-common
@@ -28,8 +30,11 @@ case "$what" in
     done
     rm -rf "$tmp"
     ;;
+  perception)
+    "$BIN/vs_nav_perception/bench_perception"
+    ;;
   ""|-h|--help)
-    echo "usage: ./vsnav bench {sim|obstacles}"; exit 2 ;;
+    echo "usage: ./vsnav bench {sim|obstacles|perception}"; exit 2 ;;
   *)
-    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles)" >&2; exit 2 ;;
+    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception)" >&2; exit 2 ;;
 esac

@@ -3,9 +3,11 @@ project(vs_nav_msgs)
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs sensor_msgs)
 add_message_files(FILES
   CollisionEvent.msg
+  Detection.msg
   Obstacle.msg
   ObstacleArray.msg
   SimulatorStats.msg
+  Target.msg
 )
 add_service_files(FILES
   SetRobotPose.srv

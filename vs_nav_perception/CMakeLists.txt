@@ -1,5 +1,83 @@
 cmake_minimum_required(VERSION 3.16)
 project(vs_nav_perception)
-find_package(catkin REQUIRED)
-# No code yet: see README.md for what this package will hold.
-catkin_package()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp nodelet pluginlib std_msgs sensor_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros tf2_eigen
+  vs_nav_msgs vs_nav_sim)
+find_package(Eigen3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d)
+find_package(VISP REQUIRED COMPONENTS visp_core visp_tt)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES vs_nav_perception_core
+  CATKIN_DEPENDS roscpp nodelet sensor_msgs nav_msgs geometry_msgs vs_nav_msgs
+)
+
+# ---- ROS-free core -------------------------------------------------------------------
+add_library(vs_nav_perception_core
+  src/core/camera.cpp
+  src/core/homography.cpp
+  src/core/detector.cpp
+  src/core/tracker.cpp
+  src/core/estimation.cpp
+  src/core/target.cpp)
+target_include_directories(vs_nav_perception_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
+target_link_libraries(vs_nav_perception_core PUBLIC ${OpenCV_LIBS} ${VISP_LIBRARIES})
+
+# ---- nodelets and tools ----------------------------------------------------------------
+add_library(vs_nav_perception_nodelets
+  src/ros/landmark_detector_nodelet.cpp
+  src/ros/target_tracker_nodelet.cpp
+  src/ros/conversions.cpp)
+target_include_directories(vs_nav_perception_nodelets PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(vs_nav_perception_nodelets vs_nav_perception_core ${catkin_LIBRARIES})
+add_dependencies(vs_nav_perception_nodelets ${catkin_EXPORTED_TARGETS})
+
+add_executable(detect_landmark tools/detect_landmark.cpp)
+target_link_libraries(detect_landmark vs_nav_perception_core)
+add_executable(track_sequence tools/track_sequence.cpp)
+target_link_libraries(track_sequence vs_nav_perception_core)
+
+# ---- benchmark -------------------------------------------------------------------------
+add_executable(bench_perception bench/bench_perception.cpp test/views.cpp)
+target_compile_definitions(bench_perception PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
+target_include_directories(bench_perception PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(bench_perception vs_nav_perception_core ${catkin_LIBRARIES})
+
+install(TARGETS vs_nav_perception_core vs_nav_perception_nodelets detect_landmark track_sequence
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---- tests -----------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  catkin_add_gtest(test_perception_core
+    test/main.cpp
+    test/views.cpp
+    test/test_homography.cpp
+    test/test_detector.cpp
+    test/test_tracker.cpp
+    test/test_estimation.cpp
+    test/test_target.cpp
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_compile_definitions(test_perception_core PRIVATE
+    VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds"
+    VS_NAV_PERCEPTION_BIN="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}")
+  target_include_directories(test_perception_core PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_perception_core vs_nav_perception_core ${catkin_LIBRARIES})
+  add_dependencies(test_perception_core detect_landmark track_sequence)
+
+  add_rostest(test/perception_sim.test)
+endif()

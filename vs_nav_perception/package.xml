@@ -2,8 +2,33 @@
 <package format="2">
   <name>vs_nav_perception</name>
   <version>0.1.0</version>
-  <description>Planar landmark detection (SIFT + constrained 2-point RANSAC), ESM template tracking, target estimation during loss, stereo visual odometry.</description>
+  <description>
+    Planar landmark detection (SIFT + constrained 2-point RANSAC homography), ESM template
+    tracking (ViSP), target estimation while the poster is out of view, after W. Fu's
+    thesis; the LandmarkDetector and TargetTracker nodelets and offline tools.
+  </description>
   <maintainer email="dev@vs-nav.invalid">vs_nav developers</maintainer>
   <license>BSD-3-Clause</license>
+
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_eigen</depend>
+  <depend>vs_nav_msgs</depend>
+  <!-- tests and benchmarks render views and sequences with the simulator's core -->
+  <build_depend>vs_nav_sim</build_depend>
+  <exec_depend>vs_nav_sim</exec_depend>
+  <test_depend>rostest</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

@@ -3,6 +3,7 @@
 // laser, all on one deterministic sim-time schedule (integer nanoseconds).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -129,6 +130,10 @@ class Simulation {
 
   /// Renders the forward camera for a robot at `robot` without touching the state.
   cv::Mat renderCamera(const Pose2D& robot);
+
+  /// The corners (TL, TR, BR, BL of the printed image, pixels) of every poster wholly in
+  /// the forward camera's view for a robot at `robot`, and not hidden behind the camera.
+  std::vector<std::array<Eigen::Vector2d, 4>> posterCornersInView(const Pose2D& robot) const;
 
  private:
   Pose2D poseAt(std::int64_t t) const;

@@ -195,6 +195,28 @@ cv::Mat Simulation::renderCamera(const Pose2D& robot) {
   return renderView(config_.camera.K, opticalInWorld(robot, config_.camera.mount), 0.0, camera_rng_);
 }
 
+std::vector<std::array<Eigen::Vector2d, 4>> Simulation::posterCornersInView(const Pose2D& robot) const {
+  std::vector<std::array<Eigen::Vector2d, 4>> out;
+  const auto T = opticalInWorld(robot, config_.camera.mount);
+  const auto& K = config_.camera.K;
+  for (const auto& p : world_.posters) {
+    const Eigen::Vector3d r(-std::sin(p.yaw), std::cos(p.yaw), 0.0), up(0, 0, 1);
+    const Eigen::Vector3d c[4] = {p.center - p.width / 2 * r + p.height / 2 * up, p.center + p.width / 2 * r + p.height / 2 * up,
+                                  p.center + p.width / 2 * r - p.height / 2 * up, p.center - p.width / 2 * r - p.height / 2 * up};
+    std::array<Eigen::Vector2d, 4> q;
+    bool in = true;
+    for (int k = 0; k < 4 && in; ++k) {
+      const auto m = project(K, T, c[k]);
+      in = m && m->x() >= 0 && m->y() >= 0 && m->x() <= K.width - 1 && m->y() <= K.height - 1;
+      if (in) q[k] = *m;
+    }
+    // the printed face must look towards the camera
+    const Eigen::Vector3d to_cam = T.translation() - p.center;
+    if (in && to_cam.dot(Eigen::Vector3d(std::cos(p.yaw), std::sin(p.yaw), 0)) > 0) out.push_back(q);
+  }
+  return out;
+}
+
 void Simulation::processNextEvent(SensorSink& sink) {
   const std::int64_t t = nextEventTime();
   now_ = t;

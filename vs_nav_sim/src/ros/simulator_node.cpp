@@ -413,6 +413,11 @@ class SimulatorNode : public SensorSink {
     const auto st = stamp(sim_.now());
     res.image = *toImage(im, st, "camera_optical");
     res.camera_info = cameraInfo(sim_.config().camera.K, st, "camera_optical");
+    for (const auto& q : sim_.posterCornersInView({req.pose.x, req.pose.y, req.pose.theta}))
+      for (const auto& c : q) {
+        res.poster_corners.push_back(c.x());
+        res.poster_corners.push_back(c.y());
+      }
     res.success = true;
     res.message = "ok";
     return true;

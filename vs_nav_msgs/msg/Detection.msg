@@ -1,0 +1,17 @@
+# Result of one landmark detection (vs_nav_perception/LandmarkDetector).
+std_msgs/Header header     # stamp and frame of the image the detection was computed on
+bool found
+string reason              # why not found
+string method              # "2pt" (constrained RANSAC) or "4pt"
+float64[9] G               # reference -> image homography in pixels, row-major
+float64[9] H_N             # in normalized coordinates
+float64[8] corners         # the reference region's corners in the image: u0 v0 u1 v1 u2 v2 u3 v3 (TL TR BR BL), px
+float64[8] reference_region  # the poster's corners in the reference image, px (same order)
+uint32 keypoints
+uint32 matches
+uint32 inliers
+uint32 hypotheses          # RANSAC hypotheses
+float64 ms_features        # SIFT on the image
+float64 ms_matching
+float64 ms_ransac
+float64 ms_total

@@ -1,0 +1,203 @@
+// ./vsnav bench perception: detection (ms per stage, success rate and corner error over
+// rendered views of the shipped worlds, 2-point vs 4-point), RANSAC hypotheses and time to
+// success at 50/70/80 % outliers, and ESM tracking (ms per frame, accuracy) on an approach.
+// One thread (cv::setNumThreads(1)). Prints figures; asserts nothing.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <random>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "../test/views.h"
+#include "vs_nav_perception/detector.h"
+#include "vs_nav_perception/tracker.h"
+
+using namespace vs_nav_perception;
+using namespace vs_nav_perception::testing;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double pct(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()))];
+}
+
+struct View {
+  cv::Mat image;
+  Quad truth;
+};
+
+/// Robot poses 2.5-6 m from the poster, looking at it within +-15 degrees, keeping those
+/// where the poster is wholly in view and at least 80 px wide.
+std::vector<View> views(PosterScene& scene, int n, unsigned seed) {
+  const auto& p = scene.world().posters[0];
+  const Eigen::Vector2d c(p.center.x(), p.center.y()), normal(std::cos(p.yaw), std::sin(p.yaw));
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> D(2.5, 6.0), A(-0.9, 0.9), Y(-0.26, 0.26);
+  std::vector<View> out;
+  while (static_cast<int>(out.size()) < n) {
+    const double d = D(rng), a = A(rng);
+    const Eigen::Vector2d dir(normal.x() * std::cos(a) - normal.y() * std::sin(a),
+                              normal.x() * std::sin(a) + normal.y() * std::cos(a));
+    const Eigen::Vector2d pos = c + d * dir;
+    const double yaw = std::atan2(-dir.y(), -dir.x()) + Y(rng);
+    if (vs_nav_sim::signedDistance(scene.world(), pos) < 0.35) continue;  // inside or touching something
+    View v;
+    if (!scene.corners(pos.x(), pos.y(), yaw, v.truth)) continue;
+    bool ok = (v.truth[1] - v.truth[0]).norm() >= 80;
+    for (const auto& q : v.truth) ok = ok && q.x() >= 0 && q.y() >= 0 && q.x() <= 639 && q.y() <= 479;
+    if (!ok || scene.occluded(pos.x(), pos.y(), yaw)) continue;  // another obstacle hides it
+    v.image = scene.render(pos.x(), pos.y(), yaw);
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+void detection(const char* world, int n) {
+  PosterScene scene(std::string(VS_NAV_SIM_WORLDS) + "/" + world + ".yaml");
+  const auto& p = scene.world().posters[0];
+  // the goal: 1.45 m in front of the poster
+  const double gx = p.center.x() + 1.45 * std::cos(p.yaw), gy = p.center.y() + 1.45 * std::sin(p.yaw);
+  const cv::Mat ref = scene.render(gx, gy, p.yaw + M_PI);
+  Quad region;
+  scene.corners(gx, gy, p.yaw + M_PI, region);
+  const auto vs = views(scene, n, 3);
+  for (HomographyMethod m : {HomographyMethod::kTwoPoint, HomographyMethod::kFourPoint}) {
+    DetectorParams params;
+    params.ransac.method = m;
+    LandmarkDetector det(ref, region, params);
+    std::vector<double> err, t_feat, t_match, t_ransac, t_total;
+    int found = 0, hidden = 0;
+    for (const auto& v : vs) {
+      const Detection d = det.detect(v.image, scene.K());
+      t_feat.push_back(d.ms_features);
+      t_match.push_back(d.ms_matching);
+      t_ransac.push_back(d.ms_ransac);
+      t_total.push_back(d.ms_total);
+      if (!d.found) continue;
+      double e = 0;
+      for (int k = 0; k < 4; ++k) e += (d.corners[k] - v.truth[k]).norm() / 4;
+      if (e > 10) {  // found elsewhere: count as a miss
+        ++hidden;
+        continue;
+      }
+      ++found;
+      err.push_back(e);
+    }
+    std::printf("  %-18s %s: found %3d/%zu (%.0f %%), %d wrong; corner error median %.2f px, p90 %.2f px; "
+                "ms median: SIFT %.0f, matching %.1f, RANSAC %.2f, total %.0f (p90 %.0f)\n",
+                world, m == HomographyMethod::kTwoPoint ? "2-point" : "4-point", found, vs.size(),
+                100.0 * found / vs.size(), hidden, pct(err, 0.5), pct(err, 0.9), pct(t_feat, 0.5), pct(t_match, 0.5),
+                pct(t_ransac, 0.5), pct(t_total, 0.5), pct(t_total, 0.9));
+  }
+}
+
+void ransac() {
+  Intrinsics K;
+  K.fx = K.fy = 554;
+  K.cx = 319.5;
+  K.cy = 239.5;
+  K.width = 640;
+  K.height = 480;
+  std::printf("RANSAC to the first hypothesis that reaches the final consensus (200 matches, 0.7 px noise, 100 trials):\n");
+  for (double outliers : {0.5, 0.7, 0.8}) {
+    for (HomographyMethod m : {HomographyMethod::kTwoPoint, HomographyMethod::kFourPointLoop}) {
+      std::vector<double> hyp, us;
+      int ok = 0;
+      for (int t = 0; t < 100; ++t) {
+        std::mt19937 rng(1000 + t);
+        std::uniform_real_distribution<double> A(-0.6, 0.6), D(1.0, 5.0), Yw(-0.4, 0.4), T(-0.8, 0.8), Ux(0, 639),
+            Uy(0, 479), U01(0, 1);
+        std::normal_distribution<double> N(0, 0.7);
+        const double a = A(rng);
+        Plane pl;
+        pl.n = Vec3(std::sin(a), 0, std::cos(a));
+        pl.d = D(rng);
+        const Mat3 G = constrainedG(K, Yw(rng), T(rng), T(rng), pl);
+        std::vector<Vec2> m1, m2;
+        while (m1.size() < 200) {
+          const Vec2 q(Ux(rng), Uy(rng));
+          if (U01(rng) < outliers) {
+            m1.push_back(q);
+            m2.emplace_back(Ux(rng), Uy(rng));
+            continue;
+          }
+          double w;
+          const Vec2 r = transfer(G, q, &w);
+          if (w <= 0) continue;
+          m1.push_back(q);
+          m2.push_back(r + Vec2(N(rng), N(rng)));
+        }
+        RansacParams p;
+        p.method = m;
+        p.max_iterations = 100000;
+        p.seed = t + 1;
+        const auto t0 = Clock::now();
+        const auto r = estimateHomography(m1, m2, K, p);
+        us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+        hyp.push_back(r.first_success + 1);
+        ok += r.found && cornerError(r.G, G, {Vec2(100, 100), Vec2(540, 100), Vec2(540, 380), Vec2(100, 380)}) < 2;
+      }
+      std::printf("  %2.0f %% outliers, %s: success %3d %%, hypotheses to success median %6.0f (p90 %6.0f), "
+                  "whole RANSAC median %7.0f us\n",
+                  100 * outliers, m == HomographyMethod::kTwoPoint ? "2-point" : "4-point", ok, pct(hyp, 0.5),
+                  pct(hyp, 0.9), pct(us, 0.5));
+    }
+  }
+}
+
+void tracking() {
+  PosterScene scene(std::string(VS_NAV_SIM_WORLDS) + "/thesis_experiment.yaml");
+  Quad region;
+  scene.corners(5.0, 0.0, 0.0, region);
+  PlanarTracker t(TrackerParams{});
+  std::vector<double> ms, err;
+  for (int k = 0; k <= 100; ++k) {
+    const double x = 2.0 + 0.028 * k, y = 0.3 * std::sin(0.06 * k), yaw = -0.15 * std::sin(0.06 * k + 0.4);
+    Quad truth;
+    scene.corners(x, y, yaw, truth);
+    const cv::Mat img = toGray(scene.render(x, y, yaw));
+    if (k == 0) {
+      std::vector<cv::Point2f> a, b;
+      for (int c = 0; c < 4; ++c) {
+        a.emplace_back(float(region[c].x()), float(region[c].y()));
+        b.emplace_back(float(truth[c].x()), float(truth[c].y()));
+      }
+      const cv::Mat H = cv::getPerspectiveTransform(a, b);
+      Mat3 G;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) G(i, j) = H.at<double>(i, j);
+      t.init(img, region, G);
+      continue;
+    }
+    const TrackResult r = t.track(img);
+    if (!r.ok) {
+      std::printf("  tracking lost at frame %d: %s\n", k, r.reason.c_str());
+      return;
+    }
+    ms.push_back(r.ms);
+    for (int c = 0; c < 4; ++c) err.push_back((r.corners[c] - truth[c]).norm());
+  }
+  double sq = 0;
+  for (double e : err) sq += e * e;
+  std::printf("ESM tracking, 100-frame approach from 3 m to 0.6 m in front of the poster, weaving:\n"
+              "  %.2f ms per frame median (p90 %.2f); corner RMS error %.3f px, p99 %.3f px\n",
+              pct(ms, 0.5), pct(ms, 0.9), std::sqrt(sq / err.size()), pct(err, 0.99));
+}
+
+}  // namespace
+
+int main() {
+  cv::setNumThreads(1);
+  std::printf("vs_nav_perception benchmark (one thread)\n");
+  std::printf("detection over rendered views (poster 2.5-6 m away, >= 80 px wide, wholly in view):\n");
+  detection("thesis_experiment", 60);
+  detection("office", 60);
+  ransac();
+  tracking();
+  return 0;
+}

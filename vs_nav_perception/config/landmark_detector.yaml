@@ -1,0 +1,16 @@
+# Defaults of the LandmarkDetector nodelet (private parameters). Units in brackets.
+reference_from_simulator: true  # render the reference at reference_pose with the simulator
+reference_image: ""             # or: a file with the goal's reference image
+reference_pose: [5.0, 0.0, 0.0] # [m, m, rad] goal pose in map (thesis world)
+render_service: /simulator/render_camera
+region: []                      # [px] 8 numbers u0 v0 .. u3 v3 (TL TR BR BL); [] = the poster the simulator reports in the reference view, else the whole image
+method: 2pt                     # 2pt (constrained RANSAC, thesis 1.38-1.46) or 4pt (cv::findHomography)
+max_features: 1500              # [-] SIFT keypoints per image
+ratio: 0.8                      # [-] ratio test
+ransac:
+  max_iterations: 2000          # [-] hypothesis budget
+  confidence: 0.995             # [-] p of (1.37)
+  threshold: 3.0                # [px] transfer error of an inlier
+min_inliers: 12                 # [-]
+min_area: 400.0                 # [px^2] smallest accepted image of the poster
+continuous: false               # detect every frame (true) or when asked (false)

@@ -1,0 +1,10 @@
+<library path="lib/libvs_nav_perception_nodelets">
+  <class name="vs_nav_perception/LandmarkDetector" type="vs_nav_perception::LandmarkDetectorNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>SIFT + constrained 2-point RANSAC detection of the poster, off the image callback.</description>
+  </class>
+  <class name="vs_nav_perception/TargetTracker" type="vs_nav_perception::TargetTrackerNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>ESM tracking of the poster and its estimation from odometry while out of view; publishes /target.</description>
+  </class>
+</library>

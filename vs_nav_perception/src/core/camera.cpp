@@ -1,0 +1,69 @@
+#include "vs_nav_perception/camera.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace vs_nav_perception {
+
+Mat3 Intrinsics::K() const {
+  Mat3 k;
+  k << fx, 0, cx, 0, fy, cy, 0, 0, 1;
+  return k;
+}
+
+Mat3 Intrinsics::Kinv() const {
+  Mat3 k;
+  k << 1 / fx, 0, -cx / fx, 0, 1 / fy, -cy / fy, 0, 0, 1;
+  return k;
+}
+
+std::string validate(const Intrinsics& K) {
+  std::ostringstream os;
+  if (K.fx == 0 && K.fy == 0 && K.cx == 0 && K.cy == 0)
+    os << "K is all zero (an uncalibrated camera_info)";
+  else if (!(K.fx > 0) || !(K.fy > 0) || !std::isfinite(K.fx) || !std::isfinite(K.fy))
+    os << "focal lengths fx=" << K.fx << ", fy=" << K.fy << " must be finite and > 0";
+  else if (!std::isfinite(K.cx) || !std::isfinite(K.cy))
+    os << "principal point is not finite";
+  else if (K.width <= 0 || K.height <= 0)
+    os << "image size " << K.width << "x" << K.height << " is not positive";
+  return os.str();
+}
+
+Vec2 transfer(const Mat3& G, const Vec2& m, double* w) {
+  const Vec3 p = G * Vec3(m.x(), m.y(), 1.0);
+  if (w) *w = p.z();
+  return Vec2(p.x() / p.z(), p.y() / p.z());
+}
+
+Quad transfer(const Mat3& G, const Quad& q) {
+  Quad out;
+  for (const auto& m : q) out.push_back(transfer(G, m));
+  return out;
+}
+
+bool isConvexQuad(const Quad& q) {
+  if (q.size() != 4) return false;
+  int sign = 0;
+  for (int i = 0; i < 4; ++i) {
+    const Vec2 a = q[(i + 1) % 4] - q[i], b = q[(i + 2) % 4] - q[(i + 1) % 4];
+    const double z = a.x() * b.y() - a.y() * b.x();
+    if (!std::isfinite(z) || std::abs(z) < 1e-9) return false;
+    const int s = z > 0 ? 1 : -1;
+    if (sign == 0) sign = s;
+    else if (s != sign) return false;
+  }
+  return true;
+}
+
+double quadArea(const Quad& q) {
+  double a = 0;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const Vec2& p = q[i];
+    const Vec2& r = q[(i + 1) % q.size()];
+    a += p.x() * r.y() - r.x() * p.y();
+  }
+  return std::abs(a) / 2;
+}
+
+}  // namespace vs_nav_perception

@@ -1,0 +1,166 @@
+#include "vs_nav_perception/detector.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+namespace vs_nav_perception {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+}  // namespace
+
+cv::Mat toGray(const cv::Mat& image) {
+  if (image.empty() || image.depth() != CV_8U) return cv::Mat();
+  cv::Mat g;
+  if (image.channels() == 1) g = image.clone();
+  else if (image.channels() == 3) cv::cvtColor(image, g, cv::COLOR_BGR2GRAY);
+  else if (image.channels() == 4) cv::cvtColor(image, g, cv::COLOR_BGRA2GRAY);
+  return g;
+}
+
+std::string validate(const DetectorParams& p) {
+  std::ostringstream os;
+  if (p.max_features < 10) os << "max_features must be >= 10; ";
+  if (!(p.ratio > 0 && p.ratio <= 1)) os << "ratio must be in (0, 1]; ";
+  if (p.ransac.max_iterations < 1) os << "ransac/max_iterations must be >= 1; ";
+  if (!(p.ransac.confidence > 0 && p.ransac.confidence < 1)) os << "ransac/confidence must be in (0, 1); ";
+  if (!(p.ransac.threshold > 0)) os << "ransac/threshold must be > 0 px; ";
+  if (p.min_inliers < 4) os << "min_inliers must be >= 4; ";
+  if (!(p.min_area >= 0)) os << "min_area must be >= 0 px^2; ";
+  if (!(p.max_extent > 0)) os << "max_extent must be > 0; ";
+  return os.str();
+}
+
+LandmarkDetector::LandmarkDetector(const cv::Mat& reference, const Quad& region, const DetectorParams& params)
+    : params_(params), region_(region) {
+  const std::string err = validate(params_);
+  if (!err.empty()) throw std::invalid_argument("bad detector parameters: " + err);
+  const cv::Mat gray = toGray(reference);
+  if (gray.empty()) throw std::invalid_argument("the reference image is empty or not 8-bit");
+  const double w = gray.cols - 1, h = gray.rows - 1;
+  if (region_.empty()) region_ = {Vec2(0, 0), Vec2(w, 0), Vec2(w, h), Vec2(0, h)};
+  if (!isConvexQuad(region_)) throw std::invalid_argument("the reference region is not a convex quadrilateral");
+  for (const auto& c : region_)
+    if (c.x() < -0.5 || c.y() < -0.5 || c.x() > w + 0.5 || c.y() > h + 0.5)
+      throw std::invalid_argument("the reference region leaves the reference image");
+  cv::Mat mask = cv::Mat::zeros(gray.size(), CV_8U);
+  std::vector<cv::Point> poly;
+  for (const auto& c : region_) poly.emplace_back(int(std::lround(c.x())), int(std::lround(c.y())));
+  cv::fillConvexPoly(mask, poly, cv::Scalar(255));
+  sift_ = cv::SIFT::create(params_.max_features);
+  sift_->detectAndCompute(gray, mask, ref_keypoints_, ref_descriptors_);
+  if (static_cast<int>(ref_keypoints_.size()) < params_.min_inliers)
+    throw std::invalid_argument("the reference region has only " + std::to_string(ref_keypoints_.size()) +
+                                " SIFT features (min_inliers = " + std::to_string(params_.min_inliers) + ")");
+  // exhaustive L2 matching: deterministic (FLANN's randomised trees made results depend on
+  // the process's rand() state) and, at ~1500 x 1500 descriptors, a few ms on one core
+  matcher_ = cv::makePtr<cv::BFMatcher>(cv::NORM_L2, false);
+  matcher_->add(std::vector<cv::Mat>{ref_descriptors_});
+  matcher_->train();
+}
+
+int LandmarkDetector::match(const cv::Mat& gray, std::vector<Vec2>& a, std::vector<Vec2>& b) const {
+  return match(gray, a, b, nullptr);
+}
+
+int LandmarkDetector::match(const cv::Mat& gray, std::vector<Vec2>& a, std::vector<Vec2>& b,
+                            std::chrono::steady_clock::time_point* features_done) const {
+  a.clear();
+  b.clear();
+  std::vector<cv::KeyPoint> kp;
+  cv::Mat desc;
+  sift_->detectAndCompute(gray, cv::noArray(), kp, desc);
+  if (features_done) *features_done = Clock::now();
+  if (kp.size() < 2) return static_cast<int>(kp.size());
+  std::vector<std::vector<cv::DMatch>> knn;
+  matcher_->knnMatch(desc, knn, 2);
+  for (const auto& m : knn)
+    if (m.size() == 2 && m[0].distance < params_.ratio * m[1].distance) {
+      const auto& r = ref_keypoints_[m[0].trainIdx].pt;
+      const auto& c = kp[m[0].queryIdx].pt;
+      a.emplace_back(r.x, r.y);
+      b.emplace_back(c.x, c.y);
+    }
+  return static_cast<int>(kp.size());
+}
+
+Detection LandmarkDetector::fromMatches(const std::vector<Vec2>& ref_pts, const std::vector<Vec2>& cur_pts,
+                                        const Intrinsics& K, int width, int height) const {
+  Detection d;
+  d.matches = static_cast<int>(ref_pts.size());
+  const auto t0 = Clock::now();
+  if (d.matches < params_.min_inliers) {
+    d.reason = "only " + std::to_string(d.matches) + " matches";
+    return d;
+  }
+  const HomographyResult r = estimateHomography(ref_pts, cur_pts, K, params_.ransac);
+  d.ms_ransac = ms(t0, Clock::now());
+  d.hypotheses = r.hypotheses;
+  d.inliers = r.inliers;
+  d.G = r.G;
+  d.H_N = r.H_N;
+  if (!r.found || r.inliers < params_.min_inliers) {
+    d.reason = "only " + std::to_string(r.inliers) + " inliers of " + std::to_string(d.matches) + " matches";
+    return d;
+  }
+  // geometric sanity: in front of the camera, convex, plausible size and place
+  d.corners.clear();
+  for (const auto& c : region_) {
+    double w;
+    d.corners.push_back(transfer(r.G, c, &w));
+    if (!(w > 0)) {
+      d.reason = "a corner of the poster would be behind the camera";
+      return d;
+    }
+  }
+  if (!isConvexQuad(d.corners)) {
+    d.reason = "the poster's corners do not form a convex quadrilateral";
+    return d;
+  }
+  const double area = quadArea(d.corners);
+  if (area < params_.min_area) {
+    d.reason = "the poster's image is too small (" + std::to_string(int(area)) + " px^2)";
+    return d;
+  }
+  const double ex = params_.max_extent;
+  for (const auto& c : d.corners)
+    if (c.x() < -ex * width || c.x() > (1 + ex) * width || c.y() < -ex * height || c.y() > (1 + ex) * height) {
+      d.reason = "a corner of the poster lies implausibly far outside the image";
+      return d;
+    }
+  d.found = true;
+  return d;
+}
+
+Detection LandmarkDetector::detect(const cv::Mat& image, const Intrinsics& K) const {
+  const auto t0 = Clock::now();
+  Detection d;
+  const std::string kerr = validate(K);
+  if (!kerr.empty()) {
+    d.reason = "bad camera intrinsics: " + kerr;
+    return d;
+  }
+  const cv::Mat gray = toGray(image);
+  if (gray.empty()) {
+    d.reason = "the image is empty or not 8-bit";
+    return d;
+  }
+  std::vector<Vec2> a, b;
+  Clock::time_point t1;
+  const int keypoints = match(gray, a, b, &t1);
+  const auto t2 = Clock::now();
+  d = fromMatches(a, b, K, gray.cols, gray.rows);
+  d.keypoints = keypoints;
+  d.ms_features = ms(t0, t1);
+  d.ms_matching = ms(t1, t2);
+  d.ms_total = ms(t0, Clock::now());
+  return d;
+}
+
+}  // namespace vs_nav_perception

@@ -1,0 +1,144 @@
+#include "conversions.h"
+
+#include <cstring>
+
+#include <opencv2/imgproc.hpp>
+
+namespace vs_nav_perception {
+
+Intrinsics toIntrinsics(const sensor_msgs::CameraInfo& ci) {
+  Intrinsics K;
+  K.fx = ci.K[0];
+  K.fy = ci.K[4];
+  K.cx = ci.K[2];
+  K.cy = ci.K[5];
+  K.width = static_cast<int>(ci.width);
+  K.height = static_cast<int>(ci.height);
+  return K;
+}
+
+cv::Mat toMat(const sensor_msgs::Image& img, std::string* why) {
+  int type;
+  bool rgb = false;
+  if (img.encoding == "mono8") type = CV_8UC1;
+  else if (img.encoding == "bgr8") type = CV_8UC3;
+  else if (img.encoding == "rgb8") type = CV_8UC3, rgb = true;
+  else {
+    if (why) *why = "unsupported encoding '" + img.encoding + "' (mono8, rgb8 or bgr8)";
+    return cv::Mat();
+  }
+  const std::size_t row = img.width * static_cast<std::size_t>(CV_ELEM_SIZE(type));
+  if (img.width == 0 || img.height == 0 || img.step < row || img.data.size() < img.step * img.height) {
+    if (why) *why = "malformed image (size, step or data)";
+    return cv::Mat();
+  }
+  cv::Mat m(static_cast<int>(img.height), static_cast<int>(img.width), type);
+  for (uint32_t r = 0; r < img.height; ++r) std::memcpy(m.ptr(static_cast<int>(r)), &img.data[r * img.step], row);
+  if (rgb) cv::cvtColor(m, m, cv::COLOR_RGB2BGR);
+  return m;
+}
+
+namespace {
+template <std::size_t N>
+void put(boost::array<double, N>& a, const Mat3& M) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) a[3 * i + j] = M(i, j);
+}
+template <std::size_t N>
+void put(boost::array<double, N>& a, const std::vector<Vec2>& q) {
+  for (std::size_t k = 0; k < 4 && k < q.size(); ++k) {
+    a[2 * k] = q[k].x();
+    a[2 * k + 1] = q[k].y();
+  }
+}
+}  // namespace
+
+vs_nav_msgs::Detection toMsg(const Detection& d, const Quad& region, const std_msgs::Header& h, const std::string& method) {
+  vs_nav_msgs::Detection m;
+  m.header = h;
+  m.found = d.found;
+  m.reason = d.reason;
+  m.method = method;
+  put(m.G, d.G);
+  put(m.H_N, d.H_N);
+  put(m.corners, d.corners);
+  put(m.reference_region, region);
+  m.keypoints = static_cast<uint32_t>(d.keypoints);
+  m.matches = static_cast<uint32_t>(d.matches);
+  m.inliers = static_cast<uint32_t>(d.inliers);
+  m.hypotheses = static_cast<uint32_t>(d.hypotheses);
+  m.ms_features = d.ms_features;
+  m.ms_matching = d.ms_matching;
+  m.ms_ransac = d.ms_ransac;
+  m.ms_total = d.ms_total;
+  return m;
+}
+
+Detection fromMsg(const vs_nav_msgs::Detection& m, Quad* region) {
+  Detection d;
+  d.found = m.found;
+  d.reason = m.reason;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      d.G(i, j) = m.G[3 * i + j];
+      d.H_N(i, j) = m.H_N[3 * i + j];
+    }
+  for (int k = 0; k < 4; ++k) d.corners.emplace_back(m.corners[2 * k], m.corners[2 * k + 1]);
+  if (region) {
+    region->clear();
+    for (int k = 0; k < 4; ++k) region->emplace_back(m.reference_region[2 * k], m.reference_region[2 * k + 1]);
+  }
+  d.inliers = static_cast<int>(m.inliers);
+  d.matches = static_cast<int>(m.matches);
+  return d;
+}
+
+vs_nav_msgs::Target toMsg(const TargetOutput& o, const std_msgs::Header& h) {
+  vs_nav_msgs::Target m;
+  m.header = h;
+  m.status = static_cast<uint8_t>(o.status);
+  m.reason = o.reason;
+  put(m.G, o.G);
+  put(m.H_N, o.H_N);
+  put(m.corners, o.corners);
+  put(m.corners_normalized, o.corners_normalized);
+  m.plane_known = o.plane_known;
+  if (o.plane_known) {
+    m.plane_normal.x = o.plane.n.x();
+    m.plane_normal.y = o.plane.n.y();
+    m.plane_normal.z = o.plane.n.z();
+    m.plane_distance = o.plane.d;
+  }
+  m.quality = o.quality;
+  m.time_since_seen = o.time_since_seen;
+  return m;
+}
+
+Pose3 toPose3(const geometry_msgs::Pose& p) {
+  Pose3 T = Pose3::Identity();
+  T.translation() = Vec3(p.position.x, p.position.y, p.position.z);
+  T.linear() = Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  return T;
+}
+
+cv::Mat overlay(const cv::Mat& image, const TargetOutput& o) {
+  cv::Mat out;
+  if (image.channels() == 1) cv::cvtColor(image, out, cv::COLOR_GRAY2BGR);
+  else out = image.clone();
+  if (o.corners.size() == 4) {
+    const cv::Scalar colour = o.status == TargetStatus::kTracking ? cv::Scalar(0, 220, 0) : cv::Scalar(0, 140, 255);
+    for (int k = 0; k < 4; ++k) {
+      const cv::Point a(int(std::lround(o.corners[k].x())), int(std::lround(o.corners[k].y())));
+      const cv::Point b(int(std::lround(o.corners[(k + 1) % 4].x())), int(std::lround(o.corners[(k + 1) % 4].y())));
+      cv::line(out, a, b, colour, 2, cv::LINE_AA);
+      cv::circle(out, a, 4, colour, -1, cv::LINE_AA);
+    }
+  }
+  cv::putText(out, toString(o.status), cv::Point(10, 25), cv::FONT_HERSHEY_SIMPLEX, 0.7,
+              o.status == TargetStatus::kTracking ? cv::Scalar(0, 220, 0) : cv::Scalar(0, 140, 255), 2);
+  return out;
+}
+
+}  // namespace vs_nav_perception

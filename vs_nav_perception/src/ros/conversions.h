@@ -1,0 +1,36 @@
+// Message <-> core conversions of vs_nav_perception (no maths here).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <geometry_msgs/Pose.h>
+#include <opencv2/core.hpp>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <vs_nav_msgs/Detection.h>
+#include <vs_nav_msgs/Target.h>
+
+#include "vs_nav_perception/detector.h"
+#include "vs_nav_perception/target.h"
+
+namespace vs_nav_perception {
+
+Intrinsics toIntrinsics(const sensor_msgs::CameraInfo& ci);
+
+/// An 8-bit grey (mono8) or BGR (rgb8, bgr8) copy of the image; empty with `why` for any
+/// other encoding or a malformed message.
+cv::Mat toMat(const sensor_msgs::Image& img, std::string* why);
+
+vs_nav_msgs::Detection toMsg(const Detection& d, const Quad& reference_region, const std_msgs::Header& h,
+                             const std::string& method);
+Detection fromMsg(const vs_nav_msgs::Detection& m, Quad* reference_region);
+
+vs_nav_msgs::Target toMsg(const TargetOutput& o, const std_msgs::Header& h);
+
+Pose3 toPose3(const geometry_msgs::Pose& p);
+
+/// Draws the corners on a BGR copy of the image: tracked in green, estimated in orange.
+cv::Mat overlay(const cv::Mat& image, const TargetOutput& o);
+
+}  // namespace vs_nav_perception

@@ -1,0 +1,194 @@
+// vs_nav_perception/LandmarkDetector: detects the poster when asked (at start, and whenever
+// the tracker publishes on detector/request), on a worker thread so that the image callback
+// never waits; publishes vs_nav_msgs/Detection on `detection`.
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include <nodelet/nodelet.h>
+#include <opencv2/imgcodecs.hpp>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <std_msgs/Empty.h>
+#include <vs_nav_msgs/RenderCamera.h>
+
+#include "conversions.h"
+#include "params.h"
+
+namespace vs_nav_perception {
+
+class LandmarkDetectorNodelet : public nodelet::Nodelet {
+ public:
+  ~LandmarkDetectorNodelet() override {
+    stop_ = true;
+    cv_.notify_all();
+    if (worker_.joinable()) worker_.join();
+  }
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    ParamReader p(pnh);
+    reference_file_ = p.str("reference_image", "");
+    from_sim_ = p.flag("reference_from_simulator", reference_file_.empty());
+    goal_ = p.list("reference_pose", 3, {0, 0, 0});
+    render_service_ = p.str("render_service", "/simulator/render_camera");
+    const auto region = p.list("region", 8, {});
+    for (std::size_t k = 0; k + 1 < region.size(); k += 2) region_.emplace_back(region[k], region[k + 1]);
+    method_name_ = p.str("method", "2pt");
+    bool ok;
+    params_.ransac.method = parseMethod(method_name_, &ok);
+    if (!ok) p.error("~method must be 2pt or 4pt (got '" + method_name_ + "')");
+    params_.max_features = p.integer("max_features", params_.max_features);
+    params_.ratio = p.num("ratio", params_.ratio);
+    params_.ransac.max_iterations = p.integer("ransac/max_iterations", params_.ransac.max_iterations);
+    params_.ransac.confidence = p.num("ransac/confidence", params_.ransac.confidence);
+    params_.ransac.threshold = p.num("ransac/threshold", params_.ransac.threshold);
+    params_.min_inliers = p.integer("min_inliers", params_.min_inliers);
+    params_.min_area = p.num("min_area", params_.min_area);
+    continuous_ = p.flag("continuous", false);
+    std::string errors = p.errors() + validate(params_);
+    if (!from_sim_ && reference_file_.empty()) errors += "~reference_image is required unless ~reference_from_simulator; ";
+    if (!errors.empty()) {
+      NODELET_FATAL("LandmarkDetector: bad parameters, not started: %s", errors.c_str());
+      return;
+    }
+    ros::NodeHandle& nh = getNodeHandle();
+    pub_ = nh.advertise<vs_nav_msgs::Detection>("detection", 5);
+    info_sub_ = nh.subscribe("camera/camera_info", 1, &LandmarkDetectorNodelet::onInfo, this);
+    image_sub_ = nh.subscribe("camera/image_raw", 1, &LandmarkDetectorNodelet::onImage, this);
+    request_sub_ = nh.subscribe("detector/request", 5, &LandmarkDetectorNodelet::onRequest, this);
+    requested_ = true;  // at start
+    worker_ = std::thread([this] { run(); });
+  }
+
+  bool loadReference() {
+    cv::Mat ref;
+    if (!from_sim_) {
+      ref = cv::imread(reference_file_, cv::IMREAD_COLOR);
+      if (ref.empty()) {
+        NODELET_FATAL("LandmarkDetector: cannot read the reference image '%s'", reference_file_.c_str());
+        return false;
+      }
+    } else {
+      // the goal's reference image: the simulator renders the camera at the goal pose
+      ros::NodeHandle nh;
+      if (!ros::service::waitForService(render_service_, ros::Duration(30.0))) {
+        NODELET_FATAL("LandmarkDetector: no service %s to render the reference image", render_service_.c_str());
+        return false;
+      }
+      vs_nav_msgs::RenderCamera srv;
+      srv.request.pose.x = goal_[0];
+      srv.request.pose.y = goal_[1];
+      srv.request.pose.theta = goal_[2];
+      if (!ros::service::call(render_service_, srv) || !srv.response.success) {
+        NODELET_FATAL("LandmarkDetector: rendering the reference failed: %s", srv.response.message.c_str());
+        return false;
+      }
+      std::string why;
+      ref = toMat(srv.response.image, &why);
+      if (ref.empty()) {
+        NODELET_FATAL("LandmarkDetector: the rendered reference is unusable: %s", why.c_str());
+        return false;
+      }
+      // the region: the largest poster wholly in the reference view, unless given
+      const auto& pc = srv.response.poster_corners;
+      if (region_.empty() && pc.size() >= 8) {
+        double best = 0;
+        for (std::size_t k = 0; k + 8 <= pc.size(); k += 8) {
+          Quad q;
+          for (int c = 0; c < 4; ++c) q.emplace_back(pc[k + 2 * c], pc[k + 2 * c + 1]);
+          if (quadArea(q) > best) best = quadArea(q), region_ = q;
+        }
+      }
+    }
+    try {
+      detector_ = std::make_unique<LandmarkDetector>(ref, region_, params_);
+    } catch (const std::invalid_argument& e) {
+      NODELET_FATAL("LandmarkDetector: bad reference: %s", e.what());
+      return false;
+    }
+    NODELET_INFO("LandmarkDetector: reference %dx%d with %d SIFT features in its region, method %s", ref.cols, ref.rows,
+                 detector_->referenceKeypoints(), method_name_.c_str());
+    return true;
+  }
+
+  void onInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    K_ = toIntrinsics(*m);
+    have_K_ = true;
+  }
+
+  void onImage(const sensor_msgs::Image::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    latest_ = m;
+    cv_.notify_all();
+  }
+
+  void onRequest(const std_msgs::Empty::ConstPtr&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    requested_ = true;
+    cv_.notify_all();
+  }
+
+  void run() {
+    if (!loadReference()) return;
+    ros::Time last;
+    while (!stop_ && ros::ok()) {
+      sensor_msgs::Image::ConstPtr img;
+      Intrinsics K;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait_for(lock, std::chrono::milliseconds(100), [&] {
+          return stop_ || ((requested_ || continuous_) && latest_ && latest_->header.stamp != last);
+        });
+        if (stop_) return;
+        if (!((requested_ || continuous_) && latest_ && latest_->header.stamp != last)) continue;
+        img = latest_;
+        K = K_;
+        if (!have_K_) {
+          NODELET_WARN_THROTTLE(5.0, "LandmarkDetector: waiting for camera_info");
+          continue;
+        }
+        requested_ = false;
+      }
+      last = img->header.stamp;
+      std::string why;
+      const cv::Mat frame = toMat(*img, &why);
+      if (frame.empty()) {
+        NODELET_WARN_THROTTLE(2.0, "LandmarkDetector: image skipped: %s", why.c_str());
+        std::lock_guard<std::mutex> lock(mutex_);
+        requested_ = true;  // try the next one
+        continue;
+      }
+      const Detection d = detector_->detect(frame, K);
+      pub_.publish(toMsg(d, detector_->region(), img->header, method_name_));
+      if (d.found)
+        NODELET_INFO("LandmarkDetector: found, %d inliers of %d matches, %.0f ms", d.inliers, d.matches, d.ms_total);
+      else
+        NODELET_INFO_THROTTLE(2.0, "LandmarkDetector: not found: %s (%.0f ms)", d.reason.c_str(), d.ms_total);
+    }
+  }
+
+  std::string reference_file_, render_service_, method_name_;
+  bool from_sim_ = false, continuous_ = false;
+  std::vector<double> goal_;
+  Quad region_;
+  DetectorParams params_;
+  std::unique_ptr<LandmarkDetector> detector_;
+  ros::Publisher pub_;
+  ros::Subscriber info_sub_, image_sub_, request_sub_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  sensor_msgs::Image::ConstPtr latest_;
+  Intrinsics K_;
+  bool have_K_ = false, requested_ = false;
+  std::atomic<bool> stop_{false};
+  std::thread worker_;
+};
+
+}  // namespace vs_nav_perception
+
+PLUGINLIB_EXPORT_CLASS(vs_nav_perception::LandmarkDetectorNodelet, nodelet::Nodelet)

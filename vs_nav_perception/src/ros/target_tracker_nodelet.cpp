@@ -1,0 +1,207 @@
+// vs_nav_perception/TargetTracker: owns the target's state. ESM-tracks the poster from each
+// detection, estimates it from odometry while it is out of view, asks the detector for
+// help (detector/request), and publishes vs_nav_msgs/Target on `target` and an overlay.
+#include <deque>
+#include <memory>
+#include <mutex>
+
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <std_msgs/Empty.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "conversions.h"
+#include "params.h"
+
+namespace vs_nav_perception {
+
+class TargetTrackerNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    ParamReader p(pnh);
+    auto& t = params_.tracker;
+    t.max_sample_points = p.integer("tracker/max_sample_points", t.max_sample_points);
+    t.pyramid_levels = p.integer("tracker/pyramid_levels", t.pyramid_levels);
+    t.finest_level = p.integer("tracker/finest_level", t.finest_level);
+    t.max_iterations = p.integer("tracker/max_iterations", t.max_iterations);
+    t.lambda = p.num("tracker/lambda", t.lambda);
+    t.max_residual = p.num("tracker/max_residual", t.max_residual);
+    t.max_scale_change = p.num("tracker/max_scale_change", t.max_scale_change);
+    t.min_area = p.num("tracker/min_area", t.min_area);
+    t.margin = p.num("tracker/margin", t.margin);
+    t.crop_margin = p.num("tracker/crop_margin", t.crop_margin);
+    t.refresh_scale = p.num("tracker/refresh_scale", t.refresh_scale);
+    auto& e = params_.estimator;
+    e.min_baseline = p.num("estimation/min_baseline", e.min_baseline);
+    e.max_angle_error = p.num("estimation/max_angle_error", e.max_angle_error);
+    e.max_vertical_tilt = p.num("estimation/max_vertical_tilt", e.max_vertical_tilt);
+    e.max_estimates = p.integer("estimation/max_estimates", e.max_estimates);
+    const std::string plane_from = p.str("estimation/plane_from", "motion");
+    if (plane_from == "motion") e.plane_from = PlaneFrom::kMotion;
+    else if (plane_from == "decomposition") e.plane_from = PlaneFrom::kDecomposition;
+    else p.error("~estimation/plane_from must be motion or decomposition (got '" + plane_from + "')");
+    const std::string method = p.str("estimation/method", "homography");
+    if (method == "homography") params_.estimation = EstimationMethod::kHomography;
+    else if (method == "known_target") params_.estimation = EstimationMethod::kKnownTarget;
+    else p.error("~estimation/method must be homography or known_target (got '" + method + "')");
+    params_.target_width = p.num("estimation/target_width", 0.558);
+    params_.target_height = p.num("estimation/target_height", 0.735);
+    params_.frame_buffer = p.num("frame_buffer", params_.frame_buffer);
+    params_.redetect_margin = p.num("redetect_margin", params_.redetect_margin);
+    odom_topic_ = p.str("odom_topic", "odom");
+    base_frame_ = p.str("base_frame", "base_link");
+    max_odom_age_ = p.num("max_odom_age", 0.2);
+    request_period_ = p.num("request_period", 0.5);
+    std::string errors = p.errors() + validate(params_);
+    if (!(max_odom_age_ > 0)) errors += "~max_odom_age must be > 0 s; ";
+    if (!(request_period_ > 0)) errors += "~request_period must be > 0 s; ";
+    if (!errors.empty()) {
+      NODELET_FATAL("TargetTracker: bad parameters, not started: %s", errors.c_str());
+      return;
+    }
+    ros::NodeHandle& nh = getNodeHandle();
+    tf_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh);
+    target_pub_ = nh.advertise<vs_nav_msgs::Target>("target", 5);
+    overlay_pub_ = nh.advertise<sensor_msgs::Image>("target/overlay", 2);
+    request_pub_ = nh.advertise<std_msgs::Empty>("detector/request", 2);
+    info_sub_ = nh.subscribe("camera/camera_info", 1, &TargetTrackerNodelet::onInfo, this);
+    detection_sub_ = nh.subscribe("detection", 5, &TargetTrackerNodelet::onDetection, this);
+    odom_sub_ = nh.subscribe(odom_topic_, 50, &TargetTrackerNodelet::onOdom, this);
+    image_sub_ = nh.subscribe("camera/image_raw", 2, &TargetTrackerNodelet::onImage, this);
+    NODELET_INFO("TargetTracker: estimation by %s from %s", method.c_str(), odom_topic_.c_str());
+  }
+
+  void onInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    K_ = toIntrinsics(*m);
+    const std::string err = validate(K_);
+    if (!err.empty()) {
+      NODELET_WARN_THROTTLE(5.0, "TargetTracker: camera_info refused: %s", err.c_str());
+      have_K_ = false;
+      return;
+    }
+    have_K_ = true;
+    if (manager_) manager_->setIntrinsics(K_);
+  }
+
+  void onDetection(const vs_nav_msgs::Detection::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Quad region;
+    const Detection d = fromMsg(*m, &region);
+    if (!manager_) {
+      if (!isConvexQuad(region)) {
+        NODELET_WARN_THROTTLE(5.0, "TargetTracker: detection with an unusable reference region ignored");
+        return;
+      }
+      manager_ = std::make_unique<TargetManager>(region, params_);
+      if (have_K_) manager_->setIntrinsics(K_);
+    }
+    manager_->onDetection(d, m->header.stamp.toSec());
+  }
+
+  void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    odom_.push_back(m);
+    while (odom_.size() > 200) odom_.pop_front();
+  }
+
+  /// The camera's pose in odom at `stamp`: the odometry message nearest in time (within
+  /// max_odom_age) composed with the static base -> camera transform.
+  std::optional<Pose3> cameraPose(const ros::Time& stamp, const std::string& camera_frame) {
+    if (!T_base_cam_) {
+      try {
+        const auto tf = tf_->lookupTransform(base_frame_, camera_frame, ros::Time(0), ros::Duration(0.05));
+        T_base_cam_ = tf2::transformToEigen(tf.transform);
+      } catch (const tf2::TransformException& e) {
+        NODELET_WARN_THROTTLE(5.0, "TargetTracker: no transform %s -> %s: %s", base_frame_.c_str(),
+                              camera_frame.c_str(), e.what());
+        return std::nullopt;
+      }
+    }
+    // the odometry at the image's stamp, interpolated between the two messages around it
+    // (50 Hz odometry is up to 20 ms away from a 30 Hz image: a degree at 1 rad/s)
+    nav_msgs::Odometry::ConstPtr before, after;
+    for (const auto& o : odom_) {
+      if (o->header.stamp <= stamp && (!before || o->header.stamp > before->header.stamp)) before = o;
+      if (o->header.stamp >= stamp && (!after || o->header.stamp < after->header.stamp)) after = o;
+    }
+    if (before && after) {
+      if ((after->header.stamp - before->header.stamp).toSec() > 2 * max_odom_age_) return std::nullopt;
+      return interpolatePose(toPose3(before->pose.pose), before->header.stamp.toSec(), toPose3(after->pose.pose),
+                             after->header.stamp.toSec(), stamp.toSec()) *
+             *T_base_cam_;
+    }
+    // the newest odometry is older than the image (it usually is, by up to a period):
+    // move it on with its own twist
+    if (before && (stamp - before->header.stamp).toSec() <= max_odom_age_)
+      return extrapolatePlanar(toPose3(before->pose.pose), before->twist.twist.linear.x, before->twist.twist.angular.z,
+                               (stamp - before->header.stamp).toSec()) *
+             *T_base_cam_;
+    return std::nullopt;
+  }
+
+  void onImage(const sensor_msgs::Image::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string why;
+    const cv::Mat frame = toMat(*m, &why);
+    if (frame.empty()) {
+      NODELET_WARN_THROTTLE(2.0, "TargetTracker: image skipped: %s", why.c_str());
+      return;
+    }
+    TargetOutput out;
+    if (!manager_) {
+      out.reason = "waiting for the first detection";
+      out.request_detection = true;
+    } else {
+      const cv::Mat gray = toGray(frame);
+      out = manager_->onFrame(gray, m->header.stamp.toSec(), cameraPose(m->header.stamp, m->header.frame_id));
+    }
+    std_msgs::Header h = m->header;
+    target_pub_.publish(toMsg(out, h));
+    if (out.status != last_status_) {
+      NODELET_INFO("TargetTracker: %s%s%s", toString(out.status), out.reason.empty() ? "" : ": ", out.reason.c_str());
+      last_status_ = out.status;
+    }
+    if (out.request_detection && (m->header.stamp - last_request_).toSec() > request_period_) {
+      request_pub_.publish(std_msgs::Empty());
+      last_request_ = m->header.stamp;
+    }
+    if (overlay_pub_.getNumSubscribers() > 0) {
+      const cv::Mat o = overlay(frame, out);
+      sensor_msgs::Image img;
+      img.header = h;
+      img.height = static_cast<uint32_t>(o.rows);
+      img.width = static_cast<uint32_t>(o.cols);
+      img.encoding = "bgr8";
+      img.step = static_cast<uint32_t>(o.cols * 3);
+      img.data.assign(o.data, o.data + o.total() * 3);
+      overlay_pub_.publish(img);
+    }
+  }
+
+  TargetParams params_;
+  std::unique_ptr<TargetManager> manager_;
+  std::unique_ptr<tf2_ros::Buffer> tf_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::optional<Pose3> T_base_cam_;
+  std::deque<nav_msgs::Odometry::ConstPtr> odom_;
+  ros::Publisher target_pub_, overlay_pub_, request_pub_;
+  ros::Subscriber info_sub_, detection_sub_, odom_sub_, image_sub_;
+  std::mutex mutex_;
+  Intrinsics K_;
+  bool have_K_ = false;
+  std::string odom_topic_, base_frame_;
+  double max_odom_age_ = 0.2, request_period_ = 0.5;
+  ros::Time last_request_;
+  TargetStatus last_status_ = TargetStatus::kLost;
+};
+
+}  // namespace vs_nav_perception
+
+PLUGINLIB_EXPORT_CLASS(vs_nav_perception::TargetTrackerNodelet, nodelet::Nodelet)
