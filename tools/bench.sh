@@ -7,6 +7,9 @@
 #   obstacles  the laser obstacle pipeline: us per stage and per scan on simulated scans
 #              (683/1081/1441 beams), accuracy against the true geometry, and real SICK
 #              scans from Debian's mrpt-common
+#   control    the navigator in the closed-loop kinematic harness over hundreds of random
+#              start poses and obstacle placements: success, collisions, final errors,
+#              clearance, path length, smoothness, us per control cycle
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN="$ROOT/.build/devel/lib"
@@ -33,8 +36,12 @@ case "$what" in
   perception)
     "$BIN/vs_nav_perception/bench_perception"
     ;;
+  control)
+    shift
+    "$BIN/vs_nav_control/bench_control" "$@"
+    ;;
   ""|-h|--help)
-    echo "usage: ./vsnav bench {sim|obstacles|perception}"; exit 2 ;;
+    echo "usage: ./vsnav bench {sim|obstacles|perception|control}"; exit 2 ;;
   *)
-    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception)" >&2; exit 2 ;;
+    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception, control)" >&2; exit 2 ;;
 esac

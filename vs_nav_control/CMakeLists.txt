@@ -1,5 +1,76 @@
 cmake_minimum_required(VERSION 3.16)
 project(vs_nav_control)
-find_package(catkin REQUIRED)
-# No code yet: see README.md for what this package will hold.
-catkin_package()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp nodelet pluginlib std_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros
+  vs_nav_msgs vs_nav_obstacles)
+find_package(Eigen3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core calib3d)
+find_package(VISP REQUIRED COMPONENTS visp_core visp_visual_features)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES vs_nav_control_core
+  CATKIN_DEPENDS roscpp nodelet nav_msgs geometry_msgs visualization_msgs vs_nav_msgs vs_nav_obstacles
+)
+
+# ---- ROS-free core -------------------------------------------------------------------
+add_library(vs_nav_control_core
+  src/core/robot_model.cpp
+  src/core/visual_servo.cpp
+  src/core/positioning.cpp
+  src/core/avoidance.cpp
+  src/core/safety.cpp
+  src/core/navigator.cpp)
+target_include_directories(vs_nav_control_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+# no ROS in the core: the obstacle core (same workspace) and OpenCV only
+target_link_libraries(vs_nav_control_core PUBLIC vs_nav_obstacles_core opencv_core opencv_calib3d)
+
+# the kinematic harness (tests and benchmark): analytic world, laser through the obstacle core
+add_library(vs_nav_control_harness src/core/harness.cpp)
+target_link_libraries(vs_nav_control_harness PUBLIC vs_nav_control_core)
+
+# ---- nodelet ---------------------------------------------------------------------------
+add_library(vs_nav_control_nodelets src/ros/navigator_nodelet.cpp src/ros/conversions.cpp)
+target_include_directories(vs_nav_control_nodelets PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(vs_nav_control_nodelets vs_nav_control_core ${catkin_LIBRARIES})
+add_dependencies(vs_nav_control_nodelets ${catkin_EXPORTED_TARGETS})
+
+# ---- benchmark -------------------------------------------------------------------------
+add_executable(bench_control bench/bench_control.cpp)
+target_link_libraries(bench_control vs_nav_control_harness)
+
+install(TARGETS vs_nav_control_core vs_nav_control_harness vs_nav_control_nodelets bench_control
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---- tests -----------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_control_core
+    test/main.cpp
+    test/test_laws.cpp
+    test/test_avoidance.cpp
+    test/test_positioning.cpp
+    test/test_navigator.cpp)
+  target_include_directories(test_control_core PRIVATE ${VISP_INCLUDE_DIRS})
+  target_link_libraries(test_control_core vs_nav_control_harness ${VISP_LIBRARIES})
+
+  catkin_add_gtest(test_control_ros test/main.cpp test/test_conversions.cpp src/ros/conversions.cpp)
+  target_include_directories(test_control_ros PRIVATE ${catkin_INCLUDE_DIRS} src/ros)
+  target_link_libraries(test_control_ros vs_nav_control_core ${catkin_LIBRARIES})
+  add_dependencies(test_control_ros ${catkin_EXPORTED_TARGETS})
+
+  find_package(rostest REQUIRED)
+  add_rostest(test/navigator_inputs.test)
+endif()

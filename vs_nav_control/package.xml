@@ -2,8 +2,30 @@
 <package format="2">
   <name>vs_nav_control</name>
   <version>0.1.0</version>
-  <description>Blended visual-servo / path-following avoidance control and the behaviour state machine; the only publisher of cmd_vel.</description>
+  <description>
+    Goal-driven visual servoing (IBVS / PBVS / 2.5-D) with a positioning scheme, B-spline
+    path-following and potential-field obstacle avoidance blended with it, target
+    re-acquisition, safety limits and the behaviour state machine of W. Fu's thesis
+    (Fig. 3.5); the Navigator nodelet, the only publisher of cmd_vel.
+  </description>
   <maintainer email="dev@vs-nav.invalid">vs_nav developers</maintainer>
   <license>BSD-3-Clause</license>
+
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>std_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>vs_nav_msgs</depend>
+  <depend>vs_nav_obstacles</depend>
+  <test_depend>rostest</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

@@ -5,6 +5,7 @@ add_message_files(FILES
   CollisionEvent.msg
   Detection.msg
   Obstacle.msg
+  NavigatorState.msg
   ObstacleArray.msg
   SimulatorStats.msg
   Target.msg

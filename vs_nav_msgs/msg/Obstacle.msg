@@ -7,7 +7,8 @@ geometry_msgs/Point[] points           # the cluster's laser points
 uint32 first_beam                      # beam index of the first and last point
 uint32 last_beam
 geometry_msgs/Point[] polygon          # split-and-merge polygonal chain vertices
-geometry_msgs/Point[] convex_chain     # convex chain vertices = the spline's interpolated points S_i
+geometry_msgs/Point[] convex_chain     # convex chain vertices (2.4)
+geometry_msgs/Point[] knots            # the spline's interpolated points S_i: the convex vertices plus knots along long edges (knot_spacing)
 geometry_msgs/Point[] control_points   # the spline's de Boor points B_i (2.8)
 geometry_msgs/Point[] curve            # the spline sampled along its parameter
 geometry_msgs/Point closest            # the spline's closest point to base_link's origin

@@ -9,6 +9,8 @@ merge:
 split_threshold: 0.03     # [m] split-and-merge thr_p of the polygonal chain
 refine_segments: true     # least-squares refinement of each polygonal segment (denoises corners)
 convex_threshold: 0.03    # [m] thr_p of the convex chain (2.4)
+bridge_ratio: 0.8         # [-] a convex chain bridges a concavity only while this far (fraction) from the robot as what it hides
+knot_spacing: 0.1         # [m] knots along convex edges longer than this (0 = convex vertices only); the navigator uses 0.3
 envelope:
   d0: 0.45                # [m] envelope xi_0 drawn around each spline (markers)
   d_plus: 0.75            # [m] envelope xi_+ (markers)

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "../src/ros/conversions.h"
-#include "scenes.h"
+#include "vs_nav_obstacles/analytic_scene.h"
 
 using namespace vs_nav_obstacles;
 using namespace vs_nav_obstacles::testing;
@@ -44,6 +44,7 @@ TEST(Conversions, ObstacleArrayAndMarkers) {
     EXPECT_EQ(o.control_points.size(), r.obstacles[i].spline.vertices().size());
     EXPECT_EQ(o.curve.size(), std::size_t(10 * (o.control_points.size() - 1) + 1));
     EXPECT_EQ(o.convex_chain.size(), r.obstacles[i].convex.size());
+    EXPECT_EQ(o.knots.size(), r.obstacles[i].spline.vertices().size());
     EXPECT_NEAR(o.distance, std::hypot(o.closest.x, o.closest.y), 1e-9);
     EXPECT_EQ(o.free_side, 1);
   }

@@ -1,7 +1,7 @@
 // The whole pipeline on analytic scenes (noise off and on), hard inputs and other lasers.
 #include <gtest/gtest.h>
 
-#include "scenes.h"
+#include "vs_nav_obstacles/analytic_scene.h"
 #include "vs_nav_obstacles/pipeline.h"
 
 using namespace vs_nav_obstacles;

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "scenes.h"
+#include "vs_nav_obstacles/analytic_scene.h"
 #include "vs_nav_obstacles/scan.h"
 #include "vs_nav_obstacles/segmentation.h"
 

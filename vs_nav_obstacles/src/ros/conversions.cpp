@@ -74,6 +74,7 @@ vs_nav_msgs::ObstacleArray toMsg(const Extraction& ex, const std_msgs::Header& h
     m.last_beam = static_cast<uint32_t>(o.last_beam);
     fill(m.polygon, o.polygon);
     fill(m.convex_chain, o.convex);
+    fill(m.knots, o.spline.vertices());
     fill(m.control_points, o.spline.controlPoints());
     fill(m.curve, o.spline.sample(curve_samples));
     m.closest = pt(o.closest.point);

@@ -40,6 +40,8 @@ class LaserObstaclesNodelet : public nodelet::Nodelet {
     num("merge/large_distance", p.merge.large_distance);
     num("split_threshold", p.split_threshold);
     num("convex_threshold", p.convex_threshold);
+    num("bridge_ratio", p.bridge_ratio);
+    num("knot_spacing", p.knot_spacing);
     pnh.param("refine_segments", p.refine_segments, p.refine_segments);
     num("envelope/d0", style_.d0);
     num("envelope/d_plus", style_.d_plus);

@@ -1,4 +1,5 @@
-// Analytic laser scenes for the tests: segments and circles, ray cast exactly.
+// Analytic laser scenes — segments and circles, ray cast exactly — for tests, benchmarks and
+// the control package's kinematic harness. No ROS.
 #pragma once
 
 #include <cmath>
@@ -10,6 +11,8 @@
 #include "vs_nav_obstacles/types.h"
 
 namespace vs_nav_obstacles::testing {
+
+// (in namespace testing: a test utility, not part of the pipeline)
 
 struct Segment {
   Vec2 a, b;

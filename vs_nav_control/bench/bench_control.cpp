@@ -1,0 +1,223 @@
+// ./vsnav bench control [--runs N] [--seed S] [--law IJP] [--method path_following|potential_field]
+//                       [--switching smooth|direct] [--positioning axis|four_step] [--csv FILE]
+//                       [--trace RUN]  (prints that run cycle by cycle)
+// The navigator in the closed-loop kinematic harness (ideal corner projections and ideal
+// estimation; a laser with 1 cm noise and 0.5 % outliers through the obstacle core) over
+// random start poses and obstacle placements in the thesis experiment's room. Prints
+// figures; asserts nothing.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "vs_nav_control/harness.h"
+
+using namespace vs_nav_control;
+using vs_nav_obstacles::testing::Scene;
+
+namespace {
+
+struct Placed {
+  bool box;
+  Vec2 c;
+  double sx, sy, yaw, r;
+};
+
+double pct(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+double distanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 e = b - a;
+  const double u = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+  return (a + u * e - p).norm();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int runs = 300;
+  int trace_run = -1;
+  unsigned seed = 1;
+  std::string csv;
+  NavigatorParams np = harness::defaultNavigatorParams();
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "bench_control: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    bool ok = true;
+    if (a == "--runs") runs = std::max(1, std::atoi(next().c_str()));
+    else if (a == "--seed") seed = static_cast<unsigned>(std::atoi(next().c_str()));
+    else if (a == "--csv") csv = next();
+    else if (a == "--trace") trace_run = std::atoi(next().c_str());
+    else if (a == "--law") np.servo.law = parseGoalLaw(next(), &ok);
+    else if (a == "--positioning") np.positioning = parsePositioning(next(), &ok);
+    else if (a == "--method") {
+      const std::string m = next();
+      ok = m == "path_following" || m == "potential_field";
+      np.avoidance.avoidance.method = m == "potential_field" ? AvoidanceMethod::kPotentialField : AvoidanceMethod::kPathFollowing;
+    } else if (a == "--switching") {
+      const std::string m = next();
+      ok = m == "smooth" || m == "direct";
+      np.avoidance.avoidance.switching = m == "direct" ? Switching::kDirect : Switching::kSmooth;
+    } else {
+      std::fprintf(stderr, "bench_control: unknown option %s\n", a.c_str());
+      return 2;
+    }
+    if (!ok) {
+      std::fprintf(stderr, "bench_control: bad value for %s\n", a.c_str());
+      return 2;
+    }
+  }
+
+  const Pose2D goal{5.0, 0.0, 0.0};
+  const harness::Poster poster;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto uni = [&](double lo, double hi) { return lo + (hi - lo) * U(rng); };
+
+  int reached = 0, collided = 0, obstacles_total = 0, with_avoidance = 0, with_loss = 0;
+  std::map<std::string, int> failures;
+  std::vector<double> pos_err, head_err, clearance, path, mean_dw, max_dwdt, us, us_max, time_s, sign_changes,
+      lambda_switches;
+  std::ofstream out;
+  if (!csv.empty()) {
+    out.open(csv);
+    out << "run,start_x,start_y,start_theta,obstacles,reached,collided,final,position_error,heading_error,"
+           "min_clearance,path_length,time,mean_abs_dw,w_sign_changes,lambda_switches,max_dwdt,us_per_cycle,"
+           "us_max,avoidances,view_losses,failure\n";
+  }
+  const auto t_start = std::chrono::steady_clock::now();
+  for (int run = 0; run < runs; ++run) {
+    // the room of §3.5.6 and 0-2 obstacles between the start and the goal, apart from each
+    // other by more than 2 d+ (the thesis's one-obstacle-at-a-time assumption), away from
+    // the walls, the start and the goal
+    Scene scene;
+    scene.polyline({{-1.5, -2.5}, {6.5, -2.5}, {6.5, 2.5}, {-1.5, 2.5}, {-1.5, -2.5}});
+    Pose2D start;
+    harness::Harness probe(scene, poster, goal, np.mount, np.safety.robot_radius, harness::HarnessParams{});
+    do {
+      start.x = uni(-0.5, 2.5);
+      start.y = uni(-1.5, 1.5);
+      start.theta = std::atan2(poster.center.y() - start.y, poster.center.x() - start.x) + uni(-0.2, 0.2);
+    } while (!probe.inView(start));
+    const int n = static_cast<int>(rng() % 3);
+    std::vector<Placed> placed;
+    for (int k = 0, tries = 0; k < n && tries < 200; ++tries) {
+      Placed o;
+      o.box = U(rng) < 0.6;
+      o.sx = uni(0.3, 0.7);
+      o.sy = uni(0.3, 0.7);
+      o.yaw = uni(-0.8, 0.8);
+      o.r = uni(0.15, 0.3);
+      const double size = o.box ? 0.5 * std::hypot(o.sx, o.sy) : o.r;
+      // somewhere along the way, a little off the straight line
+      const double u = uni(0.25, 0.75);
+      o.c = Vec2(start.x + u * (goal.x - start.x), start.y + u * (goal.y - start.y)) + Vec2(uni(-0.4, 0.4), uni(-0.4, 0.4));
+      bool ok = std::abs(o.c.y()) + size < 2.5 - 1.1 && o.c.x() - size > -1.5 + 1.1 && o.c.x() + size < 6.5 - 1.1;
+      ok = ok && (o.c - Vec2(start.x, start.y)).norm() - size > 0.9 && (o.c - Vec2(goal.x, goal.y)).norm() - size > 1.0;
+      ok = ok && distanceToSegment(o.c, Vec2(goal.x, goal.y), poster.center.head<2>()) - size > 0.6;
+      for (const auto& q : placed) {
+        const double sq = q.box ? 0.5 * std::hypot(q.sx, q.sy) : q.r;
+        ok = ok && (q.c - o.c).norm() - size - sq > 2 * np.avoidance.avoidance.d_plus;
+      }
+      if (!ok) continue;
+      placed.push_back(o);
+      ++k;
+    }
+    for (const auto& o : placed) {
+      if (o.box) scene.box(o.c, o.sx, o.sy, o.yaw);
+      else scene.circles.push_back({o.c, o.r});
+    }
+    obstacles_total += static_cast<int>(placed.size());
+
+    harness::HarnessParams hp;
+    hp.laser.noise = 0.01;
+    hp.laser.outlier_rate = 0.005;
+    hp.laser.seed = seed * 1000 + run;
+    hp.max_time = 300.0;
+    hp.keep_trace = run == trace_run;
+    harness::Harness h(scene, poster, goal, np.mount, np.safety.robot_radius, hp);
+    Navigator nav(np);
+    const auto r = h.run(nav, start);
+
+    for (const auto& q : r.trace)
+      std::printf("trace %.1f %.3f %.3f %.3f %s v %.3f w %.3f lam %.2f view %d esc %d dobs %.3f wgo %.3f wco %.3f %s\n",
+                  q.t, q.pose.x, q.pose.y, q.pose.theta, toString(q.behaviour), q.cmd.v, q.cmd.w, q.lambda, q.in_view,
+                  q.escape, q.delta_obs, q.w_go, q.w_co, q.controller.c_str());
+    if (run == trace_run) {
+      for (const auto& o : placed)
+        std::printf("trace obstacle %s at %.2f %.2f size %.2f %.2f yaw %.2f r %.2f\n", o.box ? "box" : "cylinder", o.c.x(),
+                    o.c.y(), o.sx, o.sy, o.yaw, o.r);
+      for (const auto& t : r.transitions) std::printf("trace transition %.1f %s: %s\n", t.stamp, toString(t.to), t.cause.c_str());
+    }
+    reached += r.reached;
+    collided += r.collided;
+    with_avoidance += r.avoidances > 0;
+    with_loss += r.view_losses > 0;
+    if (!r.reached) {
+      std::string why = r.collided ? "collision" : (r.failure.empty() ? std::string(toString(r.final_behaviour)) + " at the time limit" : r.failure);
+      if (!r.collided && r.final_behaviour == Behaviour::kGoalReached) why = "GOAL_REACHED but outside 2 cm / 1 deg";
+      ++failures[why.substr(0, 60)];
+    }
+    pos_err.push_back(r.position_error);
+    head_err.push_back(r.heading_error * 180 / M_PI);
+    clearance.push_back(r.min_clearance);
+    path.push_back(r.path_length);
+    mean_dw.push_back(r.mean_abs_dw);
+    max_dwdt.push_back(r.max_dwdt);
+    us.push_back(r.us_per_cycle);
+    us_max.push_back(r.us_per_cycle_max);
+    time_s.push_back(r.time);
+    sign_changes.push_back(r.w_sign_changes);
+    lambda_switches.push_back(r.lambda_switches);
+    if (out) {
+      out << run << "," << start.x << "," << start.y << "," << start.theta << "," << placed.size() << "," << r.reached << ","
+          << r.collided << "," << toString(r.final_behaviour) << "," << r.position_error << "," << r.heading_error << ","
+          << r.min_clearance << "," << r.path_length << "," << r.time << "," << r.mean_abs_dw << "," << r.w_sign_changes << ","
+          << r.lambda_switches << "," << r.max_dwdt << "," << r.us_per_cycle << "," << r.us_per_cycle_max << ","
+          << r.avoidances << "," << r.view_losses << ",\"" << r.failure << "\"\n";
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+
+  std::printf("control: %d runs (seed %u), %s, positioning %s, avoidance %s / %s; %d obstacles in all, "
+              "%d runs avoided, %d lost the poster from view\n",
+              runs, seed, toString(np.servo.law), toString(np.positioning),
+              np.avoidance.avoidance.method == AvoidanceMethod::kPathFollowing ? "path following" : "potential field",
+              np.avoidance.avoidance.switching == Switching::kSmooth ? "smooth" : "direct", obstacles_total,
+              with_avoidance, with_loss);
+  std::printf("  success            %d / %d (%.1f %%), collisions %d\n", reached, runs, 100.0 * reached / runs, collided);
+  for (const auto& f : failures) std::printf("  failed: %-60s %d\n", f.first.c_str(), f.second);
+  auto row = [](const char* name, const std::vector<double>& v, const char* unit, int digits) {
+    std::printf("  %-18s median %.*f  p95 %.*f  max %.*f %s\n", name, digits, pct(v, 0.5), digits, pct(v, 0.95), digits,
+                pct(v, 1.0), unit);
+  };
+  row("position error", pos_err, "m", 4);
+  row("heading error", head_err, "deg", 3);
+  std::printf("  %-18s min %.3f  p5 %.3f  median %.3f m (robot disc to the obstacles and walls)\n", "clearance",
+              pct(clearance, 0.0), pct(clearance, 0.05), pct(clearance, 0.5));
+  row("path length", path, "m", 2);
+  row("mission time", time_s, "s", 1);
+  row("mean |dw|", mean_dw, "rad/s per cycle", 4);
+  row("w sign changes", sign_changes, "", 0);
+  row("lambda switches", lambda_switches, "", 0);
+  row("max |dw/dt|", max_dwdt, "rad/s^2", 2);
+  row("control cycle", us, "us (mean per run)", 1);
+  row("slowest cycle", us_max, "us (max per run)", 1);
+  std::printf("  suite wall time    %.1f s\n", wall);
+  if (!csv.empty()) std::printf("  per-run figures in %s\n", csv.c_str());
+  return 0;
+}

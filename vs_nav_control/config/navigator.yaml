@@ -1,0 +1,94 @@
+# Defaults of the Navigator nodelet (private parameters). Units in brackets. Every value
+# equals the built-in default; README.md says what each one does.
+rate: 20.0                  # [Hz] control cycles
+odom_topic: odom            # odometry: odom (wheel) or vo/odom (visual)
+odom_frame: odom            # frame of the markers
+robot_radius: 0.25          # [m]
+camera:                     # the camera's optical centre in base_link (optical axis along x)
+  t_x: 0.0                  # [m] ahead of the wheel axis
+  t_y: 0.0                  # [m] to the left
+  height: 0.9               # [m]
+half_fov: 0.523             # [rad] horizontal half angle of view; replaced by camera/camera_info when it arrives
+view_margin: 0.05           # [rad] the poster is kept this far inside the view while positioning
+servo:                      # goal-driven visual servoing (3.12)-(3.26)
+  law: IJP                  # IJP IJPU IJC IJCU PBVS HVS
+  lambda: 0.6               # [1/s]
+  v_max: 0.3                # [m/s]
+  profiled: true            # v = v_max tanh(|e| / e_ref) (true) or v_max (false)
+  e_ref: 0.15               # [normalized]
+  z_bar: 2.0                # [m] uniform depth of IJPU / IJCU, and of every law until the plane is known
+  w_max: 1.0                # [rad/s]
+feature_tolerance: 0.005    # [normalized] goal reached by IBVS alone (positioning/scheme: none)
+positioning:                # ending at the goal pose
+  scheme: axis              # axis, four_step or none
+  distance: 2.0             # [m] positioning takes over from IBVS this close to the goal (once the pose is known)
+  k_rho: 0.4                # [1/s]
+  v_min: 0.03               # [m/s]
+  v_max: 0.25               # [m/s]
+  w_max: 0.6                # [rad/s]
+  lookahead: 0.3            # [m] axis: line-of-sight distance
+  max_heading: 0.8          # [rad] axis: heading off the axis (the view window bounds it further)
+  k_theta: 1.5              # [1/s] axis: heading gain
+  backup_distance: 0.4      # [m] axis: backing up beside the goal, at least ...
+  max_backup_distance: 0.8  # [m] ... and at most
+  max_backups: 3            # [-] then the four steps
+  max_backup_lateral: 0.1   # [m] arriving farther beside the goal: the four steps
+  lambda: 0.8               # [1/s] four_step: rotation gain
+  k_line: 2.0               # [1/m] four_step: (2.11) gain of step 4
+  lateral_tolerance: 0.03   # [m] four_step: skip steps 1-2 below
+  rotation_tolerance: 0.02  # [rad] four_step: end of a rotation step
+  position_tolerance: 0.01  # [m] goal reached
+  heading_tolerance: 0.01   # [rad] goal reached
+avoidance:                  # thesis §2.4
+  method: path_following    # path_following (2.11) or potential_field (2.16)-(2.19)
+  switching: smooth         # smooth (2.14) or direct (2.13)
+  d0: 0.5                   # [m] envelope xi_0 followed (robot radius + margin)
+  d_plus: 1.0               # [m] envelope xi_+, edge of the danger zone
+  d_e: 0.3                  # [m] (2.14) ramp start after the escape
+  d_switch: 0.0             # [m] (2.13) switching distance; 0 = d0 + v / w_max
+  k: 4.0                    # [1/m] (2.11) gain
+  k_virtual: 0.5            # [1/m] the virtual straight line's gain (§3.5.5.3)
+  v: 0.2                    # [m/s] linear velocity while avoiding
+  w_max: 1.0                # [rad/s]
+  k1: 0.02                  # [m^2] (2.16)-(2.17)
+  k2: 1.0                   # [1/m] (2.16)-(2.17)
+  kv: 0.5                   # (2.19)
+  kw: 2.0                   # (2.19)
+  Dx: 0.5                   # [m] (2.19)
+  margin: 0.05              # [m] collision prediction clearance beyond robot_radius
+  horizon: 3.0              # [s] collision prediction horizon
+  dt: 0.2                   # [s] prediction step
+  reid_gate: 0.4            # [m] re-identification of the followed obstacle across scans
+  switch_margin: 0.15       # [m] a clearly closer obstacle takes over
+  end_clearance: 0.0        # [m] the end needs the goal-driven motion predicted this clear; 0 = d0
+  handover_time: 1.0        # [s] lambda falls to 0 over this after the end
+  max_speed: 0.5            # [m/s] no goal-driven command is faster (bounds the points the prediction looks at)
+safety:
+  v_max: 0.4                # [m/s]
+  w_max: 1.0                # [rad/s]
+  acc_v: 0.8                # [m/s^2]
+  acc_w: 2.0                # [rad/s^2]
+  stop_margin: 0.05         # [m] emergency stop: beyond robot_radius ...
+  stop_time: 0.4            # [s] ... along the motion over this time
+reacquisition:              # (3.27)-(3.29)
+  lambda_h: 0.8             # [1/s]
+  thr_hc: 0.05              # [normalized] ends when |x_mc| < thr_HC
+  timeout: 20.0             # [s] then SEARCH
+recognition_timeout: 5.0    # [s] in OBJECT_RECOGNITION before SEARCH
+estimation_grace: 1.0       # [s] GOAL_DRIVEN continues on an estimated target
+positioning_blind_time: 30.0  # [s] positioning goes on with the poster out of view, on odometry
+search:
+  speed: 0.4                # [rad/s]
+  step: 0.6                 # [rad] turned between pauses
+  pause: 1.5                # [s] still, for the detector
+  max_angle: 6.2832         # [rad] more fails
+max_avoidance_time: 90.0    # [s] one avoidance longer fails
+max_avoidances: 20          # [-] more fails
+max_mission_time: 900.0     # [s]
+timeouts:                   # older inputs are missing: stop, say which
+  odometry: 0.5             # [s]
+  laser: 0.5                # [s]
+  camera: 0.5               # [s]
+max_missing_time: 20.0      # [s] missing longer fails
+obstacle_memory: 60.0       # [s] laser points remembered (emergency stop, prediction) behind the laser's view
+memory_cell: 0.05           # [m] remembered points thinned to one per cell

@@ -1,0 +1,125 @@
+// A closed-loop kinematic harness for the navigator, with no ROS and no images: a unicycle
+// (2.9) in a world of analytic obstacles that a simulated laser sees through the obstacle
+// core (scan -> clusters -> chains -> B-splines), a poster whose corners are projected
+// ideally through a pinhole camera, and a target that is TRACKING while fully in view,
+// found by a detection that takes `detection_delay`, and ESTIMATED exactly (ideal
+// estimation) or LOST when out of view. Used by the tests and by `./vsnav bench control`.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "vs_nav_control/navigator.h"
+#include "vs_nav_obstacles/analytic_scene.h"
+#include "vs_nav_obstacles/pipeline.h"
+
+namespace vs_nav_control::harness {
+
+struct Poster {
+  Vec3 center{6.44, 0.0, 0.9};  ///< m, world
+  double yaw = M_PI;             ///< rad: the direction the poster faces
+  double width = 0.558, height = 0.735;  ///< m
+  /// TL, TR, BR, BL as seen by a camera facing it.
+  std::vector<Vec3> corners() const;
+};
+
+struct CameraModel {
+  double fx = 554, fy = 554, cx = 319.5, cy = 239.5;
+  int width = 640, height = 480;
+  bool inImage(const Vec2& x_normalized) const;
+};
+
+/// The obstacle extraction the navigator is meant to run with: knots every 0.3 m along
+/// the chains (the obstacle core's default is 0.1 m, for accuracy); the curvature of an
+/// interpolating spline through noisy knots grows as noise / spacing², and (2.11) feeds it
+/// forward.
+inline vs_nav_obstacles::ExtractorParams navigationExtractorParams() {
+  vs_nav_obstacles::ExtractorParams e;
+  e.knot_spacing = 0.3;
+  return e;
+}
+
+struct HarnessParams {
+  double dt = 0.1;                 ///< s: control, camera and odometry period
+  int laser_every = 1;             ///< scans every this many cycles
+  double detection_delay = 0.5;    ///< s the poster must be in view (robot still) before it is recognised
+  bool ideal_estimation = true;    ///< out of view: ESTIMATED with the true corners (else LOST)
+  bool plane_known = true;         ///< the poster's plane is given (else never: IBVS with z_bar only)
+  double max_time = 240.0;         ///< s
+  vs_nav_obstacles::testing::LaserSpec laser;
+  Pose2D laser_in_base{0.2, 0.0, 0.0};
+  vs_nav_obstacles::ExtractorParams extractor = navigationExtractorParams();
+  CameraModel camera;
+  bool keep_trace = false;
+};
+
+struct TraceSample {
+  double t;
+  Pose2D pose;
+  Command cmd;
+  Behaviour behaviour;
+  double lambda;
+  bool in_view;
+  bool escape;
+  double delta_obs, w_go, w_co;
+  std::string controller;
+};
+
+struct RunResult {
+  bool reached = false;            ///< GOAL_REACHED and truly within the tolerances below
+  Behaviour final_behaviour = Behaviour::kObjectRecognition;
+  std::string failure;
+  double time = 0.0;               ///< s
+  double position_error = 0.0;     ///< m, true, at the end
+  double heading_error = 0.0;      ///< rad, true, at the end
+  bool collided = false;
+  double min_clearance = 1e9;      ///< m between the robot's disc and the obstacles
+  double min_center_distance = 1e9;///< m between the robot's centre and the obstacles
+  double path_length = 0.0;        ///< m
+  double mean_abs_dw = 0.0;        ///< rad/s per cycle
+  int w_sign_changes = 0;          ///< of ω beyond ±0.02 rad/s
+  int lambda_switches = 0;         ///< λ leaving or returning to 0
+  double max_dwdt = 0.0;           ///< rad/s²
+  double us_per_cycle = 0.0;       ///< mean wall time of Navigator::update
+  double us_per_cycle_max = 0.0;
+  int cycles = 0;
+  int view_losses = 0;             ///< the poster left the view
+  int view_losses_goal_driven = 0; ///< ... while GOAL_DRIVEN with no avoidance so far
+  int avoidances = 0;
+  int emergency_stops = 0;
+  std::vector<Transition> transitions;
+  std::vector<TraceSample> trace;
+};
+
+class Harness {
+ public:
+  Harness(const vs_nav_obstacles::testing::Scene& scene, const Poster& poster, const Pose2D& goal,
+          const CameraMount& mount, double robot_radius, const HarnessParams& params);
+
+  /// The obstacles the laser sees from `robot`, in base_link.
+  ObstacleObservation sense(const Pose2D& robot, double stamp);
+  /// The target as the tracker would report it from `robot`; `tracking` is the tracker's state.
+  TargetObservation observe(const Pose2D& robot, double stamp, bool tracking) const;
+  /// All four corners in front of the camera and inside the image.
+  bool inView(const Pose2D& robot) const;
+
+  /// Runs the navigator from `start` until GOAL_REACHED, FAILED, a collision or max_time.
+  RunResult run(Navigator& nav, const Pose2D& start);
+
+  const vs_nav_obstacles::testing::Scene& scene() const { return scene_; }
+
+ private:
+  vs_nav_obstacles::testing::Scene scene_;
+  Poster poster_;
+  std::vector<Vec3> corners_;
+  Pose2D goal_;
+  CameraMount mount_;
+  double radius_;
+  HarnessParams p_;
+  vs_nav_obstacles::ObstacleExtractor extractor_;
+};
+
+/// Params of the navigator matching the simulator's robot (the defaults, camera at 0.9 m).
+NavigatorParams defaultNavigatorParams();
+
+}  // namespace vs_nav_control::harness

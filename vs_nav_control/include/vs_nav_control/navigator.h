@@ -1,0 +1,203 @@
+// The behaviour state machine of thesis Fig. 3.5 (§3.5.3) and the motion generation of
+// §3.5.4, as one ROS-free object: inputs are stamped observations (odometry, the tracked or
+// estimated target, the laser's obstacle models), the output is the command and everything
+// that explains it. The Navigator nodelet only converts messages.
+//
+//   OBJECT_RECOGNITION ──poster recognised──▶ GOAL_DRIVEN ──within tolerances──▶ GOAL_REACHED
+//        ▲    │ not recognised                 │   ▲  collision predicted (always running)
+//        │    ▼                                ▼   │ escape, target tracked
+//        │  SEARCH (bounded) ◀──lost── COLLISION_AVOIDANCE (estimated target, virtual line)
+//        │                                     │ escape, target out of view
+//        └──── heading aligned ──── TARGET_REACQUISITION ◀┘
+//   any bound exceeded ──▶ FAILED (stopped, with the reason)
+#pragma once
+
+#include <deque>
+#include <unordered_map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vs_nav_control/avoidance.h"
+#include "vs_nav_control/positioning.h"
+#include "vs_nav_control/safety.h"
+#include "vs_nav_control/visual_servo.h"
+
+namespace vs_nav_control {
+
+enum class Behaviour {
+  kObjectRecognition = 0,
+  kGoalDriven = 1,
+  kCollisionAvoidance = 2,
+  kTargetReacquisition = 3,
+  kSearch = 4,
+  kGoalReached = 5,
+  kFailed = 6
+};
+const char* toString(Behaviour b);
+
+/// The target's state as the tracker reports it (vs_nav_msgs/Target).
+enum class TargetState { kTracking = 0, kEstimated = 1, kLost = 2, kBehindCamera = 3 };
+
+struct TargetObservation {
+  double stamp = 0.0;                 ///< s, the image's
+  TargetState status = TargetState::kLost;
+  std::vector<Vec2> corners;          ///< normalized, TL TR BR BL; empty when LOST / BEHIND_CAMERA
+  Mat3 H_N = Mat3::Identity();        ///< reference -> current, normalized
+  std::optional<Plane> plane;         ///< the poster's plane in the camera frame, when known
+};
+
+struct OdometrySample {
+  double stamp = 0.0;
+  Pose2D pose;           ///< base_link in odom
+  double v = 0.0, w = 0.0;
+};
+
+/// One scan's obstacles in base_link at the scan's stamp.
+struct ObstacleObservation {
+  double stamp = 0.0;
+  std::vector<ObstacleModel> obstacles;
+};
+
+struct NavigatorParams {
+  CameraMount mount;
+  ServoParams servo;
+  PositioningScheme positioning = PositioningScheme::kAxis;
+  PositioningParams positioning_params;
+  SupervisorParams avoidance;
+  SafetyParams safety;
+  double positioning_distance = 2.0;  ///< m: positioning takes over from IBVS this close to the goal (pose known)
+  double half_fov = 0.523;            ///< rad: the camera's horizontal half angle of view (atan(cx / fx))
+  double view_margin = 0.05;          ///< rad the poster is kept inside the view while positioning
+  double feature_tolerance = 0.005;   ///< normalized: goal reached by IBVS alone (positioning: none)
+  double lambda_h = 0.8;              ///< 1/s: re-acquisition gain (3.27)
+  double thr_hc = 0.05;               ///< normalized: re-acquisition ends when |x_mc| < thr_HC
+  double recognition_timeout = 5.0;   ///< s in OBJECT_RECOGNITION before searching
+  double estimation_grace = 1.0;      ///< s the goal-driven behaviour continues on an estimated target
+  double positioning_blind_time = 30.0;  ///< s positioning may go on with the poster out of view, on odometry
+  double reacquisition_timeout = 20.0;///< s
+  double search_speed = 0.4;          ///< rad/s
+  double search_step = 0.6;           ///< rad turned between pauses
+  double search_pause = 1.5;          ///< s still after each step, for the detector
+  double search_max_angle = 2 * M_PI; ///< rad: a search turning more fails
+  double max_avoidance_time = 90.0;   ///< s for one avoidance
+  int max_avoidances = 20;            ///< avoidances in a mission
+  double max_mission_time = 900.0;    ///< s
+  double odom_timeout = 0.5;          ///< s: older odometry is missing
+  double laser_timeout = 0.5;         ///< s: older obstacles are missing
+  double camera_timeout = 0.5;        ///< s: an older target is missing
+  double max_missing_time = 20.0;     ///< s an input may stay missing before the mission fails
+  double obstacle_memory = 60.0;      ///< s laser points are remembered (odom): the emergency stop and the prediction behind the laser's view
+  double memory_cell = 0.05;          ///< m: remembered points are thinned to one per cell
+};
+
+std::string validate(const NavigatorParams& p);
+
+struct Transition {
+  double stamp = 0.0;
+  Behaviour from = Behaviour::kObjectRecognition, to = Behaviour::kObjectRecognition;
+  std::string cause;
+};
+
+struct NavigatorOutput {
+  double stamp = 0.0;
+  Command command;                    ///< what to send (limited, finite)
+  Behaviour behaviour = Behaviour::kObjectRecognition;
+  std::optional<Transition> transition;  ///< when the behaviour changed this cycle
+  std::string controller = "none";    ///< the active controller
+  std::string missing;                ///< inputs missing or stale ("odometry", "laser", "camera"), comma-separated
+  std::string rejected;               ///< the last input refused and why
+  std::string failure;                ///< FAILED: the reason
+  bool emergency_stop = false;
+  Command go, co;                     ///< goal-driven and avoidance commands
+  double lambda = 0.0;
+  bool avoidance_active = false, escape = false, clockwise = false, virtual_used = false;
+  double w_virtual = 0.0;
+  EnvelopeErrors errors;
+  double feature_error = -1.0;        ///< |s - s*| (normalized), -1: no features
+  std::optional<Pose2D> goal_pose;    ///< the robot in the goal frame (homography + plane)
+  int positioning_step = -1;
+  bool collision_predicted = false;
+  double collision_time = -1.0;
+  std::vector<Pose2D> predicted;      ///< the goal-driven roll-out, odom
+  std::optional<ObstacleModel> followed;  ///< the obstacle avoided, odom
+  std::optional<Vec2> target_point;   ///< where the poster is believed to be, odom
+  Pose2D robot;                       ///< odom
+};
+
+class Navigator {
+ public:
+  /// Throws std::invalid_argument naming every bad parameter.
+  explicit Navigator(const NavigatorParams& p);
+
+  /// Inputs; each returns "" or why it was refused (non-finite values, wrong sizes, time
+  /// going backwards, no odometry at an obstacle scan's stamp). A refused input is dropped.
+  std::string onOdometry(const OdometrySample& s);
+  std::string onTarget(const TargetObservation& t);
+  std::string onObstacles(const ObstacleObservation& o);
+
+  /// One control cycle at `now` (s, the inputs' clock).
+  NavigatorOutput update(double now);
+
+  /// The camera's horizontal half angle of view (from its calibration); false if not in (0, π/2).
+  bool setHalfFov(double rad);
+
+  Behaviour behaviour() const { return behaviour_; }
+  const std::vector<Transition>& transitions() const { return transitions_; }
+  const NavigatorParams& params() const { return p_; }
+
+ private:
+  std::optional<Pose2D> poseAt(double stamp) const;
+  void transition(double now, Behaviour to, const std::string& cause, NavigatorOutput& out);
+  bool haveCorners() const;
+  bool visible() const;
+  /// The goal-driven command for the robot `delta` (in the current base frame) away from
+  /// where it is now; positioning: the controller `pc`.
+  Command goalCommand(const Pose2D& delta, PositioningController* pc, double* feature_error) const;
+  VisualState visualState(const Pose2D& delta) const;
+  void rememberTarget(const Pose2D& robot);
+  double targetBearing(const Pose2D& robot) const;
+  Command reacquisition(const Pose2D& robot, double* error) const;
+
+  NavigatorParams p_;
+  Behaviour behaviour_ = Behaviour::kObjectRecognition;
+  double entered_ = 0.0;              ///< when the behaviour began
+  double started_ = -1.0;             ///< first update
+  std::vector<Transition> transitions_;
+
+  std::deque<OdometrySample> odom_;
+  std::optional<TargetObservation> target_;
+  double target_received_ = -1e9;
+  double obstacles_stamp_ = -1e9;
+  std::vector<ObstacleModel> obstacles_;  ///< odom
+  struct Remembered {
+    Vec2 p;
+    double stamp;
+  };
+  std::unordered_map<long long, Remembered> memory_;  ///< thinned laser points, odom
+  std::vector<Remembered> memory_flat_;                 ///< the same, flat (iterated every cycle)
+  vs_nav_obstacles::Points remembered_;
+  double missing_since_ = -1.0;
+  std::string rejected_;
+
+  std::unique_ptr<GoalDrivenController> servo_;
+  PositioningController positioning_;
+  bool positioning_active_ = false;
+  AvoidanceSupervisor supervisor_;
+  double last_seen_ = -1e9;          ///< last TRACKING target
+  std::optional<Vec3> target_point_;  ///< poster centroid, odom (z: height)
+  std::optional<Pose2D> goal_pose_;   ///< this cycle's robot pose in the goal frame
+  std::optional<Pose2D> goal_odom_;   ///< the goal in odom, where vision last put it
+  Eigen::Isometry3d T_base_cam_;
+
+  Command last_command_;
+  double last_update_ = -1.0;
+  // search
+  double search_turned_ = 0.0, search_phase_start_ = 0.0, search_last_theta_ = 0.0, search_step_turned_ = 0.0;
+  bool search_pausing_ = false;
+  double search_direction_ = 1.0;
+  std::string failure_;
+};
+
+}  // namespace vs_nav_control

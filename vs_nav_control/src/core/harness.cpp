@@ -1,0 +1,179 @@
+#include "vs_nav_control/harness.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "vs_nav_obstacles/collision.h"
+
+namespace vs_nav_control::harness {
+
+using vs_nav_obstacles::testing::LaserSpec;
+
+std::vector<Vec3> Poster::corners() const {
+  const double viewer = yaw + M_PI;  // the heading of a camera facing the poster
+  const Vec3 right(std::sin(viewer), -std::cos(viewer), 0.0), up = Vec3::UnitZ();
+  const double hw = width / 2, hh = height / 2;
+  return {center - hw * right + hh * up, center + hw * right + hh * up, center + hw * right - hh * up,
+          center - hw * right - hh * up};
+}
+
+bool CameraModel::inImage(const Vec2& x) const {
+  const double u = fx * x.x() + cx, v = fy * x.y() + cy;
+  return u >= 0 && u <= width - 1 && v >= 0 && v <= height - 1;
+}
+
+NavigatorParams defaultNavigatorParams() {
+  NavigatorParams p;
+  p.mount = CameraMount{0.0, 0.0, 0.9};
+  return p;
+}
+
+Harness::Harness(const vs_nav_obstacles::testing::Scene& scene, const Poster& poster, const Pose2D& goal,
+                 const CameraMount& mount, double robot_radius, const HarnessParams& params)
+    : scene_(scene),
+      poster_(poster),
+      corners_(poster.corners()),
+      goal_(goal),
+      mount_(mount),
+      radius_(robot_radius),
+      p_(params),
+      extractor_(params.extractor) {}
+
+bool Harness::inView(const Pose2D& robot) const {
+  for (const auto& c : corners_) {
+    Vec2 x;
+    if (!projectPoint(robot, mount_, c, x) || !p_.camera.inImage(x)) return false;
+  }
+  return true;
+}
+
+ObstacleObservation Harness::sense(const Pose2D& robot, double stamp) {
+  // cast in the world from the laser's pose, then express the scan in the laser's frame
+  LaserSpec L = p_.laser;
+  const double c = std::cos(robot.theta), s = std::sin(robot.theta);
+  const Vec2 origin(robot.x + c * p_.laser_in_base.x - s * p_.laser_in_base.y,
+                    robot.y + s * p_.laser_in_base.x + c * p_.laser_in_base.y);
+  L.angle_min = p_.laser.angle_min + robot.theta + p_.laser_in_base.theta;
+  L.seed = static_cast<unsigned>(p_.laser.seed + std::lround(stamp * 1000));
+  auto scan = vs_nav_obstacles::testing::scanOf(scene_, L, origin);
+  scan.angle_min = p_.laser.angle_min;
+  scan.angle_max = p_.laser.angle_min + (p_.laser.beams - 1) * p_.laser.angle_increment;
+  const auto ex = extractor_.extract(scan, p_.laser_in_base);
+  ObstacleObservation o;
+  o.stamp = stamp;
+  for (const auto& ob : ex.obstacles) o.obstacles.push_back(ObstacleModel{ob.spline, ob.points});
+  return o;
+}
+
+TargetObservation Harness::observe(const Pose2D& robot, double stamp, bool tracking) const {
+  TargetObservation t;
+  t.stamp = stamp;
+  // the true homography from the goal's camera to this one, H = R + t nᵀ / d*
+  const Eigen::Isometry3d T_w_des = cameraPose(goal_, mount_), T_w_cur = cameraPose(robot, mount_);
+  const Eigen::Isometry3d T_cur_des = T_w_cur.inverse() * T_w_des;
+  const Vec3 facing(std::cos(poster_.yaw), std::sin(poster_.yaw), 0.0);
+  const Vec3 n_des = T_w_des.linear().transpose() * -facing;
+  const double d_des = n_des.dot(T_w_des.inverse() * poster_.center);
+  t.H_N = T_cur_des.linear() + T_cur_des.translation() * n_des.transpose() / d_des;
+  std::vector<Vec2> x;
+  bool front = true;
+  for (const auto& c : corners_) {
+    Vec2 q;
+    double depth = 0;
+    front = projectPoint(robot, mount_, c, q, &depth) && depth > 0.05 && front;
+    x.push_back(q);
+  }
+  const bool status_tracking = tracking;
+  if (status_tracking) t.status = TargetState::kTracking;
+  else if (!p_.ideal_estimation) t.status = TargetState::kLost;
+  else t.status = front ? TargetState::kEstimated : TargetState::kBehindCamera;
+  if (t.status == TargetState::kTracking || t.status == TargetState::kEstimated) t.corners = x;
+  if (p_.plane_known && t.status != TargetState::kLost) {
+    Plane pl;
+    pl.n = T_w_cur.linear().transpose() * -facing;
+    pl.d = pl.n.dot(T_w_cur.inverse() * poster_.center);
+    if (pl.d > 0) t.plane = pl;
+  }
+  return t;
+}
+
+RunResult Harness::run(Navigator& nav, const Pose2D& start) {
+  RunResult r;
+  Pose2D pose = start;
+  Command last;
+  double in_view_since = -1.0, t = 0.0;
+  bool tracking = false, was_in_view = false;
+  double last_lambda = 0.0, sum_dw = 0.0, total_us = 0.0;
+  int last_sign = 0;
+  for (int k = 0; t <= p_.max_time; ++k, t = k * p_.dt) {
+    // the sensors
+    nav.onOdometry(OdometrySample{t, pose, last.v, last.w});
+    if (k % p_.laser_every == 0) nav.onObstacles(sense(pose, t));
+    const bool in_view = inView(pose);
+    if (!in_view) {
+      tracking = false;
+      in_view_since = -1.0;
+    } else if (!tracking) {
+      // the detector needs the poster in view (and looks at one image) for detection_delay
+      if (in_view_since < 0) in_view_since = t;
+      if (t - in_view_since >= p_.detection_delay - 1e-9) tracking = true;
+    }
+    if (was_in_view && !in_view) {
+      ++r.view_losses;
+      if (nav.behaviour() == Behaviour::kGoalDriven && r.avoidances == 0) ++r.view_losses_goal_driven;
+    }
+    was_in_view = in_view;
+    nav.onTarget(observe(pose, t, tracking));
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const NavigatorOutput out = nav.update(t);
+    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    total_us += us;
+    r.us_per_cycle_max = std::max(r.us_per_cycle_max, us);
+    ++r.cycles;
+
+    if (out.transition && out.transition->to == Behaviour::kCollisionAvoidance) ++r.avoidances;
+    if (out.emergency_stop) ++r.emergency_stops;
+    // smoothness
+    const double dw = out.command.w - last.w;
+    sum_dw += std::abs(dw);
+    r.max_dwdt = std::max(r.max_dwdt, std::abs(dw) / p_.dt);
+    const int sign = out.command.w > 0.02 ? 1 : (out.command.w < -0.02 ? -1 : 0);
+    if (sign != 0) {
+      if (last_sign != 0 && sign != last_sign) ++r.w_sign_changes;
+      last_sign = sign;
+    }
+    if ((last_lambda > 0) != (out.lambda > 0)) ++r.lambda_switches;
+    last_lambda = out.lambda;
+    if (p_.keep_trace)
+      r.trace.push_back(TraceSample{t, pose, out.command, out.behaviour, out.lambda, in_view, out.escape,
+                                    out.errors.delta_obs, out.go.w, out.co.w, out.controller});
+
+    const double d = scene_.distance(Vec2(pose.x, pose.y));
+    r.min_center_distance = std::min(r.min_center_distance, d);
+    r.min_clearance = std::min(r.min_clearance, d - radius_);
+    if (d < radius_) {
+      r.collided = true;
+      break;
+    }
+    if (out.behaviour == Behaviour::kGoalReached || out.behaviour == Behaviour::kFailed) break;
+
+    const Pose2D next = vs_nav_obstacles::unicycleStep(pose, out.command.v, out.command.w, p_.dt);
+    r.path_length += std::hypot(next.x - pose.x, next.y - pose.y);
+    pose = next;
+    last = out.command;
+  }
+  r.time = t;
+  r.final_behaviour = nav.behaviour();
+  r.transitions = nav.transitions();
+  if (!r.transitions.empty() && r.final_behaviour == Behaviour::kFailed) r.failure = r.transitions.back().cause;
+  r.position_error = std::hypot(pose.x - goal_.x, pose.y - goal_.y);
+  r.heading_error = std::abs(wrapAngle(pose.theta - goal_.theta));
+  r.reached = r.final_behaviour == Behaviour::kGoalReached && !r.collided && r.position_error <= 0.02 &&
+              r.heading_error <= M_PI / 180;
+  r.us_per_cycle = r.cycles ? total_us / r.cycles : 0.0;
+  r.mean_abs_dw = r.cycles ? sum_dw / r.cycles : 0.0;
+  return r;
+}
+
+}  // namespace vs_nav_control::harness

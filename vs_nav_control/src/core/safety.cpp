@@ -1,0 +1,66 @@
+#include "vs_nav_control/safety.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "vs_nav_obstacles/collision.h"
+
+namespace vs_nav_control {
+
+std::string validate(const SafetyParams& p) {
+  std::ostringstream os;
+  if (!(p.v_max > 0) || !(p.w_max > 0)) os << "v_max and w_max must be > 0; ";
+  if (!(p.acc_v > 0) || !(p.acc_w > 0)) os << "acc_v and acc_w must be > 0; ";
+  if (!(p.robot_radius > 0)) os << "robot_radius must be > 0 m; ";
+  if (!(p.stop_margin >= 0)) os << "stop_margin must be >= 0 m; ";
+  if (!(p.stop_time >= 0)) os << "stop_time must be >= 0 s; ";
+  return os.str();
+}
+
+Command limitCommand(const Command& desired, const Command& last, double dt, const SafetyParams& p) {
+  Command target = desired.finite() ? desired : Command{};
+  target.v = std::clamp(target.v, -p.v_max, p.v_max);
+  target.w = std::clamp(target.w, -p.w_max, p.w_max);
+  Command prev = last.finite() ? last : Command{};
+  dt = std::isfinite(dt) ? std::clamp(dt, 0.0, 1.0) : 0.0;
+  Command out;
+  out.v = prev.v + std::clamp(target.v - prev.v, -p.acc_v * dt, p.acc_v * dt);
+  out.w = prev.w + std::clamp(target.w - prev.w, -p.acc_w * dt, p.acc_w * dt);
+  return out;
+}
+
+bool emergencyStop(const std::vector<Vec2>& points, const Command& c, const SafetyParams& p) {
+  const double r = p.robot_radius + p.stop_margin;
+  const double r2 = r * r;
+  const int steps = std::max(1, static_cast<int>(std::ceil(p.stop_time / 0.05)));
+  const double dt = p.stop_time / steps;
+  for (const auto& q : points) {
+    // already inside the disc: only motion away from the point is allowed
+    if (q.squaredNorm() <= r2) {
+      if (std::abs(c.v) < 1e-6 && std::abs(c.w) > 0) continue;  // turning in place does not move the disc
+      if (c.v * q.x() > 0 || std::abs(c.v) < 1e-6) return true;
+      continue;
+    }
+    vs_nav_obstacles::Pose2D pose;
+    for (int k = 0; k < steps; ++k) {
+      pose = vs_nav_obstacles::unicycleStep(pose, c.v, c.w, dt);
+      if ((q - Vec2(pose.x, pose.y)).squaredNorm() <= r2) return true;
+    }
+  }
+  return false;
+}
+
+double targetBearing(const std::vector<Vec2>& x) {
+  if (x.empty()) return 0.0;
+  double m00 = 0, m10 = 0;
+  for (const auto& p : x) {
+    m00 += 1;
+    m10 += p.x();
+  }
+  return std::atan(-m10 / m00);  // (3.28)-(3.29)
+}
+
+double reacquisitionOmega(const std::vector<Vec2>& x, double lambda_h) { return lambda_h * targetBearing(x); }
+
+}  // namespace vs_nav_control

@@ -1,0 +1,109 @@
+// The positioning schemes on the relative pose, kinematically (no camera).
+#include <gtest/gtest.h>
+
+#include "vs_nav_control/positioning.h"
+#include "vs_nav_obstacles/collision.h"
+
+using namespace vs_nav_control;
+
+namespace {
+
+struct PoseRun {
+  bool done = false;
+  Pose2D final;
+  double max_abs_heading = 0;  ///< the largest |θ| on the way (the poster's bearing budget)
+  bool fell_back = false;      ///< the axis scheme handed over to the four steps
+  int steps = 0;
+};
+
+PoseRun drive(PositioningScheme scheme, Pose2D q, double dt = 0.05, double max_time = 120) {
+  PositioningController pc(scheme, PositioningParams{});
+  PoseRun r;
+  for (double t = 0; t < max_time; t += dt) {
+    bool done = false;
+    const Command c = pc.compute(q, done);
+    if (done) {
+      r.done = true;
+      break;
+    }
+    EXPECT_FALSE(pc.failed());
+    if (pc.failed()) break;
+    r.fell_back = r.fell_back || pc.fellBack();
+    q = vs_nav_obstacles::unicycleStep(q, c.v, c.w, dt);
+    r.max_abs_heading = std::max(r.max_abs_heading, std::abs(q.theta));
+    ++r.steps;
+  }
+  r.final = q;
+  return r;
+}
+
+}  // namespace
+
+TEST(Positioning, AxisReachesTheGoalWithABoundedHeading) {
+  const PositioningParams p;
+  for (double x : {-2.0, -1.0, -0.4})
+    for (double y : {-0.5, -0.1, 0.0, 0.2, 0.5})
+      for (double th : {-0.2, 0.0, 0.15}) {
+        SCOPED_TRACE(testing::Message() << x << " " << y << " " << th);
+        const auto r = drive(PositioningScheme::kAxis, Pose2D{x, y, th});
+        ASSERT_TRUE(r.done);
+        EXPECT_LT(std::hypot(r.final.x, r.final.y), p.position_tolerance);
+        EXPECT_LT(std::abs(r.final.theta), p.heading_tolerance);
+        // the heading never leaves the bound by more than the initial error's overshoot —
+        // unless the robot arrives far beside the goal and the four steps take over
+        const bool far_beside = x > -0.5 && std::abs(y) >= 0.5;
+        EXPECT_EQ(r.fell_back, far_beside);
+        if (!r.fell_back) {
+          EXPECT_LT(r.max_abs_heading, std::max(std::abs(th), p.max_heading) + 0.05);
+        }
+      }
+}
+
+TEST(Positioning, AxisBacksUpWhenItArrivesBesideTheGoal) {
+  // beside the goal, nearly on its abscissa: it cannot slide sideways, so it backs up along
+  // a line-of-sight path and comes in again
+  const auto r = drive(PositioningScheme::kAxis, Pose2D{-0.05, 0.12, 0.0});
+  ASSERT_TRUE(r.done);
+  EXPECT_LT(std::hypot(r.final.x, r.final.y), 0.01);
+  // and from past the goal it reverses onto it
+  const auto past = drive(PositioningScheme::kAxis, Pose2D{0.4, -0.05, 0.05});
+  ASSERT_TRUE(past.done);
+  EXPECT_LT(std::hypot(past.final.x, past.final.y), 0.01);
+}
+
+TEST(Positioning, FourStepReachesTheGoal) {
+  const PositioningParams p;
+  for (double x : {-1.5, -0.5, 0.3})
+    for (double y : {-0.4, 0.0, 0.3})
+      for (double th : {-0.3, 0.1}) {
+        SCOPED_TRACE(testing::Message() << x << " " << y << " " << th);
+        const auto r = drive(PositioningScheme::kFourStep, Pose2D{x, y, th});
+        ASSERT_TRUE(r.done);
+        EXPECT_LT(std::hypot(r.final.x, r.final.y), p.position_tolerance);
+        EXPECT_LT(std::abs(r.final.theta), p.heading_tolerance);
+      }
+}
+
+TEST(Positioning, FourStepGoesThroughItsSteps) {
+  PositioningController pc(PositioningScheme::kFourStep, PositioningParams{});
+  Pose2D q{-1.0, 0.4, 0.0};
+  std::vector<int> steps;
+  for (int i = 0; i < 4000; ++i) {
+    bool done = false;
+    const Command c = pc.compute(q, done);
+    if (done) break;
+    if (steps.empty() || steps.back() != pc.step()) steps.push_back(pc.step());
+    q = vs_nav_obstacles::unicycleStep(q, c.v, c.w, 0.05);
+  }
+  EXPECT_EQ(steps, (std::vector<int>{1, 2, 3, 4}));
+  // step 1 faces the axis: the robot left of it turns to -90°
+}
+
+TEST(Positioning, NoneNeverMoves) {
+  PositioningController pc(PositioningScheme::kNone, PositioningParams{});
+  bool done = true;
+  const Command c = pc.compute(Pose2D{-1, 0.2, 0.1}, done);
+  EXPECT_FALSE(done);
+  EXPECT_EQ(c.v, 0.0);
+  EXPECT_EQ(c.w, 0.0);
+}
