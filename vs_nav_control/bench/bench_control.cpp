@@ -154,9 +154,9 @@ int main(int argc, char** argv) {
     const auto r = h.run(nav, start);
 
     for (const auto& q : r.trace)
-      std::printf("trace %.1f %.3f %.3f %.3f %s v %.3f w %.3f lam %.2f view %d esc %d dobs %.3f wgo %.3f wco %.3f %s\n",
+      std::printf("trace %.1f %.3f %.3f %.3f %s v %.3f w %.3f lam %.2f view %d esc %d dobs %.3f vgo %.3f wgo %.3f wco %.3f %s%s\n",
                   q.t, q.pose.x, q.pose.y, q.pose.theta, toString(q.behaviour), q.cmd.v, q.cmd.w, q.lambda, q.in_view,
-                  q.escape, q.delta_obs, q.w_go, q.w_co, q.controller.c_str());
+                  q.escape, q.delta_obs, q.v_go, q.w_go, q.w_co, q.controller.c_str(), q.emergency_stop ? " E-STOP" : "");
     if (run == trace_run) {
       for (const auto& o : placed)
         std::printf("trace obstacle %s at %.2f %.2f size %.2f %.2f yaw %.2f r %.2f\n", o.box ? "box" : "cylinder", o.c.x(),

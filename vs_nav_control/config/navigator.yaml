@@ -92,3 +92,4 @@ timeouts:                   # older inputs are missing: stop, say which
 max_missing_time: 20.0      # [s] missing longer fails
 obstacle_memory: 60.0       # [s] laser points remembered (emergency stop, prediction) behind the laser's view
 memory_cell: 0.05           # [m] remembered points thinned to one per cell
+recovery_turn: 0.5          # [rad/s] on an emergency stop, at least this turn in place away from the nearest point

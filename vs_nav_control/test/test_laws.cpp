@@ -343,11 +343,14 @@ TEST(VisualServo, HomographyMotionAndGoalPose) {
     ASSERT_TRUE(m);
     // the rotation between the goal camera and this one is the heading difference about the camera's y axis
     EXPECT_NEAR(std::atan2(m->R(0, 2), m->R(0, 0)), r.theta - pv.goal.theta, 1e-6);
-    const auto q = poseFromHomography(s.H_N, *s.plane, pv.mount);
-    ASSERT_TRUE(q);
-    EXPECT_NEAR(q->x, r.x - pv.goal.x, 1e-6);
-    EXPECT_NEAR(q->y, r.y - pv.goal.y, 1e-6);
-    EXPECT_NEAR(q->theta, r.theta - pv.goal.theta, 1e-6);
+    // the homography up to scale and sign, as a tracker gives it
+    for (double scale : {1.0, 2.5, -0.7}) {
+      const auto q = poseFromHomography(scale * s.H_N, *s.plane, pv.mount);
+      ASSERT_TRUE(q);
+      EXPECT_NEAR(q->x, r.x - pv.goal.x, 1e-6);
+      EXPECT_NEAR(q->y, r.y - pv.goal.y, 1e-6);
+      EXPECT_NEAR(q->theta, r.theta - pv.goal.theta, 1e-6);
+    }
   }
 }
 

@@ -63,6 +63,8 @@ struct TraceSample {
   bool escape;
   double delta_obs, w_go, w_co;
   std::string controller;
+  bool emergency_stop;
+  double v_go;
 };
 
 struct RunResult {

@@ -90,6 +90,7 @@ struct NavigatorParams {
   double max_missing_time = 20.0;     ///< s an input may stay missing before the mission fails
   double obstacle_memory = 60.0;      ///< s laser points are remembered (odom): the emergency stop and the prediction behind the laser's view
   double memory_cell = 0.05;          ///< m: remembered points are thinned to one per cell
+  double recovery_turn = 0.5;         ///< rad/s: on an emergency stop, at least this turn in place away from the nearest point
 };
 
 std::string validate(const NavigatorParams& p);

@@ -147,7 +147,8 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
     last_lambda = out.lambda;
     if (p_.keep_trace)
       r.trace.push_back(TraceSample{t, pose, out.command, out.behaviour, out.lambda, in_view, out.escape,
-                                    out.errors.delta_obs, out.go.w, out.co.w, out.controller});
+                                    out.errors.delta_obs, out.go.w, out.co.w, out.controller, out.emergency_stop,
+                                    out.go.v});
 
     const double d = scene_.distance(Vec2(pose.x, pose.y));
     r.min_center_distance = std::min(r.min_center_distance, d);

@@ -75,6 +75,7 @@ std::string validate(const NavigatorParams& p) {
     os << "input timeouts must be > 0 s; ";
   if (p.avoidance.avoidance.v > p.safety.v_max) os << "avoidance v exceeds safety v_max; ";
   if (!(p.obstacle_memory >= 0) || !(p.memory_cell > 0)) os << "obstacle_memory must be >= 0 s and memory_cell > 0 m; ";
+  if (!(p.recovery_turn >= 0 && p.recovery_turn <= p.safety.w_max)) os << "recovery_turn must be in [0, safety w_max] rad/s; ";
   return os.str();
 }
 
@@ -555,7 +556,15 @@ NavigatorOutput Navigator::update(double now) {
       // stop; turning in place moves nothing (a round robot), so the turn is kept and the
       // controllers can turn away from what blocks the way
       out.emergency_stop = true;
-      const Command turn{0.0, cmd.w};
+      // the controllers' own turn, or — when it is too weak to clear the way — a turn away
+      // from the nearest point
+      Command turn{0.0, cmd.w};
+      if (std::abs(turn.w) < p_.recovery_turn) {
+        double best = 1e18, side = 1.0;
+        for (const auto& q : near)
+          if (q.squaredNorm() < best) best = q.squaredNorm(), side = q.y() >= 0 ? -1.0 : 1.0;
+        turn.w = side * p_.recovery_turn;
+      }
       cmd = emergencyStop(near, turn, p_.safety) ? Command{} : turn;
       last_command_ = Command{0.0, last_command_.w};
     }

@@ -3,23 +3,57 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
 #include <stdexcept>
 
 namespace vs_nav_control {
 
 std::optional<Pose2D> poseFromHomography(const Mat3& H_N, const Plane& plane, const CameraMount& mount) {
-  const auto m = motionFromHomography(H_N, plane);
-  if (!m) return std::nullopt;
-  // X_cur = R X_des + t with t = (t/d) d_des, and d_des = d_cur / (1 + n_curᵀ (t/d))
-  const double den = 1.0 + plane.n.dot(m->t_over_d);
-  if (!(den > 1e-6)) return std::nullopt;
-  const double d_des = plane.d / den;
+  // With the plane known in the current frame (nᵀX = d) the motion is unique and needs no
+  // decomposition: X_des = Rᵀ(X_cur - t), so on the plane H_N⁻¹ ∝ M = Rᵀ (I - t nᵀ / d)
+  // (1.21). For v ⊥ n, M v = Rᵀ v: two such vectors and their cross product give Rᵀ; then
+  // R M n = n - t / d gives t.
+  if (!H_N.allFinite() || !plane.n.allFinite() || !(plane.d > 0)) return std::nullopt;
+  const Eigen::FullPivLU<Mat3> lu(H_N);
+  if (!lu.isInvertible()) return std::nullopt;
+  Mat3 M = lu.inverse();
+  const Vec3 n = plane.n.normalized();
+  Vec3 v1 = n.cross(Vec3::UnitY());
+  if (v1.norm() < 1e-6) return std::nullopt;  // the plane is not seen from the side of it
+  v1.normalize();
+  const Vec3 v2 = n.cross(v1);
+  // the scale of M: Rᵀ preserves lengths
+  const double scale = 0.5 * ((M * v1).norm() + (M * v2).norm());
+  if (!(scale > 1e-9)) return std::nullopt;
+  M /= scale;
+  Vec3 a1 = M * v1, a2 = M * v2;
+  // H_N's sign is arbitrary: M n = Rᵀ (n - t/d) must point the way of Rᵀ n = a1 × a2 (the
+  // desired camera is on the same side of the plane as the current one)
+  if ((M * n).dot(a1.cross(a2)) < 0) {
+    M = -M;
+    a1 = -a1;
+    a2 = -a2;
+  }
+  Mat3 B, A;  // Rᵀ [v1 v2 n] = [a1 a2 a1×a2]
+  B << v1, v2, n;
+  A << a1, a2, a1.cross(a2);
+  Mat3 Rt = A * B.transpose();
+  // the nearest rotation (noise)
+  const Eigen::JacobiSVD<Mat3> svd(Rt, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Rt = svd.matrixU() * svd.matrixV().transpose();
+  if (Rt.determinant() < 0) return std::nullopt;
+  const Mat3 R = Rt.transpose();
+  const Vec3 t_over_d = n - R * M * n;
+  const Vec3 t = plane.d * t_over_d;
   Eigen::Isometry3d T_cur_des = Eigen::Isometry3d::Identity();
-  T_cur_des.linear() = m->R;
-  T_cur_des.translation() = m->t_over_d * d_des;
-  // robot frames: T_D_C = T_base_cam T_des_cur T_base_cam⁻¹
+  T_cur_des.linear() = R;
+  T_cur_des.translation() = t;
   const Eigen::Isometry3d T_base_cam = cameraPose(Pose2D{}, mount);
+  // robot frames: T_goal_robot = T_base_cam T_des_cur T_base_cam⁻¹
   const Eigen::Isometry3d T = T_base_cam * T_cur_des.inverse() * T_base_cam.inverse();
+  if (!T.matrix().allFinite()) return std::nullopt;
   return Pose2D{T.translation().x(), T.translation().y(), std::atan2(T.linear()(1, 0), T.linear()(0, 0))};
 }
 

@@ -154,6 +154,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
     r.num("max_missing_time", p.max_missing_time);
     r.num("obstacle_memory", p.obstacle_memory);
     r.num("memory_cell", p.memory_cell);
+    r.num("recovery_turn", p.recovery_turn);
     r.num("rate", rate_);
     const std::string odom_topic = r.text("odom_topic", "odom");
     style_.frame = r.text("odom_frame", "odom");
