@@ -74,7 +74,7 @@ reacquisition:              # (3.27)-(3.29)
   lambda_h: 0.8             # [1/s]
   thr_hc: 0.05              # [normalized] ends when |x_mc| < thr_HC
   timeout: 20.0             # [s] then SEARCH
-recognition_timeout: 5.0    # [s] in OBJECT_RECOGNITION before SEARCH
+recognition_timeout: 10.0   # [s] in OBJECT_RECOGNITION before SEARCH (the detector needs a few s at start-up)
 estimation_grace: 1.0       # [s] GOAL_DRIVEN continues on an estimated target
 positioning_blind_time: 30.0  # [s] positioning goes on with the poster out of view, on odometry
 search:

@@ -259,8 +259,8 @@ TEST(Inputs, BadInputsAreRefusedWithAReason) {
   t.corners.push_back({INFINITY, 0});
   EXPECT_NE(nav.onTarget(t).find("non-finite"), std::string::npos);
   t.corners.back() = {0, 0.1};
-  t.plane = Plane{Vec3(0, 0, 2), 1.0};
-  EXPECT_NE(nav.onTarget(t).find("plane"), std::string::npos);
+  t.plane = Plane{Vec3(0, 0, 1), -1.0};  // behind the camera: the plane is dropped, the target kept
+  EXPECT_EQ(nav.onTarget(t), "");
   ObstacleObservation o;
   o.stamp = 10.0;  // no odometry then
   ObstacleModel m;

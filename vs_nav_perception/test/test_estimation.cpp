@@ -154,6 +154,31 @@ TEST(Estimation, KnownTargetPlaneFromPnP) {
   EXPECT_NEAR(p->d, truth_plane.d, 1e-3);
 }
 
+TEST(Estimation, KnownTargetPlaneIsVerticalWithNoisyCorners) {
+  // half-pixel corner noise at 2.5 m tilts an unconstrained PnP normal by degrees; the level
+  // camera / vertical poster prior keeps it horizontal, and the distance within 3 %
+  auto& t = truth();
+  Quad c;
+  ASSERT_TRUE(t.scene.corners(2.5, -0.3, 0.05, c));
+  const Plane truth_plane = transformPlane(t.scene.planeInMap(), t.scene.cameraPose(2.5, -0.3, 0.05).inverse());
+  std::mt19937 rng(5);
+  std::normal_distribution<double> N(0.0, 0.5);
+  double mean_angle = 0;
+  for (int k = 0; k < 20; ++k) {
+    Quad q = c;
+    for (auto& m : q) m += Vec2(N(rng), N(rng));
+    const auto p = planeFromKnownTarget(q, t.scene.K(), 0.558, 0.735);
+    ASSERT_TRUE(p);
+    EXPECT_EQ(p->n.y(), 0.0);
+    EXPECT_NEAR(p->d, truth_plane.d, 0.03 * truth_plane.d);
+    // the normal's azimuth stays poorly observed (a target of a few degrees)
+    const double a = std::acos(std::min(1.0, p->n.dot(truth_plane.n)));
+    EXPECT_LT(a, 0.3);
+    mean_angle += a / 20;
+  }
+  EXPECT_LT(mean_angle, 0.12);
+}
+
 TEST(Estimation, PlaneBehindTheCameraIsSaid) {
   auto& t = truth();
   TargetEstimator e(t.scene.K(), EstimatorParams{});

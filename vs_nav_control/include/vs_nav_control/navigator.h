@@ -73,7 +73,7 @@ struct NavigatorParams {
   double feature_tolerance = 0.005;   ///< normalized: goal reached by IBVS alone (positioning: none)
   double lambda_h = 0.8;              ///< 1/s: re-acquisition gain (3.27)
   double thr_hc = 0.05;               ///< normalized: re-acquisition ends when |x_mc| < thr_HC
-  double recognition_timeout = 5.0;   ///< s in OBJECT_RECOGNITION before searching
+  double recognition_timeout = 10.0;  ///< s in OBJECT_RECOGNITION before searching
   double estimation_grace = 1.0;      ///< s the goal-driven behaviour continues on an estimated target
   double positioning_blind_time = 30.0;  ///< s positioning may go on with the poster out of view, on odometry
   double reacquisition_timeout = 20.0;///< s

@@ -116,14 +116,22 @@ std::string Navigator::onTarget(const TargetObservation& t) {
   if (!std::isfinite(t.stamp)) why = "target with a non-finite stamp";
   else if (with_corners && t.corners.size() != 4) why = "target TRACKING/ESTIMATED without 4 corners";
   else if (!finite(t.H_N)) why = "target with a non-finite homography";
-  else if (t.plane && (!t.plane->n.allFinite() || !std::isfinite(t.plane->d) || !(t.plane->d > 0) ||
-                       std::abs(t.plane->n.norm() - 1.0) > 1e-3))
-    why = "target with a bad plane (needs a unit normal and d > 0)";
   else if (target_ && t.stamp < target_->stamp) why = "target stamp went backwards";
   for (const auto& c : t.corners)
     if (why.empty() && !finite(c)) why = "target with non-finite corners";
   if (!why.empty()) return rejected_ = why;
   target_ = t;
+  // a plane that is not one (non-finite, no normal, behind the camera) is dropped, the
+  // target kept: the laws fall back on the uniform depth
+  if (t.plane) {
+    const double nn = t.plane->n.norm();
+    if (!t.plane->n.allFinite() || !std::isfinite(t.plane->d) || !(t.plane->d > 0) || !(nn > 0.5 && nn < 2.0)) {
+      target_->plane.reset();
+      rejected_ = "target plane dropped (needs a normal and d > 0)";
+    } else {
+      target_->plane->n /= nn;
+    }
+  }
   if (!with_corners) target_->corners.clear();
   target_received_ = t.stamp;
   return "";

@@ -115,6 +115,12 @@ std::optional<Plane> planeFromKnownTarget(const Quad& corners, const Intrinsics&
   Plane p;
   p.n = Vec3(R.at<double>(0, 2), R.at<double>(1, 2), R.at<double>(2, 2));
   const Vec3 t(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+  // the camera is level and the poster vertical (the same prior as the constrained
+  // homography): the normal has no vertical component; PnP on four corners of a poster
+  // that spans a few degrees tilts it by up to ~15° otherwise
+  p.n.y() = 0.0;
+  if (p.n.norm() < 1e-6) return std::nullopt;
+  p.n.normalize();
   p.d = p.n.dot(t);
   if (p.d < 0) {
     p.n = -p.n;

@@ -1,0 +1,54 @@
+<launch>
+  <!-- The whole system in the simulator: one nodelet manager with the landmark detector,
+       the target tracker, the laser obstacles and the navigator.
+       roslaunch vs_nav_sim navigate.launch [world:=...] [goal:="[x, y, yaw]"] [gui:=true] [record:=true] -->
+  <arg name="world" default="$(find vs_nav_sim)/worlds/thesis_experiment.yaml"/>
+  <arg name="goal" default="[5.0, 0.0, 0.0]"/>     <!-- [m, m, rad] in map: the reference image is rendered here -->
+  <arg name="gui" default="false"/>
+  <arg name="record" default="false"/>
+  <arg name="rate_factor" default="1.0"/>
+  <arg name="law" default="IJP"/>
+  <arg name="positioning" default="axis"/>
+  <arg name="odom_topic" default="odom"/>
+  <!-- the poster's plane while it is tracked: known_target (PnP with its size, §3.5.5.1) or
+       homography (from the homography and the measured motion, (3.30); poorly conditioned
+       for a poster spanning a few degrees: see vs_nav_perception/README.md) -->
+  <arg name="estimation" default="known_target"/>
+  <arg name="target_width" default="0.558"/>   <!-- m -->
+  <arg name="target_height" default="0.735"/>  <!-- m -->
+  <arg name="manager" default="vs_nav_manager"/>
+  <arg name="bag" default="$(find vs_nav_sim)/../results/nav/navigate.bag"/>
+
+  <include file="$(find vs_nav_sim)/launch/sim.launch">
+    <arg name="world" value="$(arg world)"/>
+    <arg name="gui" value="false"/>
+    <arg name="record" value="$(arg record)"/>
+    <arg name="rate_factor" value="$(arg rate_factor)"/>
+    <arg name="bag" value="$(arg bag)"/>
+  </include>
+
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="true"/>
+  <include file="$(find vs_nav_perception)/launch/perception.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="start_manager" value="false"/>
+    <arg name="goal" value="$(arg goal)"/>
+    <arg name="odom_topic" value="$(arg odom_topic)"/>
+  </include>
+  <param name="target_tracker/estimation/method" value="$(arg estimation)"/>
+  <param name="target_tracker/estimation/target_width" value="$(arg target_width)"/>
+  <param name="target_tracker/estimation/target_height" value="$(arg target_height)"/>
+  <include file="$(find vs_nav_obstacles)/launch/laser_obstacles.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="start_manager" value="false"/>
+    <arg name="knot_spacing" value="0.3"/>
+  </include>
+  <include file="$(find vs_nav_control)/launch/navigator.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="start_manager" value="false"/>
+    <arg name="law" value="$(arg law)"/>
+    <arg name="positioning" value="$(arg positioning)"/>
+    <arg name="odom_topic" value="$(arg odom_topic)"/>
+  </include>
+
+  <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="-d $(find vs_nav_sim)/rviz/sim.rviz"/>
+</launch>
