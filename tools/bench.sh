@@ -10,6 +10,9 @@
 #   control    the navigator in the closed-loop kinematic harness over hundreds of random
 #              start poses and obstacle placements: success, collisions, final errors,
 #              clearance, path length, smoothness, us per control cycle
+#   nav        the scenario benchmark: every run of every scenario (default: all in
+#              vs_nav_sim/scenarios/) through navigate.launch, scored against the ground
+#              truth into results/nav/ (runs.csv, summary.md); nav [SCENARIO|DIR...] [--runs N]
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN="$ROOT/.build/devel/lib"
@@ -40,8 +43,12 @@ case "$what" in
     shift
     "$BIN/vs_nav_control/bench_control" "$@"
     ;;
+  nav)
+    shift
+    /usr/bin/python3 "$ROOT/tools/nav_bench.py" "$@"
+    ;;
   ""|-h|--help)
-    echo "usage: ./vsnav bench {sim|obstacles|perception|control}"; exit 2 ;;
+    echo "usage: ./vsnav bench {sim|obstacles|perception|control|nav}"; exit 2 ;;
   *)
-    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception, control)" >&2; exit 2 ;;
+    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception, control, nav)" >&2; exit 2 ;;
 esac

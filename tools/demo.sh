@@ -1,19 +1,33 @@
 #!/bin/bash
-# ./vsnav demo: the scripted drive through the thesis world (headless). Writes
-# results/demo/: camera_frame.png, scan_topdown.png, demo.bag.
+# ./vsnav demo: the thesis's experiment (§3.5.6, Fig. 3.12) headless: simulator, detector,
+# tracker, laser obstacles and navigator in one manager drive the robot round the box to
+# the place of the reference photograph. Prints the timeline; writes results/demo/:
+# trajectory.png (top-down, as Fig. 3.12), camera_NN_*.png (tracked corners green,
+# estimated orange) at the key moments, run.json (everything measured).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 OUT="$ROOT/results/demo"
+SCENARIO="${1:-$ROOT/vs_nav_sim/scenarios/thesis.yaml}"
+rm -rf "$OUT"
 mkdir -p "$OUT"
-rm -f "$OUT"/camera_frame.png "$OUT"/scan_topdown.png "$OUT"/demo.bag "$OUT"/demo.bag.active
-echo "vsnav demo: scripted drive through the thesis world (headless), writing $OUT"
-roslaunch --screen vs_nav_sim demo.launch out_dir:="$OUT" "$@" 2>&1 | grep -vE '^\s*$' | grep -E 'demo:|collision|ERROR|FATAL|Error' || true
-missing=0
-for f in camera_frame.png scan_topdown.png demo.bag; do
-  if [ -s "$OUT/$f" ]; then
-    printf '  %-18s %s\n' "$f" "$(du -h "$OUT/$f" | cut -f1)"
-  else
-    echo "  $f: MISSING"; missing=1
-  fi
+echo "vsnav demo: $(basename "$SCENARIO" .yaml) in the simulator (headless, real time), writing $OUT"
+/usr/bin/python3 "$ROOT/tools/nav_bench.py" "$SCENARIO" --runs 1 --out "$OUT/bench" --snapshots "$OUT" \
+  | grep '^nav_bench: .* run ' || true
+name=$(basename "$SCENARIO" .yaml)
+run="$OUT/bench/runs/${name}_run00.json"
+[ -s "$run" ] || { echo "vsnav demo: the run produced no result (see $OUT/bench/runs/)"; exit 1; }
+cp "$run" "$OUT/run.json"
+echo "timeline (s of sim time):"
+/usr/bin/python3 "$ROOT/tools/nav_plot.py" "$run" "$OUT/bench/runs/${name}_run00_world.yaml" "$OUT/trajectory.png"
+echo "wrote:"
+for f in "$OUT"/trajectory.png "$OUT"/camera_*.png; do
+  [ -s "$f" ] && printf '  %-44s %s\n' "${f#$ROOT/}" "$(du -h "$f" | cut -f1)"
 done
-exit $missing
+/usr/bin/python3 - "$run" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+print("result: %s, final error %.1f cm / %.2f deg by the ground truth, %d collisions" % (
+    "GOAL REACHED" if r["success"] else "FAILED (" + r["behaviour"] + ")", 100 * r["final_position_error"],
+    r["final_heading_error_deg"], len(r["collisions"])))
+sys.exit(0 if r["success"] else 1)
+PY

@@ -13,6 +13,7 @@ add_message_files(FILES
 add_service_files(FILES
   SetRobotPose.srv
   RenderCamera.srv
+  SetSensorEnabled.srv
 )
 generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs)
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs sensor_msgs)

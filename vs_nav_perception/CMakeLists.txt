@@ -30,7 +30,7 @@ add_library(vs_nav_perception_core
   src/core/estimation.cpp
   src/core/target.cpp)
 target_include_directories(vs_nav_perception_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
-target_link_libraries(vs_nav_perception_core PUBLIC ${OpenCV_LIBS} ${VISP_LIBRARIES})
+target_link_libraries(vs_nav_perception_core PUBLIC ${OpenCV_LIBS} ${VISP_LIBRARIES} gsl)
 
 # ---- nodelets and tools ----------------------------------------------------------------
 add_library(vs_nav_perception_nodelets

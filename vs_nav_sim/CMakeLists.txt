@@ -28,6 +28,7 @@ catkin_package(
 # ---- ROS-free core -------------------------------------------------------------------
 add_library(vs_nav_sim_core
   src/core/world.cpp
+  src/core/scenario.cpp
   src/core/geometry.cpp
   src/core/camera.cpp
   src/core/unicycle.cpp
@@ -74,4 +75,10 @@ if(CATKIN_ENABLE_TESTING)
 
   add_rostest(test/sim_topics.test)
   add_rostest(test/sim_drive.test)
+  # the whole system (needs the other packages' nodelets, built in the same workspace)
+  add_rostest(test/nav_thesis.test)
+  add_rostest(test/nav_hidden_poster.test)
+  add_rostest(test/fault_camera.test)
+  add_rostest(test/fault_laser.test)
+  add_rostest(test/fault_no_poster.test)
 endif()

@@ -87,8 +87,8 @@ max_avoidances: 20          # [-] more fails
 max_mission_time: 900.0     # [s]
 timeouts:                   # older inputs are missing: stop, say which
   odometry: 0.5             # [s]
-  laser: 0.5                # [s]
-  camera: 0.5               # [s]
+  laser: 0.3                # [s] (3 scans at 10 Hz)
+  camera: 0.3               # [s] (9 frames at 30 Hz): the robot is told to stop within 0.35 s of a silent camera
 max_missing_time: 20.0      # [s] missing longer fails
 obstacle_memory: 60.0       # [s] laser points remembered (emergency stop, prediction) behind the laser's view
 memory_cell: 0.05           # [m] remembered points thinned to one per cell

@@ -107,3 +107,34 @@ TEST(Positioning, NoneNeverMoves) {
   EXPECT_EQ(c.v, 0.0);
   EXPECT_EQ(c.w, 0.0);
 }
+
+TEST(Positioning, EndsWhenTheEstimateKeepsArrivingJustBesideTheGoal) {
+  // the pose estimate re-biases sideways by 1.5-2 cm each time the motion reverses (as the
+  // homography's pose does between approaches): the back-ups never bring the lateral error
+  // under position_tolerance and the four steps skip errors under lateral_tolerance. Both
+  // schemes must still end, settled, with the heading aligned — never stop short forever.
+  const PositioningParams p;
+  for (auto scheme : {PositioningScheme::kAxis, PositioningScheme::kFourStep}) {
+    SCOPED_TRACE(toString(scheme));
+    PositioningController pc(scheme, p);
+    const double biases[] = {0.02, -0.015, 0.018, -0.02, 0.016, -0.017};
+    int reversal = 0;
+    double last_v = 0;
+    Pose2D q{-0.8, 0.05, 0.05};
+    bool done = false;
+    Pose2D seen = q;
+    for (double t = 0; t < 300 && !done; t += 0.05) {
+      seen = q;
+      seen.y += biases[reversal % 6];
+      const Command c = pc.compute(seen, done);
+      if (done) break;
+      if (c.v * last_v < 0) ++reversal;
+      if (c.v != 0) last_v = c.v;
+      q = vs_nav_obstacles::unicycleStep(q, c.v, c.w, 0.05);
+    }
+    ASSERT_TRUE(done);
+    EXPECT_TRUE(pc.settled() || std::hypot(seen.x, seen.y) < p.position_tolerance);
+    EXPECT_LT(std::hypot(seen.x, seen.y), 2 * p.lateral_tolerance);
+    EXPECT_LT(std::abs(seen.theta), p.heading_tolerance);
+  }
+}

@@ -31,3 +31,4 @@ bool collision_predicted
 float64 collision_time          # s ahead, -1 when none
 geometry_msgs/Pose2D robot      # in odom
 float64 cycle_us                # wall time of the control cycle, microseconds
+float64 image_latency           # s (ROS time) from the stamp of the image whose target triggered this cycle to its command; -1 for timer cycles

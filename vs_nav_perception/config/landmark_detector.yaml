@@ -11,6 +11,6 @@ ransac:
   max_iterations: 2000          # [-] hypothesis budget
   confidence: 0.995             # [-] p of (1.37)
   threshold: 3.0                # [px] transfer error of an inlier
-min_inliers: 12                 # [-]
+min_inliers: 8                  # [-]
 min_area: 400.0                 # [px^2] smallest accepted image of the poster
 continuous: false               # detect every frame (true) or when asked (false)

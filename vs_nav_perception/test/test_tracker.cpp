@@ -78,6 +78,61 @@ TEST(Tracker, ApproachSequenceCornerRmsBelowOnePixel) {
   EXPECT_LT(rms, 1.0);
 }
 
+namespace {
+Mat3 homographyOf(const Quad& from, const Quad& to) {
+  std::vector<cv::Point2f> a, b;
+  for (int c = 0; c < 4; ++c) a.emplace_back(float(from[c].x()), float(from[c].y())), b.emplace_back(float(to[c].x()), float(to[c].y()));
+  const cv::Mat Gm = cv::getPerspectiveTransform(a, b);
+  Mat3 G;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) G(i, j) = Gm.at<double>(i, j);
+  return G;
+}
+}  // namespace
+
+TEST(Tracker, ReferenceAnchoredTemplateEndsTheApproachWithoutDrift) {
+  // a long approach (poster 4.9 m -> 1.5 m away, weaving): templates re-taken from frames
+  // chain their errors; with the reference, the last stretch is tracked against it
+  PosterScene scene(kThesis);
+  const cv::Mat ref = toGray(scene.render(5.0, 0.0, 0.0));
+  Quad region;
+  scene.corners(5.0, 0.0, 0.0, region);
+  std::vector<cv::Mat> frames;
+  std::vector<Quad> truths;
+  for (int k = 0; k <= 110; ++k) {
+    const double x = 1.55 + 0.03 * k, y = 0.2 * std::sin(0.07 * k), yaw = -0.1 * std::sin(0.07 * k + 0.5);
+    Quad truth;
+    ASSERT_TRUE(scene.corners(x, y, yaw, truth));
+    frames.push_back(toGray(scene.render(x, y, yaw)));
+    truths.push_back(truth);
+  }
+  auto run = [&](bool anchor, bool* anchored_at_end) {
+    PlanarTracker t(TrackerParams{});
+    if (anchor) t.setReference(ref);
+    std::string why;
+    EXPECT_TRUE(t.init(frames[0], region, homographyOf(region, truths[0]), &why)) << why;
+    double sq = 0;
+    int n = 0;
+    for (std::size_t k = 1; k < frames.size(); ++k) {
+      const TrackResult r = t.track(frames[k]);
+      EXPECT_TRUE(r.ok) << "frame " << k << ": " << r.reason;
+      if (!r.ok) return 1e9;
+      if (k + 10 < frames.size()) continue;  // the last ten frames, near the goal
+      for (int c = 0; c < 4; ++c) sq += (r.corners[c] - truths[k][c]).squaredNorm(), ++n;
+    }
+    *anchored_at_end = t.anchored();
+    return std::sqrt(sq / n);
+  };
+  bool a_frames = true, a_ref = false;
+  const double rms_frames = run(false, &a_frames), rms_ref = run(true, &a_ref);
+  std::printf("end of a long approach: corner RMS %.3f px with frame templates, %.3f px anchored to the reference\n",
+              rms_frames, rms_ref);
+  EXPECT_FALSE(a_frames);
+  EXPECT_TRUE(a_ref);
+  EXPECT_LT(rms_ref, 0.5);
+  EXPECT_LT(rms_ref, rms_frames);
+}
+
 TEST(Tracker, ReportsFailures) {
   PosterScene scene(kThesis);
   const cv::Mat a = toGray(scene.render(5.0, 0.0, 0.0));

@@ -1,7 +1,9 @@
 <launch>
   <!-- The whole system in the simulator: one nodelet manager with the landmark detector,
        the target tracker, the laser obstacles and the navigator.
-       roslaunch vs_nav_sim navigate.launch [world:=...] [goal:="[x, y, yaw]"] [gui:=true] [record:=true] -->
+       roslaunch vs_nav_sim navigate.launch [scenario:=FILE | world:=... goal:="[x, y, yaw]"] [gui:=true] [record:=true] -->
+  <!-- a scenario file (vs_nav_sim/README.md, "Scenarios"): its world, start and goal replace world and goal -->
+  <arg name="scenario" default=""/>
   <arg name="world" default="$(find vs_nav_sim)/worlds/thesis_experiment.yaml"/>
   <arg name="goal" default="[5.0, 0.0, 0.0]"/>     <!-- [m, m, rad] in map: the reference image is rendered here -->
   <arg name="gui" default="false"/>
@@ -16,6 +18,9 @@
   <arg name="estimation" default="known_target"/>
   <arg name="target_width" default="0.558"/>   <!-- m -->
   <arg name="target_height" default="0.735"/>  <!-- m -->
+  <!-- the stereo pair costs two renders at 15 Hz; nothing here uses it until the stereo
+       odometry exists (issue: stereo visual odometry) -->
+  <arg name="stereo" default="false"/>
   <arg name="manager" default="vs_nav_manager"/>
   <arg name="bag" default="$(find vs_nav_sim)/../results/nav/navigate.bag"/>
 
@@ -25,6 +30,8 @@
     <arg name="record" value="$(arg record)"/>
     <arg name="rate_factor" value="$(arg rate_factor)"/>
     <arg name="bag" value="$(arg bag)"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="stereo" value="$(arg stereo)"/>
   </include>
 
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="true"/>
@@ -34,6 +41,7 @@
     <arg name="goal" value="$(arg goal)"/>
     <arg name="odom_topic" value="$(arg odom_topic)"/>
   </include>
+  <rosparam if="$(eval scenario != '')" command="load" file="$(arg scenario)" ns="landmark_detector/scenario"/>
   <param name="target_tracker/estimation/method" value="$(arg estimation)"/>
   <param name="target_tracker/estimation/target_width" value="$(arg target_width)"/>
   <param name="target_tracker/estimation/target_height" value="$(arg target_height)"/>
@@ -50,5 +58,5 @@
     <arg name="odom_topic" value="$(arg odom_topic)"/>
   </include>
 
-  <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="-d $(find vs_nav_sim)/rviz/sim.rviz"/>
+  <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="-d $(find vs_nav_sim)/rviz/navigate.rviz"/>
 </launch>

@@ -6,8 +6,11 @@
   <arg name="camera_rate" default="5.0"/>
   <node pkg="topic_tools" type="throttle" name="camera_throttle"
         args="messages /camera/image_raw $(arg camera_rate) /camera/image_raw/throttled"/>
+  <node pkg="topic_tools" type="throttle" name="overlay_throttle"
+        args="messages /target/overlay $(arg camera_rate) /target/overlay/throttled"/>
   <node pkg="vs_nav_sim" type="record_bag.sh" name="record" output="screen"
         args="$(arg bag) /tf /tf_static /scan /odom /ground_truth/odom /ground_truth/path
               /camera/image_raw/throttled /camera/camera_info /simulator/markers /simulator/collision
-              /simulator/stats /cmd_vel"/>
+              /simulator/stats /cmd_vel /target/overlay/throttled /target /detection /obstacles
+              /obstacles/markers /navigator/state /navigator/markers"/>
 </launch>

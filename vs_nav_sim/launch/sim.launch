@@ -5,6 +5,8 @@
   <arg name="gui" default="false"/>
   <arg name="record" default="false"/>
   <arg name="rate_factor" default="1.0"/>
+  <arg name="scenario" default=""/>  <!-- a scenario file: its world and start replace world -->
+  <arg name="stereo" default="true"/>  <!-- render and publish the stereo pair -->
   <arg name="config" default="$(find vs_nav_sim)/config/simulator.yaml"/>
   <!-- bag file written when record:=true (directory created if needed) -->
   <arg name="bag" default="$(find vs_nav_sim)/../results/sim/sim.bag"/>
@@ -14,6 +16,8 @@
     <rosparam command="load" file="$(arg config)"/>
     <param name="world" value="$(arg world)"/>
     <param name="rate_factor" value="$(arg rate_factor)"/>
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="stereo/enabled" value="$(arg stereo)"/>
   </node>
 
   <include if="$(arg record)" file="$(find vs_nav_sim)/launch/record.launch">

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "vs_nav_sim/geometry.h"
+#include "vs_nav_sim/scenario.h"
 #include "vs_nav_sim/world.h"
 
 using namespace vs_nav_sim;
@@ -143,4 +144,47 @@ TEST(Geometry, NoiseTextureIsDeterministicTileableAndTextured) {
   cv::Scalar mean, stddev;
   cv::meanStdDev(a, mean, stddev);
   EXPECT_GT(stddev[0], 8.0);  // enough texture for corners and stereo matching
+}
+
+TEST(Scenario, ShippedScenariosLoadWithTheirWorlds) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(VS_NAV_SIM_DIR) + "/scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    const Scenario s = loadScenario(e.path().string());
+    const World w = scenarioWorld(s);
+    EXPECT_NEAR(w.robot.start.x, s.start.x, 1e-12);
+    EXPECT_NEAR(w.robot.start.theta, s.start.theta, 1e-12);
+    EXPECT_FALSE(w.posters.empty());
+    EXPECT_GE(s.runs, 1);
+    ++n;
+  }
+  EXPECT_GE(n, 8);
+  const Scenario t = loadScenario(std::string(VS_NAV_SIM_DIR) + "/scenarios/thesis.yaml");
+  EXPECT_NEAR(t.goal.x, 5.0, 1e-12);
+  EXPECT_NEAR(t.start_dyaw, 8.0 * M_PI / 180.0, 1e-12);
+  ASSERT_EQ(t.obstacles.size(), 1u);
+}
+
+TEST(Scenario, BadScenariosNameTheField) {
+  const auto dir = std::filesystem::temp_directory_path() / "vsnav_scenario_test";
+  std::filesystem::create_directories(dir);
+  const std::string world = std::string(VS_NAV_SIM_DIR) + "/worlds/thesis_experiment.yaml";
+  auto check = [&](const std::string& text, const std::string& expected) {
+    const auto f = (dir / "s.yaml").string();
+    std::ofstream(f) << text;
+    try {
+      scenarioWorld(loadScenario(f));
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const WorldError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  const std::string base = "world: " + world + "\nstart: [0, 0, 0]\ngoal: [5, 0, 0]\n";
+  check(base + "rnus: 3\n", "unknown key 'rnus'");
+  check("world: " + world + "\nstart: [0, 0]\ngoal: [5, 0, 0]\n", "start");
+  check(base + "runs: 0\n", "runs");
+  check(base + "randomize: {start: {dx: -1}}\n", "randomize.start.dx");
+  check(base + "randomize: {obstacles: [{index: 7, dx: 0.1}]}\n", "index 7");
+  check("start: [0, 0, 0]\ngoal: [5, 0, 0]\n", "'world' is required");
 }

@@ -85,8 +85,8 @@ struct NavigatorParams {
   int max_avoidances = 20;            ///< avoidances in a mission
   double max_mission_time = 900.0;    ///< s
   double odom_timeout = 0.5;          ///< s: older odometry is missing
-  double laser_timeout = 0.5;         ///< s: older obstacles are missing
-  double camera_timeout = 0.5;        ///< s: an older target is missing
+  double laser_timeout = 0.3;         ///< s: older obstacles are missing (3 scans at 10 Hz)
+  double camera_timeout = 0.3;        ///< s: an older target is missing (9 frames at 30 Hz)
   double max_missing_time = 20.0;     ///< s an input may stay missing before the mission fails
   double obstacle_memory = 60.0;      ///< s laser points are remembered (odom): the emergency stop and the prediction behind the laser's view
   double memory_cell = 0.05;          ///< m: remembered points are thinned to one per cell

@@ -78,6 +78,10 @@ class PositioningController {
   /// four steps when it arrives beside the goal).
   bool failed() const { return failed_; }
   bool fellBack() const { return fallback_; }
+  /// on the goal's abscissa with a lateral error below lateral_tolerance that the manoeuvres
+  /// cannot take out further (the four steps skip it; the back-ups are spent): the final
+  /// rotation ends the positioning there
+  bool settled() const { return settled_; }
   int step() const { return step_; }  ///< four-step: 1..4; axis: 0 approach, 1 backing up, 2 final rotation
   PositioningScheme scheme() const { return scheme_; }
   const PositioningParams& params() const { return p_; }
@@ -92,6 +96,7 @@ class PositioningController {
   int backups_ = 0;
   bool failed_ = false;
   bool fallback_ = false;  ///< axis: the four steps took over
+  bool settled_ = false;
   double heading1_ = 0.0;
   double backup_x_ = 0.0;
 };

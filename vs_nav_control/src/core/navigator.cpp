@@ -424,7 +424,8 @@ NavigatorOutput Navigator::update(double now) {
               if (!avoiding && done) {
                 transition(now, Behaviour::kGoalReached,
                            "at the goal: " + fmt(100 * std::hypot(goal_pose_->x, goal_pose_->y), 1) + " cm, " +
-                               fmt(goal_pose_->theta * 180 / M_PI, 2) + " deg",
+                               fmt(goal_pose_->theta * 180 / M_PI, 2) + " deg" +
+                               (positioning_.settled() ? " (settled: lateral error below the manoeuvres' reach)" : ""),
                            out);
                 break;
               }

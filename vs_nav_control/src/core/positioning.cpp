@@ -106,6 +106,7 @@ void PositioningController::reset() {
   backups_ = 0;
   failed_ = false;
   fallback_ = false;
+  settled_ = false;
 }
 
 HeadingWindow viewWindow(const std::vector<Vec2>& corners, double theta, double half_fov, double margin) {
@@ -126,7 +127,8 @@ HeadingWindow viewWindow(const std::vector<Vec2>& corners, double theta, double 
 
 Command PositioningController::compute(const Pose2D& q, bool& done, const HeadingWindow& view) {
   const double rho = std::hypot(q.x, q.y);
-  done = rho < p_.position_tolerance && std::abs(q.theta) < p_.heading_tolerance;
+  done = (rho < p_.position_tolerance || (settled_ && rho < 2 * p_.lateral_tolerance)) &&
+         std::abs(q.theta) < p_.heading_tolerance;
   if (done || failed_ || scheme_ == PositioningScheme::kNone) return Command{};
   Command c = scheme_ == PositioningScheme::kAxis && !fallback_ ? axis(q, view) : fourStep(q);
   c.v = std::clamp(c.v, -p_.v_max, p_.v_max);
@@ -140,6 +142,10 @@ Command PositioningController::axis(const Pose2D& q, const HeadingWindow& view) 
   if (step_ == 0 && std::abs(q.x) < 0.5 * tol) {
     // arrived on the goal's abscissa: done but for the heading, or beside the goal
     if (std::hypot(q.x, q.y) < tol) {
+      step_ = 2;
+    } else if (backups_ >= p_.max_backups && std::abs(q.y) < p_.lateral_tolerance) {
+      // the back-ups are spent and the four steps would skip a lateral error this small
+      settled_ = true;
       step_ = 2;
     } else if (std::abs(q.y) > p_.max_backup_lateral || backups_ >= p_.max_backups) {
       // too far beside the goal for a bounded-heading approach: the four steps, on
@@ -156,7 +162,10 @@ Command PositioningController::axis(const Pose2D& q, const HeadingWindow& view) 
                               p_.max_backup_distance);
     }
   }
-  if (step_ == 2 && std::hypot(q.x, q.y) > 2 * tol) step_ = 0;  // pushed off the goal
+  if (step_ == 2 && std::hypot(q.x, q.y) > 2 * (settled_ ? p_.lateral_tolerance : tol)) {
+    step_ = 0;  // pushed off the goal
+    settled_ = false;
+  }
   if (step_ == 1 && q.x < backup_x_) step_ = 0;
   if (step_ == 2) {
     c.w = -p_.k_theta * q.theta;
@@ -205,6 +214,11 @@ Command PositioningController::fourStep(const Pose2D& q) {
   if (step_ == 4) {
     if (std::abs(q.x) < 0.5 * p_.position_tolerance) {
       if (std::hypot(q.x, q.y) < p_.position_tolerance) return Command{0.0, -p_.lambda * q.theta};
+      if (std::abs(q.y) < p_.lateral_tolerance) {
+        // step 1 would skip this lateral error: the final rotation ends here
+        settled_ = true;
+        return Command{0.0, -p_.lambda * q.theta};
+      }
       step_ = 1;  // beside the goal: the four steps again
       return Command{};
     }

@@ -191,7 +191,12 @@ class NavigatorNodelet : public nodelet::Nodelet {
   }
   void onTarget(const vs_nav_msgs::Target::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    refused(navigator_->onTarget(fromMsg(*m)));
+    const std::string why = navigator_->onTarget(fromMsg(*m));
+    refused(why);
+    // a fresh image: command from it at once (image-to-command latency), the timer covers
+    // the cycles without images
+    const ros::Time now = ros::Time::now();
+    if (why.empty() && !now.isZero() && !m->header.stamp.isZero()) cycle(now, (now - m->header.stamp).toSec());
   }
   void onObstacles(const vs_nav_msgs::ObstacleArray::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -218,6 +223,13 @@ class NavigatorNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     const ros::Time now = ros::Time::now();
     if (now.isZero()) return;  // simulated clock not running yet
+    if (!last_cycle_.isZero() && now >= last_cycle_ && (now - last_cycle_).toSec() < 0.5 / rate_) return;
+    cycle(now, -1.0);
+  }
+
+  /// one control cycle (mutex held); image_latency < 0: not triggered by an image
+  void cycle(const ros::Time& now, double image_latency) {
+    last_cycle_ = now;
     const auto t0 = std::chrono::steady_clock::now();
     const NavigatorOutput out = navigator_->update(now.toSec());
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
@@ -232,7 +244,9 @@ class NavigatorNodelet : public nodelet::Nodelet {
     }
     if (!out.missing.empty()) NODELET_WARN_THROTTLE(2.0, "Navigator: stopped, missing input: %s", out.missing.c_str());
     if (out.emergency_stop) NODELET_WARN_THROTTLE(1.0, "Navigator: emergency stop (something in the robot's way)");
-    state_pub_.publish(toStateMsg(out, last_transition_, last_transition_time_, us));
+    auto state = toStateMsg(out, last_transition_, last_transition_time_, us);
+    state.image_latency = image_latency;
+    state_pub_.publish(state);
     if (markers_pub_.getNumSubscribers() > 0) markers_pub_.publish(toMarkers(out, now, style_));
   }
 
@@ -242,6 +256,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
   MarkerStyle style_;
   std::string last_transition_;
   double last_transition_time_ = 0.0;
+  ros::Time last_cycle_;
   ros::Publisher cmd_pub_, state_pub_, markers_pub_;
   ros::Subscriber odom_sub_, target_sub_, obstacles_sub_, info_sub_;
   ros::Timer timer_;

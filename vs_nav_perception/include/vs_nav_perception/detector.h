@@ -21,7 +21,7 @@ struct DetectorParams {
   int max_features = 1500;      ///< SIFT keypoints kept per image (strongest)
   double ratio = 0.8;           ///< Lowe's ratio test on the two nearest neighbours
   RansacParams ransac;          ///< method 2pt (default) or 4pt, budget, threshold (px)
-  int min_inliers = 12;         ///< fewer: not found
+  int min_inliers = 8;          ///< fewer: not found
   double min_area = 400.0;      ///< px², smallest accepted image of the poster
   double max_extent = 3.0;      ///< corners may lie this many image sizes outside the image
 };

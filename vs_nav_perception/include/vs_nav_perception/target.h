@@ -55,6 +55,8 @@ class TargetManager {
   TargetManager(const Quad& reference_region, const TargetParams& params);
 
   void setIntrinsics(const Intrinsics& K);
+  /// The detector's reference image (8-bit grey): see PlanarTracker::setReference.
+  void setReference(const cv::Mat& reference);
   bool hasIntrinsics() const { return have_K_; }
 
   /// A detection computed on the frame stamped `stamp` (s). Found detections are used at
@@ -78,6 +80,7 @@ class TargetManager {
 
   Quad region_;
   TargetParams params_;
+  cv::Mat reference_;
   Intrinsics K_;
   bool have_K_ = false;
   std::unique_ptr<PlanarTracker> tracker_;

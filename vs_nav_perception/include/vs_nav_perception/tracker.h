@@ -56,6 +56,15 @@ class PlanarTracker {
   /// re-initialised.
   TrackResult track(const cv::Mat& image);
 
+  /// The reference image (8-bit grey) the detector matches against. With it, a template
+  /// re-taken while the poster's image is within refresh_scale of its size in the reference
+  /// is the reference itself warped by the current G, not the current frame: tracking is
+  /// then anchored to the reference and the drift of chained templates cannot build up in
+  /// the final approach (where the goal pose is read from G). Empty: frames only.
+  void setReference(const cv::Mat& reference);
+  /// the current template is the reference (see setReference)
+  bool anchored() const { return anchored_; }
+
   bool initialised() const;
   int refreshes() const { return refreshes_; }
   const Mat3& lastG() const { return G_; }
@@ -72,6 +81,8 @@ class PlanarTracker {
   int crop_x_ = 0, crop_y_ = 0, crop_w_ = 0, crop_h_ = 0;  ///< ESM's window in the image
   int refreshes_ = 0;
   int width_ = 0, height_ = 0;
+  cv::Mat reference_;
+  bool anchored_ = false;
 };
 
 }  // namespace vs_nav_perception

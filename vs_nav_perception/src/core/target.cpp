@@ -38,8 +38,14 @@ void TargetManager::setIntrinsics(const Intrinsics& K) {
   K_ = K;
   have_K_ = true;
   tracker_ = std::make_unique<PlanarTracker>(params_.tracker);
+  tracker_->setReference(reference_);
   estimator_ = std::make_unique<TargetEstimator>(K_, params_.estimator);
   tracking_ = false;
+}
+
+void TargetManager::setReference(const cv::Mat& reference) {
+  reference_ = reference;
+  if (tracker_) tracker_->setReference(reference_);
 }
 
 void TargetManager::onDetection(const Detection& d, double stamp) {

@@ -1,10 +1,13 @@
 #include "vs_nav_perception/tracker.h"
 
 #include <chrono>
+#include <mutex>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
+#include <opencv2/imgproc.hpp>
+#include <gsl/gsl_errno.h>
 #include <visp3/core/vpImageConvert.h>
 #include <visp3/tt/vpTemplateTrackerSSDESM.h>
 #include <visp3/tt/vpTemplateTrackerWarpHomographySL3.h>
@@ -35,16 +38,26 @@ struct PlanarTracker::Impl {
 };
 
 PlanarTracker::PlanarTracker(const TrackerParams& params) : impl_(std::make_unique<Impl>()), params_(params) {
+  // ViSP 3.5 inverts ESM's normal matrices with GSL, whose default error handler aborts the
+  // process on a singular matrix (a degenerate template): the whole nodelet manager died of
+  // it once. Off, GSL returns codes and the non-finite result is caught below as divergence.
+  static std::once_flag gsl_quiet;
+  std::call_once(gsl_quiet, [] { gsl_set_error_handler_off(); });
   const std::string err = validate(params_);
   if (!err.empty()) throw std::invalid_argument("bad tracker parameters: " + err);
 }
 
 PlanarTracker::~PlanarTracker() = default;
 
+void PlanarTracker::setReference(const cv::Mat& reference) {
+  reference_ = reference.empty() || reference.type() != CV_8UC1 ? cv::Mat() : reference.clone();
+}
+
 bool PlanarTracker::initialised() const { return impl_->tracker != nullptr; }
 
 bool PlanarTracker::init(const cv::Mat& image, const Quad& reference_region, const Mat3& G, std::string* reason) {
   impl_->tracker.reset();
+  anchored_ = false;
   auto fail = [&](const std::string& why) {
     if (reason) *reason = why;
     return false;
@@ -166,11 +179,26 @@ TrackResult PlanarTracker::track(const cv::Mat& image) {
     near_edge = near_edge || (c.x() - crop_x_ < edge && crop_x_ > 0) || (c.y() - crop_y_ < edge && crop_y_ > 0) ||
                 (crop_x_ + crop_w_ - 1 - c.x() < edge && crop_x_ + crop_w_ < width_) ||
                 (crop_y_ + crop_h_ - 1 - c.y() < edge && crop_y_ + crop_h_ < height_);
-  if (area > template_area_ * s2 || area * s2 < template_area_ || near_edge) {
+  // near the reference's scale the template is the reference warped onto this frame
+  const double ref_area = reference_.empty() ? 0.0 : quadArea(reference_region_);
+  const bool reference_scale = ref_area > 0 && area < ref_area * s2 && area * s2 > ref_area;
+  if (area > template_area_ * s2 || area * s2 < template_area_ || near_edge || (reference_scale && !anchored_)) {
     const Mat3 G = r.G;
     const Quad region = reference_region_;
     const int refreshes = refreshes_ + 1;
-    if (init(image, region, G)) refreshes_ = refreshes;
+    bool ok = false;
+    if (reference_scale) {
+      // the reference seen through G, over this frame where it does not reach
+      cv::Mat templ = image.clone();
+      cv::Mat Gcv(3, 3, CV_64F);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) Gcv.at<double>(i, j) = G(i, j);
+      cv::warpPerspective(reference_, templ, Gcv, image.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+      ok = init(templ, region, G);
+      anchored_ = ok;
+    }
+    if (!ok) ok = init(image, region, G);
+    if (ok) refreshes_ = refreshes;
     else impl_->tracker.reset();  // cannot happen for a frame that just passed the checks above
   }
   r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -6,6 +6,18 @@
 
 namespace vs_nav_perception {
 
+sensor_msgs::Image toImageMsg(const cv::Mat& image, const std_msgs::Header& h) {
+  const cv::Mat c = image.isContinuous() ? image : image.clone();
+  sensor_msgs::Image img;
+  img.header = h;
+  img.height = static_cast<uint32_t>(c.rows);
+  img.width = static_cast<uint32_t>(c.cols);
+  img.encoding = c.channels() == 1 ? "mono8" : "bgr8";
+  img.step = static_cast<uint32_t>(c.cols * c.channels());
+  img.data.assign(c.data, c.data + c.total() * c.elemSize());
+  return img;
+}
+
 Intrinsics toIntrinsics(const sensor_msgs::CameraInfo& ci) {
   Intrinsics K;
   K.fx = ci.K[0];

@@ -22,6 +22,9 @@ Intrinsics toIntrinsics(const sensor_msgs::CameraInfo& ci);
 /// other encoding or a malformed message.
 cv::Mat toMat(const sensor_msgs::Image& img, std::string* why);
 
+/// A mono8 (1 channel) or bgr8 (3 channels) message of an 8-bit image.
+sensor_msgs::Image toImageMsg(const cv::Mat& image, const std_msgs::Header& h);
+
 vs_nav_msgs::Detection toMsg(const Detection& d, const Quad& reference_region, const std_msgs::Header& h,
                              const std::string& method);
 Detection fromMsg(const vs_nav_msgs::Detection& m, Quad* reference_region);

@@ -34,6 +34,11 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     reference_file_ = p.str("reference_image", "");
     from_sim_ = p.flag("reference_from_simulator", reference_file_.empty());
     goal_ = p.list("reference_pose", 3, {0, 0, 0});
+    if (pnh.hasParam("scenario/goal")) {
+      // navigate.launch scenario:=FILE loads the scenario here: its goal is [x, y, yaw_deg]
+      goal_ = p.list("scenario/goal", 3, {0, 0, 0});
+      if (goal_.size() == 3) goal_[2] *= M_PI / 180.0;
+    }
     render_service_ = p.str("render_service", "/simulator/render_camera");
     const auto region = p.list("region", 8, {});
     for (std::size_t k = 0; k + 1 < region.size(); k += 2) region_.emplace_back(region[k], region[k + 1]);
@@ -57,6 +62,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     }
     ros::NodeHandle& nh = getNodeHandle();
     pub_ = nh.advertise<vs_nav_msgs::Detection>("detection", 5);
+    reference_pub_ = nh.advertise<sensor_msgs::Image>("landmark/reference_image", 1, true);
     info_sub_ = nh.subscribe("camera/camera_info", 1, &LandmarkDetectorNodelet::onInfo, this);
     image_sub_ = nh.subscribe("camera/image_raw", 1, &LandmarkDetectorNodelet::onImage, this);
     request_sub_ = nh.subscribe("detector/request", 5, &LandmarkDetectorNodelet::onRequest, this);
@@ -112,6 +118,10 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     }
     NODELET_INFO("LandmarkDetector: reference %dx%d with %d SIFT features in its region, method %s", ref.cols, ref.rows,
                  detector_->referenceKeypoints(), method_name_.c_str());
+    std_msgs::Header h;
+    h.stamp = ros::Time::now();
+    h.frame_id = "reference";
+    reference_pub_.publish(toImageMsg(ref, h));
     return true;
   }
 
@@ -178,7 +188,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
   Quad region_;
   DetectorParams params_;
   std::unique_ptr<LandmarkDetector> detector_;
-  ros::Publisher pub_;
+  ros::Publisher pub_, reference_pub_;
   ros::Subscriber info_sub_, image_sub_, request_sub_;
   std::mutex mutex_;
   std::condition_variable cv_;

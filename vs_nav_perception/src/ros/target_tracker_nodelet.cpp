@@ -74,6 +74,7 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
     detection_sub_ = nh.subscribe("detection", 5, &TargetTrackerNodelet::onDetection, this);
     odom_sub_ = nh.subscribe(odom_topic_, 50, &TargetTrackerNodelet::onOdom, this);
     image_sub_ = nh.subscribe("camera/image_raw", 2, &TargetTrackerNodelet::onImage, this);
+    reference_sub_ = nh.subscribe("landmark/reference_image", 1, &TargetTrackerNodelet::onReference, this);
     NODELET_INFO("TargetTracker: estimation by %s from %s", method.c_str(), odom_topic_.c_str());
   }
 
@@ -90,6 +91,19 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
     if (manager_) manager_->setIntrinsics(K_);
   }
 
+  /// the detector's reference image (latched): anchors the template in the final approach
+  void onReference(const sensor_msgs::Image::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string why;
+    const cv::Mat ref = toMat(*m, &why);
+    if (ref.empty()) {
+      NODELET_WARN("TargetTracker: reference image refused: %s", why.c_str());
+      return;
+    }
+    reference_ = toGray(ref);
+    if (manager_) manager_->setReference(reference_);
+  }
+
   void onDetection(const vs_nav_msgs::Detection::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     Quad region;
@@ -101,6 +115,7 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
       }
       manager_ = std::make_unique<TargetManager>(region, params_);
       if (have_K_) manager_->setIntrinsics(K_);
+      if (!reference_.empty()) manager_->setReference(reference_);
     }
     manager_->onDetection(d, m->header.stamp.toSec());
   }
@@ -174,14 +189,7 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
     }
     if (overlay_pub_.getNumSubscribers() > 0) {
       const cv::Mat o = overlay(frame, out);
-      sensor_msgs::Image img;
-      img.header = h;
-      img.height = static_cast<uint32_t>(o.rows);
-      img.width = static_cast<uint32_t>(o.cols);
-      img.encoding = "bgr8";
-      img.step = static_cast<uint32_t>(o.cols * 3);
-      img.data.assign(o.data, o.data + o.total() * 3);
-      overlay_pub_.publish(img);
+      overlay_pub_.publish(toImageMsg(o, h));
     }
   }
 
@@ -192,7 +200,8 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   std::optional<Pose3> T_base_cam_;
   std::deque<nav_msgs::Odometry::ConstPtr> odom_;
   ros::Publisher target_pub_, overlay_pub_, request_pub_;
-  ros::Subscriber info_sub_, detection_sub_, odom_sub_, image_sub_;
+  ros::Subscriber info_sub_, detection_sub_, odom_sub_, image_sub_, reference_sub_;
+  cv::Mat reference_;
   std::mutex mutex_;
   Intrinsics K_;
   bool have_K_ = false;

@@ -1,6 +1,7 @@
 // ROS node around vs_nav_sim::Simulation: reads parameters, publishes the sensors, /clock,
 // odometry, tf and ground truth, takes /cmd_vel, offers reset / set_pose / render_camera.
 // All maths lives in the core library; this file only converts and schedules.
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -24,8 +25,10 @@
 #include <vs_nav_msgs/CollisionEvent.h>
 #include <vs_nav_msgs/RenderCamera.h>
 #include <vs_nav_msgs/SetRobotPose.h>
+#include <vs_nav_msgs/SetSensorEnabled.h>
 #include <vs_nav_msgs/SimulatorStats.h>
 
+#include "vs_nav_sim/scenario.h"
 #include "vs_nav_sim/simulation.h"
 
 namespace {
@@ -213,6 +216,7 @@ class SimulatorNode : public SensorSink {
     reset_srv_ = pnh.advertiseService("reset", &SimulatorNode::onReset, this);
     pose_srv_ = pnh.advertiseService("set_pose", &SimulatorNode::onSetPose, this);
     render_srv_ = pnh.advertiseService("render_camera", &SimulatorNode::onRender, this);
+    sensor_srv_ = pnh.advertiseService("set_sensor_enabled", &SimulatorNode::onSetSensor, this);
     publishStatic();
     publishWorldMarkers();
   }
@@ -264,12 +268,14 @@ class SimulatorNode : public SensorSink {
 
   // ---- sensor outputs -------------------------------------------------------------
   void onCamera(std::int64_t t, const cv::Mat& im) override {
+    if (muted_camera_) return;
     const auto st = stamp(t);
     cam_pub_.publish(toImage(im, st, "camera_optical"));
     cam_info_pub_.publish(cameraInfo(sim_.config().camera.K, st, "camera_optical"));
   }
 
   void onStereo(std::int64_t t, const cv::Mat& l, const cv::Mat& r) override {
+    if (muted_stereo_) return;
     const auto st = stamp(t);
     const auto& s = sim_.config().stereo;
     left_pub_.publish(toImage(l, st, "stereo_left_optical"));
@@ -279,6 +285,7 @@ class SimulatorNode : public SensorSink {
   }
 
   void onScan(std::int64_t t, const std::vector<float>& ranges) override {
+    if (muted_laser_) return;
     const auto& L = sim_.config().laser.model;
     sensor_msgs::LaserScan s;
     s.header.stamp = stamp(t);
@@ -401,6 +408,22 @@ class SimulatorNode : public SensorSink {
     res.success = sim_.setPose({req.pose.x, req.pose.y, req.pose.theta}, &why);
     res.message = res.success ? "ok" : why;
     if (!res.success) ROS_WARN("set_pose refused: %s", why.c_str());
+    return true;
+  }
+  bool onSetSensor(vs_nav_msgs::SetSensorEnabled::Request& req, vs_nav_msgs::SetSensorEnabled::Response& res) {
+    std::atomic<bool>* flag = req.sensor == "camera"   ? &muted_camera_
+                              : req.sensor == "stereo" ? &muted_stereo_
+                              : req.sensor == "laser"  ? &muted_laser_
+                                                       : nullptr;
+    if (!flag) {
+      res.success = false;
+      res.message = "unknown sensor '" + req.sensor + "' (camera, stereo, laser)";
+      return true;
+    }
+    *flag = !req.enabled;
+    res.success = true;
+    res.message = req.sensor + (req.enabled ? " publishing" : " silent (fault injected)");
+    ROS_WARN("simulator: %s", res.message.c_str());
     return true;
   }
   bool onRender(vs_nav_msgs::RenderCamera::Request& req, vs_nav_msgs::RenderCamera::Response& res) {
@@ -527,7 +550,8 @@ class SimulatorNode : public SensorSink {
   ros::Publisher clock_pub_, cam_pub_, cam_info_pub_, left_pub_, right_pub_, left_info_pub_, right_info_pub_, scan_pub_,
       odom_pub_, tf_pub_, gt_pub_, path_pub_, collision_pub_, stats_pub_, markers_pub_;
   ros::Subscriber cmd_sub_;
-  ros::ServiceServer reset_srv_, pose_srv_, render_srv_;
+  ros::ServiceServer reset_srv_, pose_srv_, render_srv_, sensor_srv_;
+  std::atomic<bool> muted_camera_{false}, muted_stereo_{false}, muted_laser_{false};
   tf2_ros::StaticTransformBroadcaster static_tf_;
 };
 
@@ -547,13 +571,15 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "simulator");
   ros::NodeHandle nh, pnh("~");
   Params p(pnh);
+  const std::string scenario_file = p.get<std::string>("scenario", "");
   const std::string world_file = p.get<std::string>("world", "");
   const double rate_factor = p.getD("rate_factor", 1.0);
   const bool map_tf = p.get<bool>("publish_map_odom_tf", true);
   const bool ground_truth = p.get<bool>("publish_ground_truth", true);
   SimConfig config = readConfig(p);
   std::string errors = p.errors();
-  if (world_file.empty()) errors += "~world is required (path to a world YAML file); ";
+  if (world_file.empty() && scenario_file.empty())
+    errors += "~world (path to a world YAML file) or ~scenario (a scenario file) is required; ";
   if (!(rate_factor >= 0) || !std::isfinite(rate_factor)) errors += "~rate_factor must be >= 0 (0 = as fast as possible); ";
   const std::string cfg_errors = validate(config);
   if (!cfg_errors.empty()) errors += cfg_errors;
@@ -563,7 +589,16 @@ int main(int argc, char** argv) {
   }
   World world;
   try {
-    world = loadWorld(world_file);
+    if (!scenario_file.empty()) {
+      // the scenario's world with the robot at the scenario's start (no randomization:
+      // the scenario runner writes each randomized run's world itself)
+      const Scenario sc = loadScenario(scenario_file);
+      world = scenarioWorld(sc);
+      ROS_INFO("simulator: scenario %s: start (%.2f, %.2f, %.1f deg)", scenario_file.c_str(), sc.start.x, sc.start.y,
+               sc.start.theta * 180 / M_PI);
+    } else {
+      world = loadWorld(world_file);
+    }
   } catch (const WorldError& e) {
     ROS_FATAL("simulator: %s", e.what());
     return 2;

@@ -1,8 +1,8 @@
 <launch>
   <!-- Scripted drive through a world, headless, recording a bag and writing a camera
-       frame and a top-down laser plot (./vsnav demo). Ends when the script ends. -->
+       frame and a top-down laser plot: the simulator alone. Ends when the script ends. -->
   <arg name="world" default="$(find vs_nav_sim)/worlds/thesis_experiment.yaml"/>
-  <arg name="out_dir" default="$(find vs_nav_sim)/../results/demo"/>
+  <arg name="out_dir" default="$(find vs_nav_sim)/../results/scripted_drive"/>
   <arg name="rate_factor" default="1.0"/>
   <arg name="record" default="true"/>
 

@@ -1,0 +1,271 @@
+#!/usr/bin/python3
+"""The scenario benchmark: ./vsnav bench nav [SCENARIO.yaml | DIR ...] [--runs N] [--rate R]
+
+Runs every run of every scenario headless (navigate.launch with its own ROS master per
+run), scores it with vs_nav_sim's nav_monitor.py against the ground truth and writes
+results/nav/runs.csv (one row per run) and results/nav/summary.md (per scenario: rates with
+Wilson 95 % intervals, medians). Scenario files: vs_nav_sim/README.md, "Scenarios".
+Randomization is uniform and seeded: run k of a scenario uses seed k + 1000 * (its
+position in the sorted list), so a run is repeatable as far as the closed loop is.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import random
+import signal
+import socket
+import statistics
+import subprocess
+import sys
+import time
+
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+MONITOR = os.path.join(ROOT, "vs_nav_sim", "scripts", "nav_monitor.py")
+COLUMNS = ["scenario", "run", "seed", "success", "collision", "timeout", "final_position_error",
+           "final_heading_error_deg", "min_clearance", "time_within_d0_pct", "path_length", "time",
+           "mean_abs_dw", "w_sign_changes", "lambda_switches", "target_losses", "recoveries", "re_detections",
+           "image_latency_median_ms", "behaviour", "failure"]
+
+
+def load_scenario(path):
+    s = yaml.safe_load(open(path))
+    known = {"name", "description", "world", "start", "goal", "runs", "timeout_s", "randomize", "faults"}
+    bad = set(s) - known
+    if bad:
+        sys.exit("%s: unknown keys %s" % (path, sorted(bad)))
+    for k in ("world", "start", "goal"):
+        if k not in s:
+            sys.exit("%s: '%s' is required" % (path, k))
+    s["world"] = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(path)), s["world"]))
+    s.setdefault("runs", 10)
+    s.setdefault("timeout_s", 180)
+    s.setdefault("randomize", {})
+    s["name"] = s.get("name") or os.path.splitext(os.path.basename(path))[0]
+    return s
+
+
+def absolute_paths(world, base):
+    """Image paths in a world are relative to its file: make them absolute for a copy."""
+    def fix(d, key):
+        v = d.get(key)
+        if isinstance(v, str) and v != "noise" and not os.path.isabs(v):
+            d[key] = os.path.normpath(os.path.join(base, v))
+    for p in world.get("posters", []) or []:
+        fix(p, "image")
+    for w in world.get("walls", []) or []:
+        fix(w, "texture")
+    if isinstance(world.get("floor"), dict):
+        fix(world["floor"], "texture")
+    return world
+
+
+def make_run(s, k, seed, tmp):
+    """The world file of run k (randomized start and obstacles) and its start pose."""
+    rng = random.Random(seed)
+    world = absolute_paths(yaml.safe_load(open(s["world"])), os.path.dirname(s["world"]))
+    r = s["randomize"] or {}
+    st = r.get("start", {}) or {}
+    x, y, yaw = s["start"]
+    if k > 0:  # run 0 is the nominal scenario
+        x += rng.uniform(-1, 1) * st.get("dx", 0.0)
+        y += rng.uniform(-1, 1) * st.get("dy", 0.0)
+        yaw += rng.uniform(-1, 1) * st.get("dyaw_deg", 0.0)
+        for j in r.get("obstacles", []) or []:
+            o = world["obstacles"][j["index"]]
+            o["center"] = [o["center"][0] + rng.uniform(-1, 1) * j.get("dx", 0.0),
+                           o["center"][1] + rng.uniform(-1, 1) * j.get("dy", 0.0)]
+    world["robot"] = dict(world.get("robot") or {}, start=[round(x, 4), round(y, 4), round(yaw, 3)])
+    world["seed"] = seed
+    path = os.path.join(tmp, "%s_run%02d_world.yaml" % (s["name"], k))
+    yaml.safe_dump(world, open(path, "w"), default_flow_style=None, sort_keys=False)
+    return path
+
+
+def free_port():
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+def run_one(s, k, seed, args, tmp, log_dir):
+    world = make_run(s, k, seed, log_dir)
+    gx, gy, gyaw = s["goal"]
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
+    log = open(os.path.join(log_dir, "%s_run%02d.log" % (s["name"], k)), "w")
+    # the master first, then the scorer, then the nodes: the scorer sees every message
+    master = subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=log, stderr=subprocess.STDOUT,
+                              start_new_session=True)
+    for _ in range(100):
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=0.2).close()
+            break
+        except OSError:
+            time.sleep(0.1)
+    out = os.path.join(log_dir, "%s_run%02d.json" % (s["name"], k))
+    cmd = [sys.executable, MONITOR, "--world", world, "--goal", str(gx), str(gy), str(gyaw),
+           "--timeout", str(s["timeout_s"]), "--out", out]
+    if args.snapshots:
+        cmd += ["--snapshots", args.snapshots]
+    for f in s.get("faults", []) or []:
+        cmd += ["--fault", f]
+    mon = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT)
+    time.sleep(1.5)
+    launch = subprocess.Popen(
+        ["roslaunch", "-p", str(port), "vs_nav_sim", "navigate.launch", "world:=" + world,
+         "goal:=[%f, %f, %f]" % (gx, gy, math.radians(gyaw)), "rate_factor:=%g" % args.rate,
+         "law:=" + args.law] + args.launch_arg,
+        env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    t0 = time.time()
+    died = False
+    try:
+        limit = t0 + 60 + 3 * s["timeout_s"] / max(args.rate, 0.25)
+        while mon.poll() is None:
+            if launch.poll() is not None and not died:
+                died = True  # a required node died: let the monitor write what it saw
+                log.write("nav_bench: the launch ended (exit %s) before the monitor\n" % launch.returncode)
+                mon.send_signal(signal.SIGINT)
+            if time.time() > limit:
+                log.write("nav_bench: the monitor did not finish\n")
+                mon.kill()
+            time.sleep(0.5)
+    finally:
+        try:
+            os.killpg(launch.pid, signal.SIGINT)
+            launch.wait(timeout=15)
+        except (subprocess.TimeoutExpired, ProcessLookupError):
+            try:
+                os.killpg(launch.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            launch.wait()
+        for p in (mon, master):
+            if p.poll() is None:
+                p.kill() if p is mon else os.killpg(p.pid, signal.SIGINT)
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL) if p is master else p.kill()
+        log.close()
+    wall = time.time() - t0
+    if not os.path.exists(out):
+        return {"scenario": s["name"], "run": k, "seed": seed, "success": False, "collision": False, "timeout": True,
+                "behaviour": "NO_RESULT", "failure": "the monitor wrote nothing (see the log)", "wall": wall}
+    r = json.load(open(out))
+    r.update(scenario=s["name"], run=k, seed=seed, wall=wall, world_file=world)
+    if died:
+        r["success"] = False
+        r["failure"] = "a required node died (see %s)" % log.name
+    json.dump(r, open(out, "w"), indent=1)
+    return r
+
+
+def wilson(successes, n, z=1.96):
+    if n == 0:
+        return (float("nan"), float("nan"))
+    p = successes / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return (max(0.0, c - h), min(1.0, c + h))
+
+
+def median(rows, key, only_success=False):
+    v = [r[key] for r in rows if (r.get("success") or not only_success) and isinstance(r.get(key), (int, float))
+         and not math.isnan(r[key])]
+    return statistics.median(v) if v else float("nan")
+
+
+def summary(rows, args):
+    lines = ["# Scenario benchmark", "",
+             "`./vsnav bench nav` (%s), rate factor %g, law %s. Success: GOAL_REACHED within 10 cm and 5 deg "
+             "of the goal by the ground truth, no collision. Intervals: Wilson 95 %%. Medians over all runs "
+             "(errors: over the successful runs)." % (time.strftime("%Y-%m-%d"), args.rate, args.law), "",
+             "| scenario | runs | success | 95 % CI | collisions | timeouts | final error median (cm) | "
+             "heading median (deg) | min clearance (m) | within d0 (%) | path (m) | time (s) | sign changes | "
+             "losses / recovered | re-detections | latency median (ms) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    names = []
+    for r in rows:
+        if r["scenario"] not in names:
+            names.append(r["scenario"])
+    allr = []
+    for name in names + ["all"]:
+        rs = [r for r in rows if r["scenario"] == name] if name != "all" else rows
+        n = len(rs)
+        ok = sum(1 for r in rs if r.get("success"))
+        lo, hi = wilson(ok, n)
+        clear = [r["min_clearance"] for r in rs if isinstance(r.get("min_clearance"), (int, float))]
+        lines.append("| %s | %d | %d/%d | %.0f-%.0f %% | %d | %d | %.1f | %.2f | %.3f | %.1f | %.2f | %.1f | %.0f | %d / %d | %d | %.1f |" % (
+            ("**all**" if name == "all" else name), n, ok, n, 100 * lo, 100 * hi,
+            sum(1 for r in rs if r.get("collision")), sum(1 for r in rs if r.get("timeout")),
+            100 * median(rs, "final_position_error", True), median(rs, "final_heading_error_deg", True),
+            min(clear) if clear else float("nan"), median(rs, "time_within_d0_pct"), median(rs, "path_length"),
+            median(rs, "time"), median(rs, "w_sign_changes"),
+            sum(r.get("target_losses", 0) for r in rs), sum(r.get("recoveries", 0) for r in rs),
+            sum(r.get("re_detections", 0) for r in rs), median(rs, "image_latency_median_ms")))
+    fails = [r for r in rows if not r.get("success")]
+    if fails:
+        lines += ["", "## Runs that did not succeed", ""]
+        for r in fails:
+            lines.append("- %s run %d (seed %d): %s%s, final error %.3f m / %.1f deg%s" % (
+                r["scenario"], r["run"], r["seed"], r.get("behaviour"), " (timeout)" if r.get("timeout") else "",
+                r.get("final_position_error", float("nan")), r.get("final_heading_error_deg", float("nan")),
+                (": " + r["failure"]) if r.get("failure") else ""))
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("scenarios", nargs="*", default=[os.path.join(ROOT, "vs_nav_sim", "scenarios")])
+    ap.add_argument("--runs", type=int, help="runs per scenario (default: the scenario's)")
+    ap.add_argument("--rate", type=float, default=1.0,
+                    help="sim rate factor (1.0: the nodes keep up on 2 cores; faster starves the camera chain)")
+    ap.add_argument("--law", default="IJP")
+    ap.add_argument("--out", default=os.path.join(ROOT, "results", "nav"))
+    ap.add_argument("--snapshots", help="camera snapshots at key moments into this directory")
+    ap.add_argument("--launch-arg", action="append", default=[], help="extra navigate.launch arg:=value")
+    args = ap.parse_args()
+    files = []
+    for p in args.scenarios:
+        if os.path.isdir(p):
+            files += sorted(os.path.join(p, f) for f in os.listdir(p) if f.endswith(".yaml"))
+        else:
+            files.append(p)
+    if not files:
+        sys.exit("nav_bench: no scenario files")
+    scenarios = [load_scenario(f) for f in files]
+    os.makedirs(args.out, exist_ok=True)
+    log_dir = os.path.join(args.out, "runs")
+    os.makedirs(log_dir, exist_ok=True)
+    rows = []
+    tmp = None
+    csv_path = os.path.join(args.out, "runs.csv")
+    with open(csv_path, "w", newline="") as f:
+        wr = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
+        wr.writeheader()
+        for i, s in enumerate(scenarios):
+            for k in range(args.runs or s["runs"]):
+                seed = k + 1000 * i
+                r = run_one(s, k, seed, args, tmp, log_dir)
+                rows.append(r)
+                wr.writerow({c: (round(r[c], 4) if isinstance(r.get(c), float) else r.get(c)) for c in COLUMNS})
+                f.flush()
+                print("nav_bench: %-14s run %2d: %-7s %s, error %.3f m %.1f deg, clearance %.3f m, %.0f s sim, %.0f s wall" % (
+                    s["name"], k, "ok" if r.get("success") else "FAILED", r.get("behaviour"),
+                    r.get("final_position_error", float("nan")), r.get("final_heading_error_deg", float("nan")),
+                    r.get("min_clearance", float("nan")), r.get("time", float("nan")), r["wall"]), flush=True)
+                # kept current, so that an interrupted benchmark still has its summary
+                open(os.path.join(args.out, "summary.md"), "w").write(summary(rows, args))
+    md = summary(rows, args)
+    open(os.path.join(args.out, "summary.md"), "w").write(md)
+    print(md)
+    print("nav_bench: wrote %s and %s" % (csv_path, os.path.join(args.out, "summary.md")))
+
+
+if __name__ == "__main__":
+    main()

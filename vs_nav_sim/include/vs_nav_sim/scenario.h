@@ -1,0 +1,36 @@
+// A navigation scenario (vs_nav_sim/README.md, "Scenarios"): a world, a start and a goal
+// pose, and how the scenario benchmark runs and randomizes it. No ROS.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "vs_nav_sim/types.h"
+#include "vs_nav_sim/world.h"
+
+namespace vs_nav_sim {
+
+struct ObstacleJitter {
+  int index = 0;
+  double dx = 0.0, dy = 0.0;  ///< m, uniform in [-d, d]
+};
+
+struct Scenario {
+  std::string file;        ///< absolute path of the scenario file
+  std::string world_file;  ///< absolute
+  Pose2D start;            ///< map; the file gives yaw in degrees
+  Pose2D goal;             ///< map; the reference image is rendered here
+  int runs = 10;
+  double timeout_s = 180.0;  ///< sim time
+  double start_dx = 0.0, start_dy = 0.0, start_dyaw = 0.0;  ///< randomize.start (m, m, rad)
+  std::vector<ObstacleJitter> obstacles;                    ///< randomize.obstacles
+};
+
+/// Reads and validates a scenario file: unknown keys are errors, `world` is relative to the
+/// scenario file. Throws WorldError naming the file and the field.
+Scenario loadScenario(const std::string& path);
+
+/// The scenario's world with the robot at the scenario's start.
+World scenarioWorld(const Scenario& s);
+
+}  // namespace vs_nav_sim

@@ -1,0 +1,408 @@
+#!/usr/bin/python3
+"""Watches one navigation run in the simulator and scores it against the ground truth.
+
+    rosrun vs_nav_sim nav_monitor.py --world W.yaml --goal X Y YAW_DEG [--timeout S]
+        [--out run.json] [--snapshots DIR] [--fault SENSOR@SECONDS ...]
+
+Subscribes to what the navigator, the tracker, the detector and the laser pipeline publish
+and to the simulator's ground truth (only this scorer and the tests may), and ends when the
+navigator reports GOAL_REACHED or FAILED, or after --timeout s of sim time. Writes a JSON
+document: the metrics of the scenario benchmark (vs_nav_sim/README.md, "Scenario
+benchmark"), the timeline of events, the true and estimated paths coloured by behaviour,
+the obstacle splines at key moments (in map, placed by the true pose of their scan) and,
+with --snapshots, the tracker's overlay (tracked corners green, estimated orange) at the
+key moments. --fault camera@20 silences the camera 20 s into the run (fault tests).
+Exit status 0 when the run succeeded (GOAL_REACHED within 10 cm and 5 deg by the truth,
+no collision), 1 otherwise.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+import threading
+
+import rospy
+import yaml
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import Image
+from vs_nav_msgs.msg import CollisionEvent, Detection, NavigatorState, ObstacleArray, Target
+from vs_nav_msgs.srv import SetSensorEnabled
+
+SUCCESS_POSITION = 0.10  # m
+SUCCESS_HEADING = 5.0    # deg
+TRACKING, ESTIMATED = 0, 1
+
+
+def yaw_of(q):
+    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+
+
+def wrap(a):
+    return math.remainder(a, 2 * math.pi)
+
+
+# ---- the world's true geometry (for the clearance) ------------------------------------
+def load_geometry(world_file):
+    """Rectangles (cx, cy, half_x, half_y, yaw) and circles (cx, cy, r) of every wall and
+    obstacle, and the robot's radius."""
+    w = yaml.safe_load(open(world_file))
+    rects, circles = [], []
+    for wall in w.get("walls", []) or []:
+        (x0, y0), (x1, y1) = wall["from"], wall["to"]
+        length = math.hypot(x1 - x0, y1 - y0)
+        rects.append(((x0 + x1) / 2, (y0 + y1) / 2, length / 2, wall.get("thickness", 0.1) / 2,
+                      math.atan2(y1 - y0, x1 - x0), "wall"))
+    for i, o in enumerate(w.get("obstacles", []) or []):
+        if o["type"] == "box":
+            rects.append((o["center"][0], o["center"][1], o["size"][0] / 2, o["size"][1] / 2,
+                          math.radians(o.get("yaw_deg", 0.0)), "obstacle[%d]" % i))
+        else:
+            circles.append((o["center"][0], o["center"][1], o["radius"], "obstacle[%d]" % i))
+    radius = (w.get("robot") or {}).get("radius", 0.25)
+    return w, rects, circles, radius
+
+
+def distance_to_geometry(x, y, rects, circles, obstacles_only=False):
+    best = float("inf")
+    for cx, cy, hx, hy, yaw, name in rects:
+        if obstacles_only and name == "wall":
+            continue
+        c, s = math.cos(yaw), math.sin(yaw)
+        lx, ly = c * (x - cx) + s * (y - cy), -s * (x - cx) + c * (y - cy)
+        dx, dy = max(abs(lx) - hx, 0.0), max(abs(ly) - hy, 0.0)
+        if abs(lx) <= hx and abs(ly) <= hy:
+            d = -min(hx - abs(lx), hy - abs(ly))
+        else:
+            d = math.hypot(dx, dy)
+        best = min(best, d)
+    for cx, cy, r, _ in circles:
+        best = min(best, math.hypot(x - cx, y - cy) - r)
+    return best
+
+
+class Monitor:
+    def __init__(self, world_file, goal, timeout, d0=0.5, snapshots=None, faults=()):
+        self.world, self.rects, self.circles, self.radius = load_geometry(world_file)
+        self.goal = goal  # x, y, yaw (rad)
+        self.timeout = timeout
+        self.d0 = d0
+        self.snap_dir = snapshots
+        self.faults = list(faults)  # (sensor, t)
+        self.lock = threading.Lock()
+        self.gt = []          # (t, x, y, yaw)
+        self.est = []         # (t, x, y, yaw) odom pose placed at the start pose in map
+        self.states = []      # (t, behaviour, v, w, lambda, latency)
+        self.events = []      # (t, kind, text)
+        self.collisions = []
+        self.splines = []     # (t, label, [[x, y], ...] per obstacle) in map
+        self.snapshots = []   # (t, label, file)
+        self.detections_found = 0
+        self.last_state = None
+        self.last_target_status = None
+        self.target_losses = 0
+        self.recoveries = 0
+        self.lost_since = None
+        self.start = None     # the world's start pose (map), odometry starts there at zero
+        rs = (self.world.get("robot") or {}).get("start", [0, 0, 0])
+        self.start = (rs[0], rs[1], math.radians(rs[2]))
+        self.pending_spline = None
+        self.pending_snapshot = None
+        self.last_overlay = None
+        self.t0 = None
+        self.done_at = None
+
+    # ---- callbacks -----------------------------------------------------------------
+    def on_gt(self, m):
+        p = m.pose.pose
+        with self.lock:
+            self.gt.append((m.header.stamp.to_sec(), p.position.x, p.position.y, yaw_of(p.orientation)))
+
+    def on_odom(self, m):
+        p = m.pose.pose
+        sx, sy, sth = self.start
+        x, y, th = p.position.x, p.position.y, yaw_of(p.orientation)
+        c, s = math.cos(sth), math.sin(sth)
+        with self.lock:
+            self.est.append((m.header.stamp.to_sec(), sx + c * x - s * y, sy + s * x + c * y, wrap(sth + th)))
+
+    def on_collision(self, m):
+        with self.lock:
+            self.collisions.append(m.object)
+            self.event(m.header.stamp.to_sec(), "collision", "collision with %s" % m.object)
+
+    def on_detection(self, m):
+        if m.found:
+            with self.lock:
+                self.detections_found += 1
+                t = m.header.stamp.to_sec()
+                self.event(t, "detected" if self.detections_found == 1 else "re-detected",
+                           "poster %s (%d inliers of %d matches, %.0f ms)" % (
+                               "detected" if self.detections_found == 1 else "re-detected", m.inliers, m.matches,
+                               m.ms_total))
+                self.key_moment(t, "detected" if self.detections_found == 1 else "re-detected")
+
+    def on_target(self, m):
+        with self.lock:
+            t = m.header.stamp.to_sec()
+            prev = self.last_target_status
+            self.last_target_status = m.status
+            if self.done_at is not None or prev is None or prev == m.status:
+                return
+            if prev == TRACKING:
+                self.target_losses += 1
+                self.lost_since = t
+                self.event(t, "poster lost", "poster lost (%s)%s" % (
+                    m.reason or "not tracked", ", estimated from the motion" if m.status == ESTIMATED else ""))
+                self.key_moment(t, "poster lost")
+            elif m.status == TRACKING and self.lost_since is not None:
+                self.recoveries += 1
+                self.event(t, "poster re-acquired", "poster re-acquired after %.1f s" % (t - self.lost_since))
+                self.lost_since = None
+                self.key_moment(t, "re-acquired")
+
+    def on_obstacles(self, m):
+        with self.lock:
+            if self.pending_spline is None or not self.gt:
+                return
+            label = self.pending_spline
+            self.pending_spline = None
+            _, gx, gy, gth = self.gt[-1]
+            c, s = math.cos(gth), math.sin(gth)
+            curves = []
+            for o in m.obstacles:
+                pts = [[gx + c * p.x - s * p.y, gy + s * p.x + c * p.y] for p in o.curve]
+                if len(pts) >= 2:
+                    curves.append(pts)
+            self.splines.append((m.header.stamp.to_sec(), label, curves))
+
+    def on_overlay(self, m):
+        with self.lock:
+            self.last_overlay = m
+            if self.pending_snapshot is None:
+                return
+            label = self.pending_snapshot
+            self.pending_snapshot = None
+        self.save_snapshot(m, label)
+
+    def on_state(self, m):
+        with self.lock:
+            t = m.header.stamp.to_sec()
+            if self.t0 is None:
+                self.t0 = t
+            prev = self.last_state
+            self.last_state = m
+            self.states.append((t, m.behaviour, m.cmd.linear.x, m.cmd.angular.z, getattr(m, "lambda_", 0.0),
+                                m.image_latency, m.missing))
+            if m.last_transition and (prev is None or prev.last_transition != m.last_transition):
+                self.event(m.last_transition_time or t, "transition", m.last_transition)
+                to = m.last_transition.split(" -> ")[1].split(":")[0] if " -> " in m.last_transition else ""
+                if to in ("COLLISION_AVOIDANCE", "GOAL_REACHED", "TARGET_REACQUISITION", "FAILED") or (
+                        prev is not None and prev.behaviour == "COLLISION_AVOIDANCE"):
+                    label = {"COLLISION_AVOIDANCE": "avoidance began", "GOAL_REACHED": "goal reached",
+                             "TARGET_REACQUISITION": "reacquisition", "FAILED": "failed"}.get(to, "avoidance ended")
+                    self.key_moment(t, label)
+            if prev is not None and prev.missing != m.missing and m.missing:
+                self.event(t, "missing", "stopped: missing %s" % m.missing)
+            if m.behaviour in ("GOAL_REACHED", "FAILED") and self.done_at is None:
+                self.done_at = t
+
+    # ---- helpers (lock held) -------------------------------------------------------
+    def event(self, t, kind, text):
+        self.events.append((t, kind, text))
+
+    def key_moment(self, t, label):
+        self.pending_spline = label
+        if self.snap_dir:
+            self.pending_snapshot = label
+
+    def save_snapshot(self, m, label):
+        try:
+            import numpy as np
+            import cv2  # noqa: F401 (python3-opencv comes with cv_bridge)
+        except ImportError:
+            return
+        if m.encoding not in ("bgr8", "rgb8", "mono8"):
+            return
+        ch = 1 if m.encoding == "mono8" else 3
+        img = np.frombuffer(m.data, dtype=np.uint8).reshape(m.height, m.width, ch)
+        if m.encoding == "rgb8":
+            img = img[:, :, ::-1]
+        import cv2
+        n = len(self.snapshots) + 1
+        name = "camera_%02d_%s.png" % (n, label.replace(" ", "_").replace("-", "_"))
+        cv2.putText(img, "t = %.1f s: %s" % (m.header.stamp.to_sec() - (self.t0 or 0), label), (10, 25),
+                    cv2.FONT_HERSHEY_SIMPLEX, 0.7, (255, 255, 255), 2, cv2.LINE_AA)
+        cv2.imwrite(os.path.join(self.snap_dir, name), img)
+        with self.lock:
+            self.snapshots.append((m.header.stamp.to_sec(), label, name))
+
+    # ---- the run ---------------------------------------------------------------------
+    def run(self):
+        rospy.Subscriber("/ground_truth/odom", Odometry, self.on_gt, queue_size=50)
+        rospy.Subscriber("/odom", Odometry, self.on_odom, queue_size=50)
+        rospy.Subscriber("/simulator/collision", CollisionEvent, self.on_collision, queue_size=10)
+        rospy.Subscriber("/navigator/state", NavigatorState, self.on_state, queue_size=50)
+        rospy.Subscriber("/target", Target, self.on_target, queue_size=50)
+        rospy.Subscriber("/detection", Detection, self.on_detection, queue_size=10)
+        rospy.Subscriber("/obstacles", ObstacleArray, self.on_obstacles, queue_size=2)
+        if self.snap_dir:
+            os.makedirs(self.snap_dir, exist_ok=True)
+            rospy.Subscriber("/target/overlay", Image, self.on_overlay, queue_size=2, buff_size=2 ** 24)
+        try:
+            while not rospy.is_shutdown() and rospy.Time.now().to_sec() == 0.0:
+                rospy.sleep(0.05)
+        except rospy.ROSInterruptException:
+            pass
+        begin = rospy.Time.now().to_sec()
+        faults = sorted(self.faults, key=lambda f: f[1])
+        while not rospy.is_shutdown():
+            now = rospy.Time.now().to_sec()
+            while faults and now - begin >= faults[0][1]:
+                sensor, at = faults.pop(0)
+                try:
+                    rospy.wait_for_service("/simulator/set_sensor_enabled", 5.0)
+                    r = rospy.ServiceProxy("/simulator/set_sensor_enabled", SetSensorEnabled)(sensor, False)
+                    with self.lock:
+                        self.event(now, "fault", "fault injected: %s silent (%s)" % (sensor, r.message))
+                except (rospy.ROSException, rospy.ServiceException) as e:
+                    with self.lock:
+                        self.event(now, "fault", "fault injection failed: %s" % e)
+            if self.done_at is not None or now - begin > self.timeout:
+                break
+            try:
+                rospy.sleep(0.1)
+            except rospy.ROSInterruptException:
+                break
+        try:
+            rospy.sleep(1.0)  # the final state, still stopped
+        except rospy.ROSInterruptException:
+            pass
+        return self.result(begin)
+
+    def result(self, begin):
+        with self.lock:
+            gt = list(self.gt)
+            states = list(self.states)
+            last = self.last_state
+        r = {"world": self.world.get("name"), "goal": [self.goal[0], self.goal[1], math.degrees(self.goal[2])]}
+        behaviour = last.behaviour if last else "NO_NAVIGATOR"
+        r["behaviour"] = behaviour
+        r["failure"] = last.failure if last else "the navigator never published its state"
+        r["timeout"] = self.done_at is None
+        r["collision"] = len(self.collisions) > 0
+        r["collisions"] = self.collisions
+        if gt:
+            _, x, y, th = gt[-1]
+            r["final_position_error"] = math.hypot(x - self.goal[0], y - self.goal[1])
+            r["final_heading_error_deg"] = abs(math.degrees(wrap(th - self.goal[2])))
+        else:
+            r["final_position_error"] = r["final_heading_error_deg"] = float("nan")
+        r["success"] = (behaviour == "GOAL_REACHED" and not r["collision"] and
+                        r["final_position_error"] <= SUCCESS_POSITION and
+                        r["final_heading_error_deg"] <= SUCCESS_HEADING)
+        # clearance to the true geometry, the disc's (centre distance - radius)
+        clear, within, path = float("inf"), 0, 0.0
+        end = self.done_at if self.done_at is not None else float("inf")
+        run_gt = [g for g in gt if g[0] <= end]
+        for i, (t, x, y, _) in enumerate(run_gt):
+            d = distance_to_geometry(x, y, self.rects, self.circles)
+            clear = min(clear, d - self.radius)
+            if distance_to_geometry(x, y, self.rects, self.circles, obstacles_only=True) < self.d0:
+                within += 1
+            if i:
+                path += math.hypot(x - run_gt[i - 1][1], y - run_gt[i - 1][2])
+        r["min_clearance"] = clear if run_gt else float("nan")
+        r["time_within_d0_pct"] = 100.0 * within / len(run_gt) if run_gt else float("nan")
+        r["path_length"] = path
+        r["time"] = (self.done_at if self.done_at is not None else (states[-1][0] if states else begin)) - begin
+        run_states = [s for s in states if s[0] <= end]
+        ws = [s[3] for s in run_states]
+        r["mean_abs_dw"] = sum(abs(b - a) for a, b in zip(ws, ws[1:])) / max(1, len(ws) - 1)
+        signs, last_sign = 0, 0
+        for w in ws:
+            sgn = 1 if w > 0.02 else (-1 if w < -0.02 else 0)
+            if sgn and last_sign and sgn != last_sign:
+                signs += 1
+            if sgn:
+                last_sign = sgn
+        r["w_sign_changes"] = signs
+        lam = [s[4] for s in run_states]
+        r["lambda_switches"] = sum(1 for a, b in zip(lam, lam[1:]) if (a < 0.5) != (b < 0.5))
+        lat = sorted(s[5] for s in run_states if s[5] >= 0)
+        r["image_latency_median_ms"] = 1000 * lat[len(lat) // 2] if lat else float("nan")
+        r["image_latency_p95_ms"] = 1000 * lat[int(0.95 * (len(lat) - 1))] if lat else float("nan")
+        r["target_losses"] = self.target_losses
+        r["recoveries"] = self.recoveries
+        r["re_detections"] = max(0, self.detections_found - 1)
+        r["events"] = [{"t": round(t - begin, 2), "kind": k, "text": x} for t, k, x in sorted(self.events)]
+        r["stop_after_fault_s"] = self.stop_after_fault(begin, gt)
+        # paths, thinned to 10 Hz, with the behaviour
+        def behaviour_at(t):
+            b = "OBJECT_RECOGNITION"
+            for s in states:
+                if s[0] > t:
+                    break
+                b = s[1]
+            return b
+        def thin(samples):
+            out, last_t = [], -1e9
+            for s in samples:
+                if s[0] - last_t >= 0.1:
+                    out.append([round(s[0] - begin, 2), round(s[1], 4), round(s[2], 4), round(s[3], 4)])
+                    last_t = s[0]
+            return out
+        r["gt_path"] = [p + [behaviour_at(p[0] + begin)] for p in thin(gt)]
+        r["est_path"] = thin(self.est)
+        r["splines"] = [{"t": round(t - begin, 2), "label": l, "curves": c} for t, l, c in self.splines]
+        r["snapshots"] = [{"t": round(t - begin, 2), "label": l, "file": f} for t, l, f in self.snapshots]
+        return r
+
+    def stop_after_fault(self, begin, gt):
+        """s from the first injected fault until the robot's true speed stayed below 1 cm/s."""
+        faults = [e for e in self.events if e[1] == "fault"]
+        if not faults:
+            return None
+        tf = faults[0][0]
+        after = [g for g in gt if g[0] >= tf]
+        for i in range(1, len(after)):
+            t, x, y, _ = after[i]
+            moving_later = any(math.hypot(b[1] - a[1], b[2] - a[2]) / max(1e-6, b[0] - a[0]) > 0.01
+                               for a, b in zip(after[i:], after[i + 1:]))
+            if not moving_later:
+                return round(t - tf, 3)
+        return None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--world", required=True)
+    ap.add_argument("--goal", nargs=3, type=float, required=True, metavar=("X", "Y", "YAW_DEG"))
+    ap.add_argument("--timeout", type=float, default=180.0, help="s of sim time")
+    ap.add_argument("--d0", type=float, default=0.5, help="m, the envelope distance (time within d0)")
+    ap.add_argument("--out", help="JSON result file")
+    ap.add_argument("--snapshots", help="directory for camera snapshots at key moments")
+    ap.add_argument("--fault", action="append", default=[], help="SENSOR@SECONDS: silence a sensor")
+    args = ap.parse_args(rospy.myargv()[1:])
+    faults = []
+    for f in args.fault:
+        sensor, _, at = f.partition("@")
+        faults.append((sensor, float(at)))
+    # the scorer may start before the launch file sets /use_sim_time: rospy reads it once
+    import rosgraph
+    rosgraph.Master("/nav_monitor").setParam("/use_sim_time", True)
+    rospy.init_node("nav_monitor", anonymous=True, disable_signals=False)
+    m = Monitor(args.world, (args.goal[0], args.goal[1], math.radians(args.goal[2])), args.timeout, args.d0,
+                args.snapshots, faults)
+    r = m.run()
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump(r, f, indent=1, allow_nan=True)
+    print("nav_monitor: %s%s, final error %.3f m %.2f deg, %d collisions, %.1f s" % (
+        r["behaviour"], " (timeout)" if r["timeout"] else "", r["final_position_error"],
+        r["final_heading_error_deg"], len(r["collisions"]), r["time"]))
+    sys.exit(0 if r["success"] else 1)
+
+
+if __name__ == "__main__":
+    main()

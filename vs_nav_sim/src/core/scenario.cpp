@@ -1,0 +1,95 @@
+#include "vs_nav_sim/scenario.h"
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include <yaml-cpp/yaml.h>
+
+namespace vs_nav_sim {
+namespace fs = std::filesystem;
+
+namespace {
+
+Pose2D pose3(const YAML::Node& n, const std::string& where) {
+  if (!n || !n.IsSequence() || n.size() != 3) throw WorldError(where + ": must be [x, y, yaw_deg]");
+  Pose2D p{n[0].as<double>(), n[1].as<double>(), n[2].as<double>() * M_PI / 180.0};
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta)) throw WorldError(where + ": not finite");
+  return p;
+}
+
+double nonNegative(const YAML::Node& n, const char* key, const std::string& where) {
+  if (!n[key]) return 0.0;
+  const double v = n[key].as<double>();
+  if (!(v >= 0)) throw WorldError(where + "." + key + ": must be >= 0");
+  return v;
+}
+
+void onlyKeys(const YAML::Node& n, const std::set<std::string>& keys, const std::string& where) {
+  for (const auto& kv : n) {
+    const auto k = kv.first.as<std::string>();
+    if (!keys.count(k)) throw WorldError(where + ": unknown key '" + k + "'");
+  }
+}
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw WorldError(path + ": " + e.what());
+  }
+  if (!root.IsMap()) throw WorldError(path + ": a scenario is a YAML mapping");
+  Scenario s;
+  s.file = fs::absolute(path).lexically_normal().string();
+  try {
+    onlyKeys(root, {"name", "description", "world", "start", "goal", "runs", "timeout_s", "randomize", "faults"}, path);
+    if (!root["world"]) throw WorldError(path + ": 'world' is required");
+    fs::path w(root["world"].as<std::string>());
+    if (w.is_relative()) w = fs::path(s.file).parent_path() / w;
+    s.world_file = w.lexically_normal().string();
+    s.start = pose3(root["start"], path + ": start");
+    s.goal = pose3(root["goal"], path + ": goal");
+    if (root["runs"]) s.runs = root["runs"].as<int>();
+    if (s.runs < 1) throw WorldError(path + ": runs must be >= 1");
+    if (root["timeout_s"]) s.timeout_s = root["timeout_s"].as<double>();
+    if (!(s.timeout_s > 0)) throw WorldError(path + ": timeout_s must be > 0");
+    if (const auto r = root["randomize"]) {
+      onlyKeys(r, {"start", "obstacles"}, path + ": randomize");
+      if (const auto st = r["start"]) {
+        onlyKeys(st, {"dx", "dy", "dyaw_deg"}, path + ": randomize.start");
+        s.start_dx = nonNegative(st, "dx", path + ": randomize.start");
+        s.start_dy = nonNegative(st, "dy", path + ": randomize.start");
+        s.start_dyaw = nonNegative(st, "dyaw_deg", path + ": randomize.start") * M_PI / 180.0;
+      }
+      if (const auto obs = r["obstacles"]) {
+        for (std::size_t i = 0; i < obs.size(); ++i) {
+          const std::string where = path + ": randomize.obstacles[" + std::to_string(i) + "]";
+          onlyKeys(obs[i], {"index", "dx", "dy"}, where);
+          ObstacleJitter j;
+          j.index = obs[i]["index"].as<int>();
+          j.dx = nonNegative(obs[i], "dx", where);
+          j.dy = nonNegative(obs[i], "dy", where);
+          s.obstacles.push_back(j);
+        }
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    throw WorldError(path + ": " + e.what());
+  }
+  return s;
+}
+
+World scenarioWorld(const Scenario& s) {
+  World w = loadWorld(s.world_file);
+  for (const auto& j : s.obstacles)
+    if (j.index < 0 || j.index >= static_cast<int>(w.obstacles.size()))
+      throw WorldError(s.file + ": randomize.obstacles: index " + std::to_string(j.index) + " but the world has " +
+                       std::to_string(w.obstacles.size()) + " obstacles");
+  w.robot.start = s.start;
+  return w;
+}
+
+}  // namespace vs_nav_sim

@@ -1,0 +1,93 @@
+#!/usr/bin/python3
+"""A whole navigation run in the simulator, scored by nav_monitor against the ground truth.
+
+Private parameters: scenario (file), expect (success | failed | stop), fault (SENSOR@S,
+optional), need_avoidance, need_recovery (bool), stop_reason (text the navigator must give
+when expect is stop or failed).
+  success: GOAL_REACHED within 10 cm and 5 deg by the truth, no collision, every behaviour
+           change with a cause, the robot stopped at the end;
+  stop:    after the fault the navigator commands zero within 0.5 s saying what is missing,
+           and the robot stands still within 0.5 s plus its braking time;
+  failed:  FAILED with the cause, the robot stopped, nothing hit.
+"""
+import math
+import os
+import sys
+import unittest
+
+import rospkg
+import rospy
+import rostest
+import yaml
+
+sys.path.insert(0, os.path.join(rospkg.RosPack().get_path("vs_nav_sim"), "scripts"))
+from nav_monitor import Monitor  # noqa: E402
+
+MAX_ACC_V = 1.0  # m/s^2, the simulator's and the navigator's braking (config defaults)
+
+
+class Scenario(unittest.TestCase):
+    def test_scenario(self):
+        rospy.init_node("test_scenario")
+        path = rospy.get_param("~scenario")
+        expect = rospy.get_param("~expect", "success")
+        fault = rospy.get_param("~fault", "")
+        sc = yaml.safe_load(open(path))
+        world = os.path.normpath(os.path.join(os.path.dirname(path), sc["world"]))
+        gx, gy, gyaw = sc["goal"]
+        faults = []
+        timeout = sc.get("timeout_s", 180)
+        if fault:
+            sensor, _, at = fault.partition("@")
+            faults.append((sensor, float(at)))
+            timeout = float(at) + 4.0
+        m = Monitor(world, (gx, gy, math.radians(gyaw)), timeout, faults=faults)
+        r = m.run()
+        timeline = "\n".join("  %7.2f %s" % (e["t"], e["text"]) for e in r["events"])
+        rospy.loginfo("%s: %s, final error %.3f m %.2f deg, clearance %.3f m\n%s", os.path.basename(path),
+                      r["behaviour"], r["final_position_error"], r["final_heading_error_deg"], r["min_clearance"],
+                      timeline)
+        self.assertFalse(r["collision"], "collided with %s\n%s" % (r["collisions"], timeline))
+        for e in r["events"]:
+            if e["kind"] == "transition":
+                self.assertRegex(e["text"], r"^[A-Z_]+ -> [A-Z_]+: .+")
+        last = m.last_state
+        self.assertIsNotNone(last, "no navigator state")
+        if expect == "success":
+            self.assertEqual(r["behaviour"], "GOAL_REACHED", "%s\n%s" % (r["failure"], timeline))
+            self.assertLess(r["final_position_error"], 0.10, timeline)
+            self.assertLess(r["final_heading_error_deg"], 5.0, timeline)
+            self.assertTrue(r["success"])
+            self.assertEqual(last.cmd.linear.x, 0.0)
+            if rospy.get_param("~need_avoidance", False):
+                self.assertTrue(any("-> COLLISION_AVOIDANCE" in e["text"] for e in r["events"]), timeline)
+            if rospy.get_param("~need_recovery", False):
+                self.assertGreaterEqual(r["target_losses"], 1, "the poster was never lost\n" + timeline)
+                self.assertEqual(r["recoveries"], r["target_losses"], "a loss was not recovered\n" + timeline)
+        elif expect == "stop":
+            reason = rospy.get_param("~stop_reason")
+            fault_t = next(e["t"] for e in r["events"] if e["kind"] == "fault")
+            stops = [e for e in r["events"] if e["kind"] == "missing" and reason in e["text"] and e["t"] >= fault_t]
+            self.assertTrue(stops, "the navigator never said '%s' was missing\n%s" % (reason, timeline))
+            self.assertLessEqual(stops[0]["t"] - fault_t, 0.5, timeline)
+            self.assertIn(reason, last.missing)
+            self.assertEqual(last.cmd.linear.x, 0.0)
+            self.assertEqual(last.cmd.angular.z, 0.0)
+            # standing still: 0.5 s to notice, then braking from the speed it had
+            still = r["stop_after_fault_s"]
+            self.assertIsNotNone(still, "the robot kept moving\n" + timeline)
+            self.assertLessEqual(still, 0.5 + 0.7 / MAX_ACC_V + 0.1, timeline)
+            rospy.loginfo("fault %s: stop commanded after %.2f s, standing still after %.2f s", fault,
+                          stops[0]["t"] - fault_t, still)
+        elif expect == "failed":
+            self.assertEqual(r["behaviour"], "FAILED", timeline)
+            self.assertIn(rospy.get_param("~stop_reason"), r["failure"], timeline)
+            self.assertEqual(last.cmd.linear.x, 0.0)
+            self.assertEqual(last.cmd.angular.z, 0.0)
+            self.assertLess(r["path_length"], 0.05, "a failed search must not drive anywhere\n" + timeline)
+        else:
+            self.fail("unknown ~expect '%s'" % expect)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("vs_nav_sim", "scenario", Scenario)
