@@ -35,7 +35,7 @@ positioning:                # ending at the goal pose
   max_backup_lateral: 0.1   # [m] arriving farther beside the goal: the four steps
   lambda: 0.8               # [1/s] four_step: rotation gain
   k_line: 2.0               # [1/m] four_step: (2.11) gain of step 4
-  lateral_tolerance: 0.03   # [m] four_step: skip steps 1-2 below
+  lateral_tolerance: 0.03   # [m] four_step: skip steps 1-2 below; both: below it, once the manoeuvres are spent, the positioning ends (settled)
   rotation_tolerance: 0.02  # [rad] four_step: end of a rotation step
   position_tolerance: 0.01  # [m] goal reached
   heading_tolerance: 0.01   # [rad] goal reached

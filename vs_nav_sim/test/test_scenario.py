@@ -23,7 +23,7 @@ import yaml
 sys.path.insert(0, os.path.join(rospkg.RosPack().get_path("vs_nav_sim"), "scripts"))
 from nav_monitor import Monitor  # noqa: E402
 
-MAX_ACC_V = 1.0  # m/s^2, the simulator's and the navigator's braking (config defaults)
+MAX_ACC_V = 0.8  # m/s^2, the navigator's braking (safety/acc_v; the simulator's base allows 1.0)
 
 
 class Scenario(unittest.TestCase):
