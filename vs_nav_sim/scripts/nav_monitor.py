@@ -98,6 +98,8 @@ class Monitor:
         self.splines = []     # (t, label, [[x, y], ...] per obstacle) in map
         self.snapshots = []   # (t, label, file)
         self.detections_found = 0
+        self.re_detections = 0
+        self.redetected_this_loss = False
         self.last_state = None
         self.last_target_status = None
         self.target_losses = 0
@@ -132,15 +134,25 @@ class Monitor:
             self.event(m.header.stamp.to_sec(), "collision", "collision with %s" % m.object)
 
     def on_detection(self, m):
-        if m.found:
-            with self.lock:
-                self.detections_found += 1
-                t = m.header.stamp.to_sec()
-                self.event(t, "detected" if self.detections_found == 1 else "re-detected",
-                           "poster %s (%d inliers of %d matches, %.0f ms)" % (
-                               "detected" if self.detections_found == 1 else "re-detected", m.inliers, m.matches,
-                               m.ms_total))
-                self.key_moment(t, "detected" if self.detections_found == 1 else "re-detected")
+        # the first detection, and the first one after each loss (a re-detection); the
+        # detections the tracker asks for while it still tracks are not events
+        if not m.found:
+            return
+        with self.lock:
+            t = m.header.stamp.to_sec()
+            first = self.detections_found == 0 and self.last_target_status != TRACKING
+            again = self.lost_since is not None and t > self.lost_since + 0.05 and not self.redetected_this_loss
+            if not (first or again):
+                return
+            if first:
+                self.detections_found = 1
+            else:
+                self.re_detections += 1
+                self.redetected_this_loss = True
+            kind = "detected" if first else "re-detected"
+            self.event(t, kind, "poster %s (%d inliers of %d matches, %.0f ms)" % (kind, m.inliers, m.matches,
+                                                                                   m.ms_total))
+            self.key_moment(t, kind)
 
     def on_target(self, m):
         with self.lock:
@@ -152,6 +164,7 @@ class Monitor:
             if prev == TRACKING:
                 self.target_losses += 1
                 self.lost_since = t
+                self.redetected_this_loss = False
                 self.event(t, "poster lost", "poster lost (%s)%s" % (
                     m.reason or "not tracked", ", estimated from the motion" if m.status == ESTIMATED else ""))
                 self.key_moment(t, "poster lost")
@@ -202,7 +215,7 @@ class Monitor:
                     label = {"COLLISION_AVOIDANCE": "avoidance began", "GOAL_REACHED": "goal reached",
                              "TARGET_REACQUISITION": "reacquisition", "FAILED": "failed"}.get(to, "avoidance ended")
                     self.key_moment(t, label)
-            if prev is not None and prev.missing != m.missing and m.missing:
+            if prev is not None and prev.missing != m.missing and m.missing and t - self.t0 > 2.0:
                 self.event(t, "missing", "stopped: missing %s" % m.missing)
             if m.behaviour in ("GOAL_REACHED", "FAILED") and self.done_at is None:
                 self.done_at = t
@@ -231,8 +244,9 @@ class Monitor:
         import cv2
         n = len(self.snapshots) + 1
         name = "camera_%02d_%s.png" % (n, label.replace(" ", "_").replace("-", "_"))
-        cv2.putText(img, "t = %.1f s: %s" % (m.header.stamp.to_sec() - (self.t0 or 0), label), (10, 25),
-                    cv2.FONT_HERSHEY_SIMPLEX, 0.7, (255, 255, 255), 2, cv2.LINE_AA)
+        img = np.ascontiguousarray(img)
+        cv2.putText(img, "t = %.1f s: %s" % (m.header.stamp.to_sec() - (self.t0 or 0), label), (10, m.height - 14),
+                    cv2.FONT_HERSHEY_SIMPLEX, 0.7, (255, 255, 255), 2, cv2.LINE_AA)  # bottom left: the overlay writes top left
         cv2.imwrite(os.path.join(self.snap_dir, name), img)
         with self.lock:
             self.snapshots.append((m.header.stamp.to_sec(), label, name))
@@ -334,7 +348,7 @@ class Monitor:
         r["image_latency_p95_ms"] = 1000 * lat[int(0.95 * (len(lat) - 1))] if lat else float("nan")
         r["target_losses"] = self.target_losses
         r["recoveries"] = self.recoveries
-        r["re_detections"] = max(0, self.detections_found - 1)
+        r["re_detections"] = self.re_detections
         r["events"] = [{"t": round(t - begin, 2), "kind": k, "text": x} for t, k, x in sorted(self.events)]
         r["stop_after_fault_s"] = self.stop_after_fault(begin, gt)
         # paths, thinned to 10 Hz, with the behaviour
