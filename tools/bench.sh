@@ -10,6 +10,9 @@
 #   control    the navigator in the closed-loop kinematic harness over hundreds of random
 #              start poses and obstacle placements: success, collisions, final errors,
 #              clearance, path length, smoothness, us per control cycle
+#   spherical  spherical IBVS (§3.6): the Appendix C camera cases, conventional vs modified
+#              frame, the mobile-robot laws and the switching scheme; CSVs into
+#              results/spherical/, plots into docs/img/sibvs_*.png
 #   nav        the scenario benchmark: every run of every scenario (default: all in
 #              vs_nav_sim/scenarios/) through navigate.launch, scored against the ground
 #              truth into results/nav/ (runs.csv, summary.md); nav [SCENARIO|DIR...] [--runs N]
@@ -43,12 +46,17 @@ case "$what" in
     shift
     "$BIN/vs_nav_control/bench_control" "$@"
     ;;
+  spherical)
+    mkdir -p "$ROOT/results/spherical"
+    "$BIN/vs_nav_control/spherical_cases" "$ROOT/results/spherical"
+    /usr/bin/python3 "$ROOT/tools/plot_spherical.py" "$ROOT/results/spherical" "$ROOT/docs/img"
+    ;;
   nav)
     shift
     /usr/bin/python3 "$ROOT/tools/nav_bench.py" "$@"
     ;;
   ""|-h|--help)
-    echo "usage: ./vsnav bench {sim|obstacles|perception|control|nav}"; exit 2 ;;
+    echo "usage: ./vsnav bench {sim|obstacles|perception|control|spherical|nav}"; exit 2 ;;
   *)
-    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception, control, nav)" >&2; exit 2 ;;
+    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception, control, spherical, nav)" >&2; exit 2 ;;
 esac

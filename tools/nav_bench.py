@@ -113,8 +113,21 @@ def run_one(s, k, seed, args, tmp, log_dir):
         cmd += ["--snapshots", args.snapshots]
     for f in s.get("faults", []) or []:
         cmd += ["--fault", f]
+    if os.path.exists(out):
+        os.remove(out)  # never report an earlier invocation's run
     mon = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT)
-    time.sleep(1.5)
+    # the scorer has subscribed when it says so (it sets /nav_monitor_ready)
+    import rosgraph
+    master_api = rosgraph.Master("/nav_bench", master_uri=env["ROS_MASTER_URI"])
+    for _ in range(300):
+        try:
+            if master_api.hasParam("/nav_monitor_ready"):
+                break
+        except Exception:  # noqa: BLE001 (the master is still starting)
+            pass
+        if mon.poll() is not None:
+            break
+        time.sleep(0.1)
     launch = subprocess.Popen(
         ["roslaunch", "-p", str(port), "vs_nav_sim", "navigate.launch", "world:=" + world,
          "goal:=[%f, %f, %f]" % (gx, gy, math.radians(gyaw)), "rate_factor:=%g" % args.rate,
@@ -153,12 +166,15 @@ def run_one(s, k, seed, args, tmp, log_dir):
         log.close()
     wall = time.time() - t0
     if not os.path.exists(out):
-        return {"scenario": s["name"], "run": k, "seed": seed, "success": False, "collision": False, "timeout": True,
-                "behaviour": "NO_RESULT", "failure": "the monitor wrote nothing (see the log)", "wall": wall}
+        r = {"scenario": s["name"], "run": k, "seed": seed, "success": False, "collision": False, "timeout": False,
+             "behaviour": "NO_RESULT", "failure": "the monitor wrote nothing (see the log)", "wall": wall}
+        json.dump(r, open(out, "w"), indent=1)
+        return r
     r = json.load(open(out))
     r.update(scenario=s["name"], run=k, seed=seed, wall=wall, world_file=world)
     if died:
         r["success"] = False
+        r["timeout"] = False
         r["failure"] = "a required node died (see %s)" % log.name
     json.dump(r, open(out, "w"), indent=1)
     return r
@@ -199,7 +215,8 @@ def summary(rows, args):
         n = len(rs)
         ok = sum(1 for r in rs if r.get("success"))
         lo, hi = wilson(ok, n)
-        clear = [r["min_clearance"] for r in rs if isinstance(r.get("min_clearance"), (int, float))]
+        clear = [r["min_clearance"] for r in rs
+                 if isinstance(r.get("min_clearance"), (int, float)) and math.isfinite(r["min_clearance"])]
         lines.append("| %s | %d | %d/%d | %.0f-%.0f %% | %d | %d | %.1f | %.2f | %.3f | %.1f | %.2f | %.1f | %.0f | %d / %d | %d | %.1f |" % (
             ("**all**" if name == "all" else name), n, ok, n, 100 * lo, 100 * hi,
             sum(1 for r in rs if r.get("collision")), sum(1 for r in rs if r.get("timeout")),
@@ -229,6 +246,8 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "nav"))
     ap.add_argument("--snapshots", help="camera snapshots at key moments into this directory")
     ap.add_argument("--launch-arg", action="append", default=[], help="extra navigate.launch arg:=value")
+    ap.add_argument("--only", action="append", default=[], metavar="SCENARIO:RUN",
+                    help="run only these runs (same seeds), then rebuild runs.csv and summary.md from every run in OUT")
     args = ap.parse_args()
     files = []
     for p in args.scenarios:
@@ -245,6 +264,31 @@ def main():
     rows = []
     tmp = None
     csv_path = os.path.join(args.out, "runs.csv")
+    only = {(o.split(":")[0], int(o.split(":")[1])) for o in args.only}
+    if only:
+        # re-run some runs (a run disturbed from outside), then everything from the JSONs
+        for i, s in enumerate(scenarios):
+            for k in range(args.runs or s["runs"]):
+                if (s["name"], k) in only:
+                    r = run_one(s, k, k + 1000 * i, args, tmp, log_dir)
+                    print("nav_bench: %-14s run %2d re-run: %s %s" % (s["name"], k, "ok" if r.get("success") else "FAILED",
+                                                                  r.get("behaviour")), flush=True)
+        order = {s["name"]: i for i, s in enumerate(scenarios)}
+        for f in sorted(os.listdir(log_dir)):
+            if f.endswith(".json"):
+                r = json.load(open(os.path.join(log_dir, f)))
+                if r.get("scenario") in order and r.get("run", 0) < (args.runs or scenarios[order[r["scenario"]]]["runs"]):
+                    rows.append(r)
+        rows.sort(key=lambda r: (order[r["scenario"]], r["run"]))
+        with open(csv_path, "w", newline="") as f:
+            wr = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
+            wr.writeheader()
+            for r in rows:
+                wr.writerow({c: (round(r[c], 4) if isinstance(r.get(c), float) else r.get(c)) for c in COLUMNS})
+        md = summary(rows, args)
+        open(os.path.join(args.out, "summary.md"), "w").write(md)
+        print(md)
+        return
     with open(csv_path, "w", newline="") as f:
         wr = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
         wr.writeheader()

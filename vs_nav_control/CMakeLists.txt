@@ -25,6 +25,7 @@ catkin_package(
 add_library(vs_nav_control_core
   src/core/robot_model.cpp
   src/core/visual_servo.cpp
+  src/core/spherical.cpp
   src/core/positioning.cpp
   src/core/avoidance.cpp
   src/core/safety.cpp
@@ -46,8 +47,10 @@ add_dependencies(vs_nav_control_nodelets ${catkin_EXPORTED_TARGETS})
 # ---- benchmark -------------------------------------------------------------------------
 add_executable(bench_control bench/bench_control.cpp)
 target_link_libraries(bench_control vs_nav_control_harness)
+add_executable(spherical_cases bench/spherical_cases.cpp)
+target_link_libraries(spherical_cases vs_nav_control_core)
 
-install(TARGETS vs_nav_control_core vs_nav_control_harness vs_nav_control_nodelets bench_control
+install(TARGETS vs_nav_control_core vs_nav_control_harness vs_nav_control_nodelets bench_control spherical_cases
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -62,6 +65,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_laws.cpp
     test/test_avoidance.cpp
     test/test_positioning.cpp
+    test/test_spherical.cpp
     test/test_navigator.cpp)
   target_include_directories(test_control_core PRIVATE ${VISP_INCLUDE_DIRS})
   target_link_libraries(test_control_core vs_nav_control_harness ${VISP_LIBRARIES})

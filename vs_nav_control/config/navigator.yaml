@@ -20,7 +20,7 @@ servo:                      # goal-driven visual servoing (3.12)-(3.26)
   w_max: 1.0                # [rad/s]
 feature_tolerance: 0.005    # [normalized] goal reached by IBVS alone (positioning/scheme: none)
 positioning:                # ending at the goal pose
-  scheme: axis              # axis, four_step or none
+  scheme: axis              # axis, four_step, spherical (§3.6.4.5 on spherical features) or none
   distance: 2.0             # [m] positioning takes over from IBVS this close to the goal (once the pose is known)
   k_rho: 0.4                # [1/s]
   v_min: 0.03               # [m/s]
@@ -39,6 +39,8 @@ positioning:                # ending at the goal pose
   rotation_tolerance: 0.02  # [rad] four_step: end of a rotation step
   position_tolerance: 0.01  # [m] goal reached
   heading_tolerance: 0.01   # [rad] goal reached
+  spherical_distance: 1.5   # [m] spherical: the virtual points' plane ahead of the goal
+  spherical_size: 0.3       # [m] spherical: half size of their square (scales the features only)
 avoidance:                  # thesis §2.4
   method: path_following    # path_following (2.11) or potential_field (2.16)-(2.19)
   switching: smooth         # smooth (2.14) or direct (2.13)

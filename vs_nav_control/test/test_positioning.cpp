@@ -138,3 +138,20 @@ TEST(Positioning, EndsWhenTheEstimateKeepsArrivingJustBesideTheGoal) {
     EXPECT_LT(std::abs(seen.theta), p.heading_tolerance);
   }
 }
+
+TEST(Positioning, SphericalSchemeReachesTheGoalFromAnyHeading) {
+  // §3.6.4.5 on spherical features: from behind, beside, and facing away from the poster
+  // (its virtual points behind the image plane), within the tolerances
+  const PositioningParams p;
+  for (const Pose2D q0 : {Pose2D{-1.5, 0.4, 0.1}, Pose2D{-0.8, -0.6, -0.3}, Pose2D{-1.2, 0.9, 2.0},
+                          Pose2D{-0.5, -0.3, -2.8}, Pose2D{0.3, 0.2, 0.0}, Pose2D{-1.0, 0.002, 0.0}}) {
+    SCOPED_TRACE(testing::Message() << q0.x << " " << q0.y << " " << q0.theta);
+    const auto r = drive(PositioningScheme::kSpherical, q0, 0.05, 200);
+    ASSERT_TRUE(r.done);
+    EXPECT_LT(std::hypot(r.final.x, r.final.y), 2 * p.position_tolerance);
+    EXPECT_LT(std::abs(r.final.theta), p.heading_tolerance);
+  }
+  bool ok = false;
+  EXPECT_EQ(parsePositioning("spherical", &ok), PositioningScheme::kSpherical);
+  EXPECT_TRUE(ok);
+}

@@ -140,7 +140,7 @@ class Monitor:
             return
         with self.lock:
             t = m.header.stamp.to_sec()
-            first = self.detections_found == 0 and self.last_target_status != TRACKING
+            first = self.detections_found == 0
             again = self.lost_since is not None and t > self.lost_since + 0.05 and not self.redetected_this_loss
             if not (first or again):
                 return
@@ -253,16 +253,21 @@ class Monitor:
 
     # ---- the run ---------------------------------------------------------------------
     def run(self):
-        rospy.Subscriber("/ground_truth/odom", Odometry, self.on_gt, queue_size=50)
-        rospy.Subscriber("/odom", Odometry, self.on_odom, queue_size=50)
-        rospy.Subscriber("/simulator/collision", CollisionEvent, self.on_collision, queue_size=10)
-        rospy.Subscriber("/navigator/state", NavigatorState, self.on_state, queue_size=50)
-        rospy.Subscriber("/target", Target, self.on_target, queue_size=50)
-        rospy.Subscriber("/detection", Detection, self.on_detection, queue_size=10)
-        rospy.Subscriber("/obstacles", ObstacleArray, self.on_obstacles, queue_size=2)
+        subs = [rospy.Subscriber("/ground_truth/odom", Odometry, self.on_gt, queue_size=50),
+                rospy.Subscriber("/odom", Odometry, self.on_odom, queue_size=50),
+                rospy.Subscriber("/simulator/collision", CollisionEvent, self.on_collision, queue_size=10),
+                rospy.Subscriber("/navigator/state", NavigatorState, self.on_state, queue_size=50),
+                rospy.Subscriber("/target", Target, self.on_target, queue_size=50),
+                rospy.Subscriber("/detection", Detection, self.on_detection, queue_size=10),
+                rospy.Subscriber("/obstacles", ObstacleArray, self.on_obstacles, queue_size=2)]
         if self.snap_dir:
             os.makedirs(self.snap_dir, exist_ok=True)
-            rospy.Subscriber("/target/overlay", Image, self.on_overlay, queue_size=2, buff_size=2 ** 24)
+            subs.append(rospy.Subscriber("/target/overlay", Image, self.on_overlay, queue_size=2, buff_size=2 ** 24))
+        self.subscribers = subs
+        try:
+            rospy.set_param("/nav_monitor_ready", True)  # the runner starts the nodes after this
+        except Exception:  # noqa: BLE001 (no master: the loop below ends at shutdown)
+            pass
         try:
             while not rospy.is_shutdown() and rospy.Time.now().to_sec() == 0.0:
                 rospy.sleep(0.05)
@@ -278,10 +283,11 @@ class Monitor:
                     rospy.wait_for_service("/simulator/set_sensor_enabled", 5.0)
                     r = rospy.ServiceProxy("/simulator/set_sensor_enabled", SetSensorEnabled)(sensor, False)
                     with self.lock:
-                        self.event(now, "fault", "fault injected: %s silent (%s)" % (sensor, r.message))
+                        self.event(now, "fault" if r.success else "fault refused",
+                                   "fault injected: %s silent (%s)" % (sensor, r.message))
                 except (rospy.ROSException, rospy.ServiceException) as e:
                     with self.lock:
-                        self.event(now, "fault", "fault injection failed: %s" % e)
+                        self.event(now, "fault refused", "fault injection failed: %s" % e)
             if self.done_at is not None or now - begin > self.timeout:
                 break
             try:
@@ -292,18 +298,25 @@ class Monitor:
             rospy.sleep(1.0)  # the final state, still stopped
         except rospy.ROSInterruptException:
             pass
+        for sub in self.subscribers:
+            sub.unregister()
         return self.result(begin)
 
     def result(self, begin):
-        with self.lock:
+        with self.lock:  # the callbacks are unregistered; copies all the same
             gt = list(self.gt)
             states = list(self.states)
             last = self.last_state
+            self.collisions = list(self.collisions)
+            self.events = list(self.events)
+            self.est = list(self.est)
+            self.splines = list(self.splines)
+            self.snapshots = list(self.snapshots)
         r = {"world": self.world.get("name"), "goal": [self.goal[0], self.goal[1], math.degrees(self.goal[2])]}
         behaviour = last.behaviour if last else "NO_NAVIGATOR"
         r["behaviour"] = behaviour
         r["failure"] = last.failure if last else "the navigator never published its state"
-        r["timeout"] = self.done_at is None
+        r["timeout"] = self.done_at is None and last is not None  # a navigator that never ran is not a timeout
         r["collision"] = len(self.collisions) > 0
         r["collisions"] = self.collisions
         if gt:
@@ -379,13 +392,12 @@ class Monitor:
             return None
         tf = faults[0][0]
         after = [g for g in gt if g[0] >= tf]
-        for i in range(1, len(after)):
-            t, x, y, _ = after[i]
-            moving_later = any(math.hypot(b[1] - a[1], b[2] - a[2]) / max(1e-6, b[0] - a[0]) > 0.01
-                               for a, b in zip(after[i:], after[i + 1:]))
-            if not moving_later:
-                return round(t - tf, 3)
-        return None
+        # the last sample that still moved faster than 1 cm/s, scanning back from the end
+        for i in range(len(after) - 1, 0, -1):
+            a, b = after[i - 1], after[i]
+            if math.hypot(b[1] - a[1], b[2] - a[2]) / max(1e-6, b[0] - a[0]) > 0.01:
+                return round(b[0] - tf, 3) if i < len(after) - 1 else None
+        return 0.0 if after else None
 
 
 def main():

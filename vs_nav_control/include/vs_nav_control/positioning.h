@@ -10,6 +10,11 @@
 //    it, turn along it, drive along it with (2.11)). Its ±90° turns take a perspective
 //    camera's poster out of view (the estimator bridges that); it is the scheme the
 //    spherical camera of §3.6 makes natural.
+//  - `spherical`: the same four steps as §3.6.4.5 writes them, on spherical features
+//    (vs_nav_control/spherical.h): symmetric virtual points on a plane ahead of the goal,
+//    seen from the current pose estimate by a virtual spherical camera over the wheel axis;
+//    steps 2 and 4 servo their (θ, φ), which exist all round the robot — behind the image
+//    plane included.
 // No ROS.
 #pragma once
 
@@ -18,6 +23,7 @@
 #include <vector>
 
 #include "vs_nav_control/robot_model.h"
+#include "vs_nav_control/spherical.h"
 #include "vs_nav_control/types.h"
 #include "vs_nav_control/visual_servo.h"
 
@@ -28,7 +34,7 @@ namespace vs_nav_control {
 /// camera frame (which fixes the scale). Nothing when no decomposition is consistent.
 std::optional<Pose2D> poseFromHomography(const Mat3& H_N, const Plane& plane_current, const CameraMount& mount);
 
-enum class PositioningScheme { kNone, kAxis, kFourStep };
+enum class PositioningScheme { kNone, kAxis, kFourStep, kSpherical };
 PositioningScheme parsePositioning(const std::string& s, bool* ok = nullptr);
 const char* toString(PositioningScheme s);
 
@@ -50,7 +56,10 @@ struct PositioningParams {
   double k_line = 2.0;        ///< 1/m: the gain of (2.11) in step 4
   double lateral_tolerance = 0.03;   ///< m: |y| small enough to skip steps 1-2
   double rotation_tolerance = 0.02;  ///< rad: end of a rotation step
-  // both
+  // spherical: the virtual points (their size only scales the features)
+  double spherical_distance = 1.5;   ///< m: their plane ahead of the goal
+  double spherical_size = 0.3;       ///< m: half width and half height of their square
+  // all
   double position_tolerance = 0.01;  ///< m: done
   double heading_tolerance = 0.01;   ///< rad: done
 };
@@ -97,6 +106,9 @@ class PositioningController {
   bool failed_ = false;
   bool fallback_ = false;  ///< axis: the four steps took over
   bool settled_ = false;
+  std::vector<Vec3> sphere_goal_;            ///< spherical: the virtual points in the goal's frame
+  Eigen::VectorXd sphere_s_star_;
+  std::optional<spherical::SwitchingScheme> sphere_;
   double heading1_ = 0.0;
   double backup_x_ = 0.0;
 };

@@ -62,6 +62,7 @@ PositioningScheme parsePositioning(const std::string& s, bool* ok) {
   if (s == "none") return PositioningScheme::kNone;
   if (s == "axis") return PositioningScheme::kAxis;
   if (s == "four_step") return PositioningScheme::kFourStep;
+  if (s == "spherical") return PositioningScheme::kSpherical;
   if (ok) *ok = false;
   return PositioningScheme::kAxis;
 }
@@ -71,6 +72,7 @@ const char* toString(PositioningScheme s) {
     case PositioningScheme::kNone: return "none";
     case PositioningScheme::kAxis: return "axis";
     case PositioningScheme::kFourStep: return "four_step";
+    case PositioningScheme::kSpherical: return "spherical";
   }
   return "?";
 }
@@ -91,6 +93,7 @@ std::string validate(const PositioningParams& p) {
   if (!(p.position_tolerance > 0) || !(p.heading_tolerance > 0) || !(p.lateral_tolerance > 0) ||
       !(p.rotation_tolerance > 0))
     os << "tolerances must be > 0; ";
+  if (!(p.spherical_distance > 0) || !(p.spherical_size > 0)) os << "spherical_distance and spherical_size must be > 0 m; ";
   return os.str();
 }
 
@@ -98,6 +101,20 @@ PositioningController::PositioningController(PositioningScheme scheme, const Pos
     : scheme_(scheme), p_(params) {
   const auto err = validate(p_);
   if (!err.empty()) throw std::invalid_argument("bad positioning parameters: " + err);
+  if (scheme_ == PositioningScheme::kSpherical) {
+    spherical::SphericalParams sp;
+    sp.v_max = p_.v_max;
+    sp.w_max = p_.w_max;
+    sp.v_constant = std::min(sp.v_constant, p_.v_max);
+    // steps 1-2 whenever the lateral error exceeds half the position tolerance (step 4
+    // cannot take it out); the rotation steps with the four-step scheme's gain and tolerance
+    sp.lateral_tolerance = 0.5 * p_.position_tolerance;
+    sp.lambda_rotation = p_.lambda;
+    sp.rotation_tolerance = std::min(p_.rotation_tolerance, 0.5 * p_.heading_tolerance);
+    sphere_goal_ = spherical::symmetricVirtualPoints(p_.spherical_distance, p_.spherical_size, p_.spherical_size);
+    sphere_s_star_ = spherical::features(sphere_goal_);
+    sphere_.emplace(sp, 0.0, 0.0);
+  }
   reset();
 }
 
@@ -107,6 +124,10 @@ void PositioningController::reset() {
   failed_ = false;
   fallback_ = false;
   settled_ = false;
+  if (sphere_) {
+    sphere_->reset();
+    step_ = sphere_->step();
+  }
 }
 
 HeadingWindow viewWindow(const std::vector<Vec2>& corners, double theta, double half_fov, double margin) {
@@ -130,6 +151,30 @@ Command PositioningController::compute(const Pose2D& q, bool& done, const Headin
   done = (rho < p_.position_tolerance || (settled_ && rho < 2 * p_.lateral_tolerance)) &&
          std::abs(q.theta) < p_.heading_tolerance;
   if (done || failed_ || scheme_ == PositioningScheme::kNone) return Command{};
+  if (sphere_) {
+    // the virtual points seen from the pose estimate: any heading, the poster behind included
+    bool converged = false;
+    const auto pts = spherical::pointsFromRobotPose(sphere_goal_, q, 0.0, 0.0);
+    Command c = sphere_->compute(pts, sphere_s_star_, q.theta, q.y, converged);
+    step_ = sphere_->step();
+    // step 4 cannot take out a lateral error: on the abscissa with it below
+    // lateral_tolerance and the heading aligned, it is settled (as the other schemes)
+    if (!converged && step_ == 4 && std::abs(q.x) < 0.5 * p_.position_tolerance) {
+      if (std::abs(q.y) < p_.lateral_tolerance && std::abs(q.theta) < p_.heading_tolerance) {
+        settled_ = true;
+        converged = true;
+      } else if (std::abs(q.y) >= p_.lateral_tolerance) {
+        sphere_->restart();  // on the abscissa but beside the goal: the four steps again
+        step_ = 1;
+        return Command{};
+      }
+    }
+    if (converged) {
+      done = true;
+      return Command{};
+    }
+    return c;
+  }
   Command c = scheme_ == PositioningScheme::kAxis && !fallback_ ? axis(q, view) : fourStep(q);
   c.v = std::clamp(c.v, -p_.v_max, p_.v_max);
   c.w = std::clamp(c.w, -p_.w_max, p_.w_max);

@@ -76,7 +76,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
     r.num("servo/w_max", p.servo.w_max);
     r.num("feature_tolerance", p.feature_tolerance);
     p.positioning = parsePositioning(r.text("positioning/scheme", "axis"), &ok);
-    if (!ok) r.error("~positioning/scheme must be one of none axis four_step");
+    if (!ok) r.error("~positioning/scheme must be one of none axis four_step spherical");
     r.num("positioning/distance", p.positioning_distance);
     auto& pp = p.positioning_params;
     r.num("positioning/k_rho", pp.k_rho);
@@ -96,6 +96,8 @@ class NavigatorNodelet : public nodelet::Nodelet {
     r.num("positioning/rotation_tolerance", pp.rotation_tolerance);
     r.num("positioning/position_tolerance", pp.position_tolerance);
     r.num("positioning/heading_tolerance", pp.heading_tolerance);
+    r.num("positioning/spherical_distance", pp.spherical_distance);
+    r.num("positioning/spherical_size", pp.spherical_size);
     auto& sp = p.avoidance;
     auto& ap = sp.avoidance;
     const std::string method = r.text("avoidance/method", "path_following");
