@@ -249,6 +249,9 @@ def main():
     ap.add_argument("--only", action="append", default=[], metavar="SCENARIO:RUN",
                     help="run only these runs (same seeds), then rebuild runs.csv and summary.md from every run in OUT")
     args = ap.parse_args()
+    args.out = os.path.abspath(args.out)  # the nodes run elsewhere: every path they get is absolute
+    if args.snapshots:
+        args.snapshots = os.path.abspath(args.snapshots)
     files = []
     for p in args.scenarios:
         if os.path.isdir(p):
