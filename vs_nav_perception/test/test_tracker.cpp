@@ -7,12 +7,21 @@
 #include "vs_nav_perception/detector.h"
 #include "vs_nav_perception/tracker.h"
 
+#include <opencv2/core/eigen.hpp>  // after Eigen (the project headers)
+
 using namespace vs_nav_perception;
 using namespace vs_nav_perception::testing;
 
 namespace {
 const std::string kThesis = std::string(VS_NAV_SIM_WORLDS) + "/thesis_experiment.yaml";
+Mat3 homographyOf(const Quad& from, const Quad& to) {
+  std::vector<cv::Point2f> a, b;
+  for (int c = 0; c < 4; ++c) a.emplace_back(float(from[c].x()), float(from[c].y())), b.emplace_back(float(to[c].x()), float(to[c].y()));
+  Mat3 G;
+  cv::cv2eigen(cv::getPerspectiveTransform(a, b), G);
+  return G;
 }
+}  // namespace
 
 TEST(Tracker, HomographyDirectionAndPixelOrder) {
   // a textured patch shifted right by 7 px and down by 3 px: the tracked homography must
@@ -51,14 +60,7 @@ TEST(Tracker, ApproachSequenceCornerRmsBelowOnePixel) {
     ASSERT_TRUE(scene.corners(x, y, yaw, truth));
     const cv::Mat img = toGray(scene.render(x, y, yaw));
     if (k == 0) {
-      cv::Mat Gm = cv::getPerspectiveTransform(
-          std::vector<cv::Point2f>{{float(region[0].x()), float(region[0].y())}, {float(region[1].x()), float(region[1].y())},
-                                   {float(region[2].x()), float(region[2].y())}, {float(region[3].x()), float(region[3].y())}},
-          std::vector<cv::Point2f>{{float(truth[0].x()), float(truth[0].y())}, {float(truth[1].x()), float(truth[1].y())},
-                                   {float(truth[2].x()), float(truth[2].y())}, {float(truth[3].x()), float(truth[3].y())}});
-      Mat3 G;
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) G(i, j) = Gm.at<double>(i, j);
+      const Mat3 G = homographyOf(region, truth);
       std::string why;
       ASSERT_TRUE(t.init(img, region, G, &why)) << why;
       continue;
@@ -78,17 +80,6 @@ TEST(Tracker, ApproachSequenceCornerRmsBelowOnePixel) {
   EXPECT_LT(rms, 1.0);
 }
 
-namespace {
-Mat3 homographyOf(const Quad& from, const Quad& to) {
-  std::vector<cv::Point2f> a, b;
-  for (int c = 0; c < 4; ++c) a.emplace_back(float(from[c].x()), float(from[c].y())), b.emplace_back(float(to[c].x()), float(to[c].y()));
-  const cv::Mat Gm = cv::getPerspectiveTransform(a, b);
-  Mat3 G;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) G(i, j) = Gm.at<double>(i, j);
-  return G;
-}
-}  // namespace
 
 TEST(Tracker, ReferenceAnchoredTemplateEndsTheApproachWithoutDrift) {
   // a long approach (poster 4.9 m -> 1.5 m away, weaving): templates re-taken from frames

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 #include <gsl/gsl_errno.h>
 #include <visp3/core/vpImageConvert.h>
@@ -190,9 +191,8 @@ TrackResult PlanarTracker::track(const cv::Mat& image) {
     if (reference_scale) {
       // the reference seen through G, over this frame where it does not reach
       cv::Mat templ = image.clone();
-      cv::Mat Gcv(3, 3, CV_64F);
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) Gcv.at<double>(i, j) = G(i, j);
+      cv::Mat Gcv;
+      cv::eigen2cv(G, Gcv);
       cv::warpPerspective(reference_, templ, Gcv, image.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
       ok = init(templ, region, G);
       anchored_ = ok;
