@@ -1,5 +1,6 @@
 // ./vsnav bench control [--runs N] [--seed S] [--law IJP] [--method path_following|potential_field]
-//                       [--switching smooth|direct] [--positioning axis|four_step] [--csv FILE]
+//                       [--switching smooth|direct] [--positioning axis|four_step|spherical]
+//                       [--positioning-check S] [--force-distance M] [--csv FILE]
 //                       [--trace RUN]  (prints that run cycle by cycle)
 // The navigator in the closed-loop kinematic harness (ideal corner projections and ideal
 // estimation; a laser with 1 cm noise and 0.5 % outliers through the obstacle core) over
@@ -64,6 +65,8 @@ int main(int argc, char** argv) {
     else if (a == "--trace") trace_run = std::atoi(next().c_str());
     else if (a == "--law") np.servo.law = parseGoalLaw(next(), &ok);
     else if (a == "--positioning") np.positioning = parsePositioning(next(), &ok);
+    else if (a == "--positioning-check") np.positioning_check_time = std::atof(next().c_str());
+    else if (a == "--force-distance") np.positioning_force_distance = std::atof(next().c_str());
     else if (a == "--method") {
       const std::string m = next();
       ok = m == "path_following" || m == "potential_field";

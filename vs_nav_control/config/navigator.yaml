@@ -21,7 +21,9 @@ servo:                      # goal-driven visual servoing (3.12)-(3.26)
 feature_tolerance: 0.005    # [normalized] goal reached by IBVS alone (positioning/scheme: none)
 positioning:                # ending at the goal pose
   scheme: axis              # axis, four_step, spherical (§3.6.4.5 on spherical features) or none
-  distance: 2.0             # [m] positioning takes over from IBVS this close to the goal (once the pose is known)
+  distance: 2.0             # [m] positioning takes over from IBVS this close to the goal (once the pose is known) ...
+  check_time: 60.0          # [s] ... if this much of its manoeuvre, rolled out, is clear of the laser's points (0: no check); IBVS goes on meanwhile
+  force_distance: 0.5       # [m] ... and this close whatever the roll-out
   k_rho: 0.4                # [1/s]
   v_min: 0.03               # [m/s]
   v_max: 0.25               # [m/s]

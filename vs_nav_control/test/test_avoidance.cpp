@@ -189,3 +189,52 @@ TEST(Supervisor, TheWayRoundIsFixedAtTheStart) {
   ASSERT_TRUE(out.started);
   EXPECT_FALSE(out.clockwise);
 }
+
+TEST(Supervisor, AHitOnRememberedPointsStartsTheAvoidanceOfTheModelSeenNow) {
+  // two_obstacles run 7: after a long detour odometry drift had put the remembered points of
+  // a box a few cm in front of the ones seen now; the roll-out hit those first, they have no
+  // model, and no avoidance began: the robot stood at the emergency stop
+  SupervisorParams sp;
+  ObstacleModel wall;
+  for (int i = 0; i <= 20; ++i) wall.points.emplace_back(1.0, -1.0 + 0.1 * i);
+  wall.spline = BSpline::interpolate(Points{{1.0, -1.0}, {1.0, 1.0}});
+  Points remembered;
+  for (int i = 0; i <= 20; ++i) remembered.emplace_back(0.93, -1.0 + 0.1 * i);  // 7 cm of drift
+  auto go = [](const Pose2D&, double) { return Command{0.3, 0.0}; };
+  AvoidanceSupervisor sup(sp);
+  const auto out = sup.update({wall}, Pose2D{0, 0, 0.2}, Command{0.3, 0.0}, go, true, 0.0, 0.1, &remembered);
+  ASSERT_TRUE(out.prediction.collides);
+  EXPECT_EQ(out.prediction.obstacle, 1);  // the remembered set was hit first
+  EXPECT_TRUE(out.started);
+  EXPECT_EQ(out.obstacle, 0);
+  // remembered points with no model near them start nothing (they hold the end only)
+  Points alone;
+  for (int i = 0; i <= 20; ++i) alone.emplace_back(0.9, -3.0 + 0.1 * i);
+  AvoidanceSupervisor other(sp);
+  const auto none = other.update({wall}, Pose2D{0, -2.0, 0.0}, Command{0.3, 0.0}, go, true, 0.0, 0.1, &alone);
+  EXPECT_TRUE(none.prediction.collides);
+  EXPECT_FALSE(none.started);
+}
+
+TEST(Supervisor, TheAvoidanceIsHandedOverToTheObstacleThatBlocksTheWayOut) {
+  // following a wall on the robot's left (counter-clockwise) with the goal-driven command
+  // turning right, away from it, (2.15) holds; a second wall ahead still blocks the
+  // goal-driven roll-out: that wall's avoidance begins
+  SupervisorParams sp;
+  ObstacleModel first, second;
+  for (int i = 0; i <= 20; ++i) first.points.emplace_back(-1.0 + 0.1 * i, 0.6);
+  first.spline = BSpline::interpolate(Points{{-1.0, 0.6}, {1.0, 0.6}});
+  for (int i = 0; i <= 20; ++i) second.points.emplace_back(0.9, -1.0 + 0.1 * i);
+  second.spline = BSpline::interpolate(Points{{0.9, -1.0}, {0.9, 1.0}});
+  auto go = [](const Pose2D&, double) { return Command{0.3, -0.05}; };
+  AvoidanceSupervisor sup(sp);
+  // begin on the first wall (the only one seen), then the second appears
+  auto out = sup.update({first}, Pose2D{-0.6, 0.3, 0.6}, Command{0.3, -0.05}, go, true, 0.0);
+  ASSERT_TRUE(out.started);
+  EXPECT_FALSE(out.clockwise);
+  out = sup.update({first, second}, Pose2D{0.0, 0.1, 0.0}, Command{0.3, -0.05}, go, true, 0.0);
+  EXPECT_TRUE(out.handed_over);
+  EXPECT_TRUE(out.active);
+  EXPECT_EQ(out.obstacle, 1);
+  EXPECT_EQ(sup.episodes(), 2);
+}

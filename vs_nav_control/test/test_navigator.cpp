@@ -96,6 +96,30 @@ TEST(VisualPositioning, FourStepSchemeReachesTheGoalWithEstimation) {
   EXPECT_TRUE(r.reached);
 }
 
+TEST(VisualPositioning, TheManoeuvreWaitsUntilItsRollOutIsClear) {
+  // a box between the robot and the goal's axis, 1.8 m before the goal: the four steps'
+  // sideways leg would run into it (an avoidance, then the four steps again from the same
+  // place: the loop of the spherical scheme's failures in the harness benchmark). IBVS goes
+  // on past the box, the manoeuvre begins once its roll-out is clear, no avoidance at all
+  for (auto scheme : {PositioningScheme::kFourStep, PositioningScheme::kSpherical}) {
+    auto np = harness::defaultNavigatorParams();
+    np.positioning = scheme;
+    np.estimation_grace = 60.0;
+    Scene s = room();
+    s.box({3.2, -0.05}, 0.3, 0.2);
+    harness::HarnessParams hp;
+    hp.keep_trace = true;
+    const auto r = runFrom(s, Pose2D{3.2, 0.45, 0.0}, np, hp);
+    SCOPED_TRACE(testing::Message() << toString(scheme) << describe(r));
+    EXPECT_TRUE(r.reached);
+    EXPECT_FALSE(r.collided);
+    EXPECT_EQ(r.avoidances, 0);
+    bool waited = false;
+    for (const auto& q : r.trace) waited |= q.controller.find("positioning not clear") != std::string::npos;
+    EXPECT_TRUE(waited);
+  }
+}
+
 namespace {
 
 std::size_t findFrom(const std::vector<Behaviour>& b, Behaviour x, std::size_t from) {
@@ -148,6 +172,29 @@ TEST(BehaviourChain, TheThesisExperimentsBox) {
   EXPECT_GE(r.view_losses, 1);
   EXPECT_GE(r.avoidances, 1);
   EXPECT_GE(r.min_center_distance, np.avoidance.avoidance.d0 - 0.07);  // sharp box corners: the spline rounds them
+}
+
+TEST(BehaviourChain, TwoBoxesOneBehindTheOtherArePassedWithoutCircling) {
+  // the two_obstacles scenario (run 8 of the benchmark): leaving the first box, the
+  // goal-driven roll-out runs into the second one. Waiting for a roll-out clear of both
+  // kept the robot going round the first box until max_avoidance_time; the avoidance is
+  // handed over to the second box instead
+  Scene s = room();
+  s.box({1.94, 0.10}, 0.5, 0.6);
+  s.box({3.80, -0.165}, 0.5, 0.6, 15 * M_PI / 180);
+  harness::HarnessParams hp;
+  hp.laser.noise = 0.005;
+  const auto np = harness::defaultNavigatorParams();
+  const auto r = runFrom(s, Pose2D{0.17, 0.0, 0.0}, np, hp);
+  SCOPED_TRACE(describe(r));
+  EXPECT_TRUE(r.reached);
+  EXPECT_FALSE(r.collided);
+  EXPECT_GE(r.avoidances, 1);
+  // the way past both boxes is about 6 m; once round a box is 4 m more
+  EXPECT_LT(r.path_length, 8.0);
+  bool handed_over = false;
+  for (const auto& t : r.transitions) handed_over |= t.cause.find("handed over") != std::string::npos;
+  EXPECT_TRUE(handed_over);
 }
 
 TEST(BehaviourChain, WithoutEstimationTheVirtualLineAndTheRememberedBearingSuffice) {
@@ -345,4 +392,40 @@ TEST(Validation, NavigatorParametersAreChecked) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("d0"), std::string::npos);
   }
+}
+
+TEST(Safety, BlindPositioningIsCheckedOnItsOwnRollOut) {
+  // two_obstacles run 7: positioning went on blind (poster out of view, on odometry) while
+  // collision prediction rolled out the re-acquisition turn instead; the roll-out saw
+  // nothing, the emergency stop held the robot in front of a box for 100 s. Here: the
+  // positioning begins in view, then the poster is lost with a box in the way
+  NavigatorParams np = harness::defaultNavigatorParams();
+  Navigator nav(np);
+  Scene boxed = room();
+  boxed.box({4.0, -0.35}, 0.3, 0.3);
+  harness::Harness seen(room(), harness::Poster{}, kGoal, np.mount, 0.25, harness::HarnessParams{});
+  harness::Harness blocked(boxed, harness::Poster{}, kGoal, np.mount, 0.25, harness::HarnessParams{});
+  Pose2D pose{3.2, 0.25, -0.45};
+  NavigatorOutput out;
+  double t = 0;
+  auto step = [&](harness::Harness& h, bool tracking) {
+    nav.onOdometry(OdometrySample{t, pose, out.command.v, out.command.w});
+    nav.onObstacles(h.sense(pose, t));
+    TargetObservation o = h.observe(pose, t, true);
+    if (!tracking) o = TargetObservation{t, TargetState::kLost, {}, Mat3::Identity(), std::nullopt};
+    nav.onTarget(o);
+    out = nav.update(t);
+    pose = vs_nav_obstacles::unicycleStep(pose, out.command.v, out.command.w, 0.1);
+    t += 0.1;
+  };
+  for (int i = 0; i < 10; ++i) step(seen, true);
+  ASSERT_EQ(nav.behaviour(), Behaviour::kGoalDriven);
+  ASSERT_EQ(out.controller.rfind("positioning", 0), 0u) << out.controller;
+  // the first blind cycle: the roll-out is the positioning's, driving on (0.25 m/s), not a
+  // turn in place, and it runs into the box
+  step(blocked, false);
+  ASSERT_GE(out.predicted.size(), 6u);
+  EXPECT_GT(std::hypot(out.predicted[5].x - out.predicted[0].x, out.predicted[5].y - out.predicted[0].y), 0.15);
+  EXPECT_TRUE(out.collision_predicted);
+  EXPECT_EQ(nav.behaviour(), Behaviour::kCollisionAvoidance) << out.controller;
 }

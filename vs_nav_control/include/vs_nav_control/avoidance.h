@@ -125,6 +125,7 @@ struct SupervisorOutput {
   bool active = false;     ///< avoidance is running (this cycle's command is the blend)
   bool started = false;    ///< began this cycle
   bool ended = false;      ///< ended this cycle (the command is the goal-driven one)
+  bool handed_over = false;///< the escape held but another obstacle blocks the way: its avoidance began this cycle
   std::string cause;       ///< of a start or an end
   Command command;         ///< what to apply (q̇_go when not active)
   Command go, co;

@@ -68,6 +68,12 @@ struct NavigatorParams {
   SupervisorParams avoidance;
   SafetyParams safety;
   double positioning_distance = 2.0;  ///< m: positioning takes over from IBVS this close to the goal (pose known)
+  /// s of the positioning manoeuvre rolled out against the laser's points before it takes
+  /// over: it takes over only when that roll-out is collision-free (the four steps' sideways
+  /// legs next to an obstacle otherwise start an avoidance, the avoidance ends, positioning
+  /// starts again, ...); IBVS goes on meanwhile. 0: no check
+  double positioning_check_time = 60.0;
+  double positioning_force_distance = 0.5;  ///< m: this close, positioning takes over even when its roll-out is not clear
   double half_fov = 0.523;            ///< rad: the camera's horizontal half angle of view (atan(cx / fx))
   double view_margin = 0.05;          ///< rad the poster is kept inside the view while positioning
   double feature_tolerance = 0.005;   ///< normalized: goal reached by IBVS alone (positioning: none)
@@ -119,6 +125,7 @@ struct NavigatorOutput {
   double feature_error = -1.0;        ///< |s - s*| (normalized), -1: no features
   std::optional<Pose2D> goal_pose;    ///< the robot in the goal frame (homography + plane)
   int positioning_step = -1;
+  bool positioning_blocked = false;   ///< within positioning_distance, but the manoeuvre's roll-out is not clear: IBVS goes on
   bool collision_predicted = false;
   double collision_time = -1.0;
   std::vector<Pose2D> predicted;      ///< the goal-driven roll-out, odom
@@ -160,6 +167,9 @@ class Navigator {
   void rememberTarget(const Pose2D& robot);
   double targetBearing(const Pose2D& robot) const;
   Command reacquisition(const Pose2D& robot, double* error) const;
+  /// The positioning manoeuvre from the robot (odom) with its pose `goal_pose` in the goal
+  /// frame, rolled out positioning_check_time s: clear of the remembered laser points?
+  bool positioningClear(const Pose2D& robot, const Pose2D& goal_pose) const;
 
   NavigatorParams p_;
   Behaviour behaviour_ = Behaviour::kObjectRecognition;
@@ -185,6 +195,7 @@ class Navigator {
   std::unique_ptr<GoalDrivenController> servo_;
   PositioningController positioning_;
   bool positioning_active_ = false;
+  double positioning_checked_ = -1e9;  ///< when the positioning roll-out was last checked
   AvoidanceSupervisor supervisor_;
   double last_seen_ = -1e9;          ///< last TRACKING target
   std::optional<Vec3> target_point_;  ///< poster centroid, odom (z: height)

@@ -177,7 +177,20 @@ SupervisorOutput AvoidanceSupervisor::update(const std::vector<ObstacleModel>& o
       },
       p_.horizon, p_.dt, p_.robot_radius + p_.margin);
   const bool hit = out.prediction.collides;
-  const int hit_obstacle = hit && out.prediction.obstacle < static_cast<int>(obstacles.size()) ? out.prediction.obstacle : -1;
+  int hit_obstacle = hit && out.prediction.obstacle < static_cast<int>(obstacles.size()) ? out.prediction.obstacle : -1;
+  if (hit && hit_obstacle < 0 && out.prediction.obstacle >= 0 &&
+      out.prediction.obstacle < static_cast<int>(sets.size()) && out.prediction.point >= 0) {
+    // a hit on remembered points (or on the kept model) is a hit on this scan's model that
+    // passes nearest to them: odometry drift displaces what was seen earlier a few cm in
+    // front of what is seen now, and the earlier points have no model to follow
+    const Vec2 q = sets[static_cast<std::size_t>(out.prediction.obstacle)][static_cast<std::size_t>(out.prediction.point)];
+    double best = p_.reid_gate;
+    for (std::size_t j = 0; j < obstacles.size(); ++j) {
+      if (obstacles[j].spline.empty()) continue;
+      const double d = obstacles[j].spline.project(q).distance;
+      if (d < best) best = d, hit_obstacle = static_cast<int>(j);
+    }
+  }
 
   auto begin = [&](int j, const std::string& why) {
     followed_ = obstacles[static_cast<std::size_t>(j)];
@@ -222,21 +235,36 @@ SupervisorOutput AvoidanceSupervisor::update(const std::vector<ObstacleModel>& o
   }
   out.obstacle = reidentify(obstacles);
 
-  const auto pr = followed_.spline.project(Vec2(robot.x, robot.y));
-  const int dir = clockwise_ ? (pr.side >= 0 ? 1 : -1) : (pr.side >= 0 ? -1 : 1);
-  out.errors = envelopeErrors(followed_.spline, robot, dir, p_.avoidance.d0);
-  out.errors.clockwise = clockwise_;
-  out.clockwise = clockwise_;
-  last_closest_ = out.errors.closest;
-  out.co = avoidanceCommand(out.errors, p_.avoidance);
-  bool escape_now;
-  if (target_visible) {
-    escape_now = escapeCondition(go.w, out.co.w, clockwise_);  // (2.15)
-  } else {
-    out.virtual_used = true;
-    out.w_virtual = std::clamp(virtualLineOmega(line_origin_, robot, p_.avoidance.v, p_.avoidance.k_virtual),
-                               -p_.avoidance.w_max, p_.avoidance.w_max);
-    escape_now = virtualEscape(out.co.w, out.w_virtual);  // §3.5.5.3
+  bool escape_now = false;
+  auto follow = [&]() {
+    const auto pr = followed_.spline.project(Vec2(robot.x, robot.y));
+    const int dir = clockwise_ ? (pr.side >= 0 ? 1 : -1) : (pr.side >= 0 ? -1 : 1);
+    out.errors = envelopeErrors(followed_.spline, robot, dir, p_.avoidance.d0);
+    out.errors.clockwise = clockwise_;
+    out.clockwise = clockwise_;
+    last_closest_ = out.errors.closest;
+    out.co = avoidanceCommand(out.errors, p_.avoidance);
+    if (target_visible) {
+      escape_now = escapeCondition(go.w, out.co.w, clockwise_);  // (2.15)
+    } else {
+      out.virtual_used = true;
+      out.w_virtual = std::clamp(virtualLineOmega(line_origin_, robot, p_.avoidance.v, p_.avoidance.k_virtual),
+                                 -p_.avoidance.w_max, p_.avoidance.w_max);
+      escape_now = virtualEscape(out.co.w, out.w_virtual);  // §3.5.5.3
+    }
+  };
+  follow();
+  // the escape holds for the followed obstacle but the goal-driven motion would hit another
+  // one: this avoidance is over, the next one begins on that obstacle (§2.4.2.1, one at a
+  // time). Waiting instead for a roll-out clear of both circles the first obstacle
+  if (!out.started && escape_now && hit_obstacle >= 0 && hit_obstacle != out.obstacle &&
+      obstacles[static_cast<std::size_t>(hit_obstacle)].spline.project(last_closest_).distance > p_.reid_gate) {
+    begin(hit_obstacle, "handed over to the obstacle ahead");
+    ++episodes_;
+    escape_latched_ = false;
+    out.handed_over = true;
+    out.obstacle = hit_obstacle;
+    follow();
   }
   if (hit) escape_latched_ = false;
   else if (escape_now) escape_latched_ = true;

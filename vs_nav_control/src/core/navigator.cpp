@@ -58,6 +58,9 @@ std::string validate(const NavigatorParams& p) {
   os << validate(p.servo) << validate(p.positioning_params) << validate(p.avoidance) << validate(p.safety);
   if (!(p.mount.height > 0)) os << "camera height must be > 0 m; ";
   if (!(p.positioning_distance > 0)) os << "positioning_distance must be > 0 m; ";
+  if (!(p.positioning_check_time >= 0)) os << "positioning_check_time must be >= 0 s; ";
+  if (!(p.positioning_force_distance >= 0 && p.positioning_force_distance <= p.positioning_distance))
+    os << "positioning_force_distance must be in [0, positioning_distance] m; ";
   if (!(p.half_fov > 0 && p.half_fov < M_PI / 2)) os << "half_fov must be in (0, pi/2) rad; ";
   if (!(p.view_margin >= 0 && p.view_margin < p.half_fov)) os << "view_margin must be in [0, half_fov) rad; ";
   if (!(p.feature_tolerance > 0)) os << "feature_tolerance must be > 0; ";
@@ -287,6 +290,29 @@ void Navigator::rememberTarget(const Pose2D& robot) {
   target_point_ = cameraPose(robot, p_.mount) * (Z * Vec3(c.x(), c.y(), 1.0));
 }
 
+bool Navigator::positioningClear(const Pose2D& robot, const Pose2D& goal_pose) const {
+  if (!(p_.positioning_check_time > 0)) return true;
+  // the points the manoeuvre can reach: it stays about as far from the goal as the robot is
+  const Pose2D goal = compose(robot, relative(goal_pose, Pose2D{}));
+  const double reach = std::hypot(goal_pose.x, goal_pose.y) + 2 * p_.positioning_params.max_backup_distance +
+                       p_.avoidance.robot_radius + p_.avoidance.margin;
+  vs_nav_obstacles::Points near;
+  for (const auto& m : memory_flat_)
+    if ((m.p - Vec2(goal.x, goal.y)).squaredNorm() < reach * reach) near.push_back(m.p);
+  if (near.empty()) return true;
+  PositioningController pc(p_.positioning, p_.positioning_params);
+  const auto pred = vs_nav_obstacles::predictCollision(
+      {near}, robot,
+      [&](const Pose2D& q, double, double& v, double& w) {
+        bool done = false;
+        const Command c = pc.compute(compose(goal_pose, relative(robot, q)), done);
+        v = c.v;
+        w = c.w;
+      },
+      p_.positioning_check_time, p_.avoidance.dt, p_.avoidance.robot_radius + p_.avoidance.margin);
+  return !pred.collides;
+}
+
 double Navigator::targetBearing(const Pose2D& r) const {
   if (!target_point_) return r.theta;
   return std::atan2(target_point_->y() - r.y, target_point_->x() - r.x);
@@ -406,8 +432,18 @@ NavigatorOutput Navigator::update(double now) {
           // the goal-driven command now, and the same controller at predicted poses
           if (!positioning_active_ && p_.positioning != PositioningScheme::kNone && goal_pose_ &&
               std::hypot(goal_pose_->x, goal_pose_->y) < p_.positioning_distance) {
-            positioning_active_ = true;
-            positioning_.reset();
+            // the manoeuvre must be clear of what the laser has seen (checked twice a second)
+            bool go_ahead = std::hypot(goal_pose_->x, goal_pose_->y) < p_.positioning_force_distance;
+            if (!go_ahead && now - positioning_checked_ >= 0.5) {
+              positioning_checked_ = now;
+              go_ahead = positioningClear(robot, *goal_pose_);
+            }
+            if (go_ahead) {
+              positioning_active_ = true;
+              positioning_.reset();
+            } else {
+              out.positioning_blocked = true;
+            }
           }
           Command go;
           GoalPredictor predictor;
@@ -457,10 +493,11 @@ NavigatorOutput Navigator::update(double now) {
             go = lineCommand(robot);
             predictor = [lineCommand](const Pose2D& q, double) { return lineCommand(q); };
           }
-          if (!visible() && target_point_) {
+          if (!visible() && target_point_ && !(positioning_active_ && goal_pose_)) {
             // out of view, what will follow the avoidance is re-acquisition (a turn in place
             // towards the target) and then the approach: predict that, not the servo on an
-            // estimate the robot will not keep
+            // estimate the robot will not keep. Positioning on odometry goes on blind: its own
+            // roll-out is the one to check
             const Vec2 tp = target_point_->head<2>();
             const double lh = p_.lambda_h, thr = std::atan(p_.thr_hc), v_go = p_.servo.v_max;
             predictor = [tp, lh, thr, v_go](const Pose2D& q, double) {
@@ -495,9 +532,10 @@ NavigatorOutput Navigator::update(double now) {
             out.controller = s.lambda >= 1.0 ? "avoidance" : (s.lambda > 0 ? "blend" : "goal (avoidance armed)");
           else
             out.controller = positioning_active_ ? std::string("positioning:") + toString(p_.positioning)
-                                                 : std::string("ibvs:") + toString(p_.servo.law);
+                                                 : std::string("ibvs:") + toString(p_.servo.law) +
+                                                       (out.positioning_blocked ? " (positioning not clear)" : "");
           if (!use_target && !s.active) out.controller = "virtual line";
-          if (s.started) {
+          if (s.started || s.handed_over) {
             transition(now, Behaviour::kCollisionAvoidance, s.cause, out);
           } else if (s.ended) {
             if (visible()) transition(now, Behaviour::kGoalDriven, s.cause + ", poster in view", out);

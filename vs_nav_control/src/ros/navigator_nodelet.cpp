@@ -78,6 +78,8 @@ class NavigatorNodelet : public nodelet::Nodelet {
     p.positioning = parsePositioning(r.text("positioning/scheme", "axis"), &ok);
     if (!ok) r.error("~positioning/scheme must be one of none axis four_step spherical");
     r.num("positioning/distance", p.positioning_distance);
+    r.num("positioning/check_time", p.positioning_check_time);
+    r.num("positioning/force_distance", p.positioning_force_distance);
     auto& pp = p.positioning_params;
     r.num("positioning/k_rho", pp.k_rho);
     r.num("positioning/v_min", pp.v_min);
