@@ -13,6 +13,9 @@
 #   spherical  spherical IBVS (§3.6): the Appendix C camera cases, conventional vs modified
 #              frame, the mobile-robot laws and the switching scheme; CSVs into
 #              results/spherical/, plots into docs/img/sibvs_*.png
+#   vo         stereo visual odometry on simulated runs of 20 m and more: drift (evo's RPE
+#              per metre, evo from PyPI into .build/venv) beside the wheel odometry of the
+#              same runs, ms per stereo pair on one core; results/vo/ (TUM files, summary.md)
 #   nav        the scenario benchmark: every run of every scenario (default: all in
 #              vs_nav_sim/scenarios/) through navigate.launch, scored against the ground
 #              truth into results/nav/ (runs.csv, summary.md); nav [SCENARIO|DIR...] [--runs N]
@@ -51,12 +54,16 @@ case "$what" in
     "$BIN/vs_nav_control/spherical_cases" "$ROOT/results/spherical"
     /usr/bin/python3 "$ROOT/tools/plot_spherical.py" "$ROOT/results/spherical" "$ROOT/docs/img"
     ;;
+  vo)
+    shift
+    /usr/bin/python3 "$ROOT/tools/vo_bench.py" "$@"
+    ;;
   nav)
     shift
     /usr/bin/python3 "$ROOT/tools/nav_bench.py" "$@"
     ;;
   ""|-h|--help)
-    echo "usage: ./vsnav bench {sim|obstacles|perception|control|spherical|nav}"; exit 2 ;;
+    echo "usage: ./vsnav bench {sim|obstacles|perception|control|spherical|vo|nav}"; exit 2 ;;
   *)
-    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception, control, spherical, nav)" >&2; exit 2 ;;
+    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception, control, spherical, vo, nav)" >&2; exit 2 ;;
 esac

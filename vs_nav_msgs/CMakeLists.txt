@@ -8,6 +8,7 @@ add_message_files(FILES
   NavigatorState.msg
   ObstacleArray.msg
   SimulatorStats.msg
+  StereoOdometryInfo.msg
   Target.msg
 )
 add_service_files(FILES

@@ -10,14 +10,14 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib std_msgs sensor_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros tf2_eigen
-  vs_nav_msgs vs_nav_sim)
+  tf2_msgs cv_bridge rosbag vs_nav_msgs vs_nav_sim)
 find_package(Eigen3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d video)
 find_package(VISP REQUIRED COMPONENTS visp_core visp_tt)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES vs_nav_perception_core
+  LIBRARIES vs_nav_perception_core vs_nav_stereo_odometry_core
   CATKIN_DEPENDS roscpp nodelet sensor_msgs nav_msgs geometry_msgs vs_nav_msgs
 )
 
@@ -32,6 +32,11 @@ add_library(vs_nav_perception_core
 target_include_directories(vs_nav_perception_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
 target_link_libraries(vs_nav_perception_core PUBLIC ${OpenCV_LIBS} ${VISP_LIBRARIES} gsl)
 
+# stereo visual odometry: its own core library (OpenCV and Eigen only)
+add_library(vs_nav_stereo_odometry_core src/core/stereo_odometry.cpp)
+target_include_directories(vs_nav_stereo_odometry_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+target_link_libraries(vs_nav_stereo_odometry_core PUBLIC ${OpenCV_LIBS})
+
 # ---- nodelets and tools ----------------------------------------------------------------
 add_library(vs_nav_perception_nodelets
   src/ros/landmark_detector_nodelet.cpp
@@ -40,6 +45,14 @@ add_library(vs_nav_perception_nodelets
 target_include_directories(vs_nav_perception_nodelets PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(vs_nav_perception_nodelets vs_nav_perception_core ${catkin_LIBRARIES})
 add_dependencies(vs_nav_perception_nodelets ${catkin_EXPORTED_TARGETS})
+
+add_library(vs_nav_stereo_odometry_nodelet src/ros/stereo_odometry_nodelet.cpp)
+target_include_directories(vs_nav_stereo_odometry_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(vs_nav_stereo_odometry_nodelet vs_nav_stereo_odometry_core ${catkin_LIBRARIES})
+add_dependencies(vs_nav_stereo_odometry_nodelet ${catkin_EXPORTED_TARGETS})
+add_executable(stereo_odometry_offline tools/stereo_odometry_offline.cpp)
+target_include_directories(stereo_odometry_offline PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(stereo_odometry_offline vs_nav_stereo_odometry_core ${catkin_LIBRARIES})
 
 add_executable(detect_landmark tools/detect_landmark.cpp)
 target_link_libraries(detect_landmark vs_nav_perception_core)
@@ -52,7 +65,13 @@ target_compile_definitions(bench_perception PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_C
 target_include_directories(bench_perception PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(bench_perception vs_nav_perception_core ${catkin_LIBRARIES})
 
+add_executable(bench_vo bench/bench_vo.cpp)
+target_compile_definitions(bench_vo PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
+target_include_directories(bench_vo PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(bench_vo vs_nav_stereo_odometry_core ${catkin_LIBRARIES})
+
 install(TARGETS vs_nav_perception_core vs_nav_perception_nodelets detect_landmark track_sequence
+  vs_nav_stereo_odometry_core vs_nav_stereo_odometry_nodelet stereo_odometry_offline
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -79,5 +98,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_perception_core vs_nav_perception_core ${catkin_LIBRARIES})
   add_dependencies(test_perception_core detect_landmark track_sequence)
 
+  catkin_add_gtest(test_stereo_odometry test/main.cpp test/test_stereo_odometry.cpp
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_compile_definitions(test_stereo_odometry PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
+  target_include_directories(test_stereo_odometry PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_stereo_odometry vs_nav_stereo_odometry_core ${catkin_LIBRARIES})
+
   add_rostest(test/perception_sim.test)
+  add_rostest(test/stereo_odometry.test DEPENDENCIES vs_nav_stereo_odometry_nodelet stereo_odometry_offline)
 endif()

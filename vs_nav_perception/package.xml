@@ -23,6 +23,9 @@
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
   <depend>vs_nav_msgs</depend>
+  <depend>cv_bridge</depend>
+  <depend>rosbag</depend>
+  <depend>tf2_msgs</depend>
   <!-- tests and benchmarks render views and sequences with the simulator's core -->
   <build_depend>vs_nav_sim</build_depend>
   <exec_depend>vs_nav_sim</exec_depend>

@@ -18,9 +18,13 @@
   <arg name="estimation" default="known_target"/>
   <arg name="target_width" default="0.558"/>   <!-- m -->
   <arg name="target_height" default="0.735"/>  <!-- m -->
-  <!-- the stereo pair costs two renders at 15 Hz; nothing here uses it until the stereo
-       odometry exists (issue: stereo visual odometry) -->
+  <!-- stereo:=true renders the stereo pair (two renders at 15 Hz) and runs StereoOdometry
+       in the manager; the tracker then estimates the lost poster from vo/odom (wheel-bridged
+       VO: 0.44 % / 0.14 deg/m against the wheel odometry's 1.22 % / 0.64 deg/m,
+       vs_nav_perception/README.md). Off by default: on 2 cores the extra load slows the
+       camera chain (the scenario benchmark runs with it off) -->
   <arg name="stereo" default="false"/>
+  <arg name="estimation_odom" default="$(eval 'vo/odom' if arg('stereo') else arg('odom_topic'))"/>
   <arg name="manager" default="vs_nav_manager"/>
   <arg name="bag" default="$(find vs_nav_sim)/../results/nav/navigate.bag"/>
 
@@ -39,7 +43,11 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="start_manager" value="false"/>
     <arg name="goal" value="$(arg goal)"/>
-    <arg name="odom_topic" value="$(arg odom_topic)"/>
+    <arg name="odom_topic" value="$(arg estimation_odom)"/>
+  </include>
+  <include if="$(arg stereo)" file="$(find vs_nav_perception)/launch/stereo_odometry.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="start_manager" value="false"/>
   </include>
   <rosparam if="$(eval scenario != '')" command="load" file="$(arg scenario)" ns="landmark_detector/scenario"/>
   <param name="target_tracker/estimation/method" value="$(arg estimation)"/>

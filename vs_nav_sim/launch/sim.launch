@@ -22,6 +22,7 @@
 
   <include if="$(arg record)" file="$(find vs_nav_sim)/launch/record.launch">
     <arg name="bag" value="$(arg bag)"/>
+    <arg name="stereo" value="$(arg stereo)"/>
   </include>
 
   <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="-d $(find vs_nav_sim)/rviz/sim.rviz"/>

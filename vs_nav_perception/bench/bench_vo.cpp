@@ -1,0 +1,191 @@
+// bench_vo OUT_DIR [--noise GREY] [--runs NAME,...] [--quality Q] [--key-ratio R] [--key-distance M]
+//          [--window PX] [--circle PX] [--per-bucket N]   (parameters other than the defaults, for tuning)
+// Stereo visual odometry on simulated runs of 20 m and more in the shipped worlds: the
+// simulator's core drives the robot round waypoints (on the ground truth), renders the
+// stereo pair at 15 Hz, integrates its drifting wheel odometry; the VO runs on every pair
+// on one core. Writes, per run, OUT_DIR/<run>_{gt,vo,vo_bridged,wheel}.tum (TUM: t tx ty tz
+// qx qy qz qw; vo: the last velocity held over untrusted pairs, then standstill; vo_bridged:
+// the wheel odometry's increments over them) and OUT_DIR/<run>_timing.csv (ms per pair,
+// reasons), and prints a line per run. The drift
+// figures (evo's RPE per metre) come from tools/vo_bench.py, which runs this.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "vs_nav_perception/stereo_odometry.h"
+#include "vs_nav_sim/camera.h"
+#include "vs_nav_sim/simulation.h"
+#include "vs_nav_sim/world.h"
+
+using namespace vs_nav_perception;
+
+namespace {
+
+struct Waypoint {
+  double x, y;
+};
+
+struct Run {
+  std::string name, world;
+  vs_nav_sim::Pose2D start;
+  std::vector<Waypoint> waypoints;
+};
+
+std::vector<Run> runs() {
+  std::vector<Run> r;
+  // the thesis's room: twice round both boxes (34 m)
+  Run room{"room_loop", "thesis_experiment.yaml", {0.0, -2.0, 0.0}, {}};
+  for (int lap = 0; lap < 2; ++lap)
+    for (const Waypoint w : {Waypoint{5.0, -2.0}, Waypoint{5.0, 1.6}, Waypoint{0.0, 1.6}, Waypoint{0.0, -2.0}})
+      room.waypoints.push_back(w);
+  r.push_back(room);
+  // the corridor: to its end between the obstacles and back (21 m)
+  Run corridor{"corridor_return", "corridor.yaml", {0.0, 0.0, 0.0}, {}};
+  const std::vector<Waypoint> out{{3.0, -0.15}, {6.0, 0.15}, {8.5, 0.1}, {10.5, 0.0}};
+  corridor.waypoints = out;
+  for (auto it = out.rbegin() + 1; it != out.rend(); ++it) corridor.waypoints.push_back(*it);
+  corridor.waypoints.push_back({0.0, 0.0});
+  r.push_back(corridor);
+  return r;
+}
+
+void writeTum(std::ofstream& f, double t, const Pose3& T) {
+  const Eigen::Quaterniond q(T.linear());
+  f << std::fixed << std::setprecision(6) << t << ' ' << T.translation().x() << ' ' << T.translation().y() << ' '
+    << T.translation().z() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
+}
+
+Pose3 planar(const vs_nav_sim::Pose2D& p) {
+  Pose3 T = Pose3::Identity();
+  T.translation() = Vec3(p.x, p.y, 0);
+  T.linear() = Eigen::AngleAxisd(p.theta, Vec3::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+struct Sink : vs_nav_sim::SensorSink {
+  vs_nav_sim::Simulation* sim = nullptr;
+  StereoOdometry* vo = nullptr;
+  StereoTrajectory *traj = nullptr, *bridged = nullptr;  ///< held velocity, or the wheel odometry, over untrusted pairs
+  std::ofstream gt, est, est_bridged, wheel, timing;
+  std::vector<double> ms;
+  int untrusted = 0, pairs = 0, keys = 0;
+  Pose3 last_wheel = Pose3::Identity();
+  void onStereo(std::int64_t t_ns, const cv::Mat& left, const cv::Mat& right) override {
+    const double t = 1e-9 * static_cast<double>(t_ns);
+    const StereoFrame f = vo->process(left, right, t);
+    const auto& s = traj->add(f, t);
+    const Pose3 w = planar(sim->odometry().pose());
+    const Pose3 dw = last_wheel.inverse() * w;
+    last_wheel = w;
+    writeTum(est_bridged, t, bridged->add(f, t, &dw).T_odom_base);
+    ++pairs;
+    untrusted += !f.trusted;
+    keys += f.new_key;
+    ms.push_back(f.ms);
+    timing << t << "," << f.ms << "," << f.trusted << "," << f.features << "," << f.circle_matches << "," << f.inliers << ",\"" << f.reason << "\"\n";
+    writeTum(gt, t, planar(sim->truePose()));
+    writeTum(wheel, t, planar(sim->odometry().pose()));
+    writeTum(est, t, s.T_odom_base);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: bench_vo OUT_DIR [--noise GREY] [--runs NAME,...]\n");
+    return 2;
+  }
+  const std::string out = argv[1];
+  double noise = 0.0;
+  std::string only;
+  StereoOdometryParams vp;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--noise" && i + 1 < argc) noise = std::atof(argv[++i]);
+    else if (a == "--runs" && i + 1 < argc) only = argv[++i];
+    else if (a == "--quality" && i + 1 < argc) vp.feature_quality = std::atof(argv[++i]);
+    else if (a == "--key-ratio" && i + 1 < argc) vp.key_min_inlier_ratio = std::atof(argv[++i]);
+    else if (a == "--key-distance" && i + 1 < argc) vp.key_max_distance = std::atof(argv[++i]);
+    else if (a == "--window" && i + 1 < argc) vp.klt_window = std::atoi(argv[++i]);
+    else if (a == "--circle" && i + 1 < argc) vp.circle_tolerance = std::atof(argv[++i]);
+    else if (a == "--per-bucket" && i + 1 < argc) vp.features_per_bucket = std::atoi(argv[++i]);
+    else {
+      std::fprintf(stderr, "bench_vo: unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  cv::setNumThreads(1);  // the figures are for one core
+  for (const Run& run : runs()) {
+    if (!only.empty() && ("," + only + ",").find("," + run.name + ",") == std::string::npos) continue;
+    vs_nav_sim::World world = vs_nav_sim::loadWorld(std::string(VS_NAV_SIM_WORLDS) + "/" + run.world);
+    world.robot.start = run.start;
+    vs_nav_sim::SimConfig config;
+    config.camera.enabled = false;
+    config.laser.enabled = false;
+    config.stereo.noise_stddev = noise;
+    vs_nav_sim::Simulation sim(world, config);
+    StereoCamera cam;
+    cam.fx = config.stereo.K.fx;
+    cam.fy = config.stereo.K.fy;
+    cam.cx = config.stereo.K.cx;
+    cam.cy = config.stereo.K.cy;
+    cam.width = config.stereo.K.width;
+    cam.height = config.stereo.K.height;
+    cam.baseline = config.stereo.baseline;
+    StereoOdometry vo(cam, vp);
+    StereoTrajectory traj(vs_nav_sim::opticalInWorld({0, 0, 0}, config.stereo.mount), StereoTrajectory::Params{});
+    StereoTrajectory bridged(vs_nav_sim::opticalInWorld({0, 0, 0}, config.stereo.mount), StereoTrajectory::Params{});
+    Sink sink;
+    sink.sim = &sim;
+    sink.vo = &vo;
+    sink.traj = &traj;
+    sink.bridged = &bridged;
+    sink.last_wheel = planar(sim.odometry().pose());
+    sink.gt.open(out + "/" + run.name + "_gt.tum");
+    sink.est.open(out + "/" + run.name + "_vo.tum");
+    sink.est_bridged.open(out + "/" + run.name + "_vo_bridged.tum");
+    sink.wheel.open(out + "/" + run.name + "_wheel.tum");
+    sink.timing.open(out + "/" + run.name + "_timing.csv");
+    sink.timing << "t,ms,trusted,key_points,circle_matches,inliers,reason\n";
+    // waypoints on the ground truth: turn in place towards the next one, then drive
+    double distance = 0;
+    vs_nav_sim::Pose2D last = sim.truePose();
+    std::size_t k = 0;
+    std::int64_t t = 0;
+    while (k < run.waypoints.size() && t < static_cast<std::int64_t>(600e9)) {
+      const auto p = sim.truePose();
+      const double dx = run.waypoints[k].x - p.x, dy = run.waypoints[k].y - p.y;
+      if (std::hypot(dx, dy) < 0.1) {
+        ++k;
+        continue;
+      }
+      const double e = std::remainder(std::atan2(dy, dx) - p.theta, 2 * M_PI);
+      const double w = std::clamp(1.5 * e, -0.6, 0.6);
+      const double v = std::abs(e) > 0.3 ? 0.0 : std::min(0.3, 0.5 * std::hypot(dx, dy) + 0.05);
+      sim.command(v, w);
+      t += 50'000'000;
+      sim.runUntil(t, sink);
+      const auto q = sim.truePose();
+      distance += std::hypot(q.x - last.x, q.y - last.y);
+      last = q;
+      if (sim.collisions() > 0) {
+        std::fprintf(stderr, "bench_vo: %s: the robot hit something at (%.2f, %.2f)\n", run.name.c_str(), q.x, q.y);
+        return 1;
+      }
+    }
+    std::vector<double> ms = sink.ms;
+    std::sort(ms.begin(), ms.end());
+    const auto pct = [&](double f) { return ms.empty() ? 0.0 : ms[static_cast<std::size_t>(f * (ms.size() - 1))]; };
+    std::printf("%s %s %.2f m %d pairs %d keys %d untrusted ms median %.2f p95 %.2f max %.2f noise %.1f\n", run.name.c_str(),
+                run.world.c_str(), distance, sink.pairs, sink.keys, sink.untrusted, pct(0.5), pct(0.95), pct(1.0), noise);
+    std::fflush(stdout);
+  }
+  return 0;
+}

@@ -1,0 +1,245 @@
+// Stereo visual odometry (thesis Appendix B.6; libviso2's scheme is the well-known anchor,
+// this is our own): features spread over a key pair's left image by bucketing, matched
+// into its right image along the rows and triangulated in its left camera (B.36); each new
+// pair is matched round the circle left_key -> right_key -> right_cur -> left_cur ->
+// left_key (Fig. B.2: a match survives only when the circle closes), and its motion from
+// the key pair fitted by RANSAC over minimal sets of 3 matches and Gauss–Newton (Appendix
+// B.4) on the sum of left and right reprojection errors (B.37)-(B.39). Matching against a
+// key pair (renewed when the overlap or the inliers shrink) instead of the previous pair
+// keeps per-pair tracking errors from adding up while the robot moves slowly. Then the
+// chain for base_link with the fits' covariances, and a bounded hold of the last velocity
+// over pairs the fit cannot be trusted on. No ROS.
+#pragma once
+
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+namespace vs_nav_perception {
+
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using Pose3 = Eigen::Isometry3d;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+/// A rectified stereo pair: both views share K; the right camera sits `baseline` m along
+/// the left camera's x axis (right P[0][3] = -fx * baseline).
+struct StereoCamera {
+  double fx = 0, fy = 0, cx = 0, cy = 0;  ///< px
+  double baseline = 0;                     ///< m
+  int width = 0, height = 0;               ///< px
+};
+
+/// "" when usable, else every reason it is not (focal lengths, principal point, size, baseline).
+std::string validate(const StereoCamera& c);
+
+/// The pair from the rectified projection matrices (3×4, row-major, ROS camera_info P) of
+/// the left and right views: fx, fy, cx, cy of the left, baseline = −P_right[3] / fx. ""
+/// or why the two do not make a rectified pair (then also `validate`'s reasons).
+std::string stereoCameraFromProjections(const double* P_left, const double* P_right, int width, int height,
+                                        StereoCamera& out);
+
+/// (B.36): the point seen at `left` and `right` (px, same row) in the left camera frame
+/// (x right, y down, z forward), m. The disparity left.x - right.x must be > 0.
+Vec3 triangulate(const StereoCamera& c, const Vec2& left, const Vec2& right);
+
+/// (B.37)-(B.38): where a point of the current left camera frame projects in the current
+/// left (d = 0) and right (d = b) images.
+Vec2 projectLeft(const StereoCamera& c, const Vec3& X);
+Vec2 projectRight(const StereoCamera& c, const Vec3& X);
+
+struct StereoOdometryParams {
+  // features (bucketing spreads them over the image)
+  int bucket_cols = 10, bucket_rows = 8;  ///< grid of buckets
+  int features_per_bucket = 8;            ///< at most, strongest first
+  double feature_quality = 0.002;         ///< Shi–Tomasi response, relative to the strongest
+  double feature_min_distance = 8.0;      ///< px between features
+  int border = 10;                        ///< px kept free at the image edges
+  // tracking (pyramidal Lucas–Kanade on each leg of the circle)
+  int klt_window = 11;                    ///< px, odd (larger windows bias the floor's perspective-distorted patches)
+  int klt_levels = 3;                     ///< pyramid levels of the temporal legs
+  int stereo_levels = 4;                  ///< ... and of the stereo legs (large disparities)
+  double max_row_error = 1.0;             ///< px: |v_left - v_right| of a stereo match (rectified)
+  double min_disparity = 0.5;             ///< px (beyond ~fx b / 0.5 m points carry no depth)
+  double max_disparity = 128.0;           ///< px
+  double circle_tolerance = 0.5;          ///< px: the circle must close this well (Fig. B.2)
+  // motion (B.39)
+  int ransac_iterations = 100;
+  double inlier_threshold = 1.0;          ///< px: reprojection error in both images, each
+  int gauss_newton_iterations = 10;
+  int min_inliers = 20;                   ///< fewer: the frame is not trusted
+  double min_inlier_ratio = 0.3;          ///< of the circle matches; fewer: not trusted
+  double max_speed = 2.0;                 ///< m/s: faster is implausible (not trusted)
+  double max_turn_rate = 3.0;             ///< rad/s
+  double max_dt = 1.0;                    ///< s between pairs; longer: not trusted (tracking across a gap)
+  // the key pair is renewed when, for the current pair, ...
+  double key_min_inlier_ratio = 0.8;      ///< ... the inliers fall below this share of the first fit's against the key pair
+  double key_max_distance = 0.4;          ///< m ... or it is this far from the key pair
+  double key_max_angle = 0.25;            ///< rad ... or turned this much
+  unsigned seed = 1;                      ///< RANSAC's generator
+};
+
+/// "" or every bad parameter, named.
+std::string validate(const StereoOdometryParams& p);
+
+/// One matched circle: the feature in the four images (px), "prev" being the pair the
+/// points are triangulated in (the key pair).
+struct CircleMatch {
+  Vec2 left_prev, right_prev, right_cur, left_cur;
+};
+
+/// The motion of the left camera between two pairs, fitted on circle matches.
+struct MotionFit {
+  bool ok = false;
+  Pose3 T_prev_cur = Pose3::Identity();  ///< the current left camera in the earlier one
+  /// of (δt, δω) (m, rad): t' = t + δt, R' = exp(δω) R of T_prev_cur, axes of the earlier
+  /// camera; σ² (JᵀJ)⁻¹ with σ² the residual variance over the inliers
+  Mat6 covariance = Mat6::Identity();
+  std::vector<int> inliers;              ///< indices into the matches
+  double rms = 0.0;                      ///< px over the inliers' 4 coordinates
+};
+
+/// RANSAC on minimal sets of 3 matches, each fitted by Gauss–Newton from no motion; then
+/// Gauss–Newton on all inliers of the best set (twice, re-selecting the inliers).
+MotionFit estimateMotion(const StereoCamera& c, const std::vector<CircleMatch>& matches, const StereoOdometryParams& p,
+                         std::mt19937& rng);
+
+/// Gauss–Newton on (B.39) from `T_prev_cur`: the points X (previous left camera frame) seen
+/// at `left` / `right` (px) in the current pair. Returns false when the normal equations are
+/// singular or a point goes behind the camera.
+bool refineMotion(const StereoCamera& c, const std::vector<Vec3>& X, const std::vector<Vec2>& left,
+                  const std::vector<Vec2>& right, int iterations, Pose3& T_prev_cur, Mat6* JtJ = nullptr,
+                  double* sse = nullptr);
+
+/// The stereo legs' matcher on its own: each left point (px) tracked into the right image
+/// along its row (pyramidal Lucas–Kanade from `disparity_guess` px), kept when the row and
+/// disparity constraints hold. Returns the indices kept; `right` gets every point's match.
+std::vector<int> matchStereo(const cv::Mat& left, const cv::Mat& right, const std::vector<cv::Point2f>& points,
+                             const StereoOdometryParams& p, float disparity_guess, std::vector<cv::Point2f>& right_points);
+
+/// Shi–Tomasi corners of `image`, strongest first, at most features_per_bucket in each of
+/// the bucket_cols × bucket_rows buckets, none within `border` px of the edges.
+std::vector<cv::Point2f> detectBucketed(const cv::Mat& image, const StereoOdometryParams& p);
+
+/// What one pair gave.
+struct StereoFrame {
+  bool first = false;      ///< the first pair (or the first after a reset): the origin, no motion
+  bool trusted = false;    ///< the motion is a good fit
+  std::string reason;      ///< why not trusted, or why the pair was refused
+  bool refused = false;    ///< bad input: nothing changed (the next pair is matched as if this one never came)
+  bool new_key = false;    ///< this pair became the key pair (after its motion was fitted)
+  int features = 0;        ///< points of the key pair (detected, matched in its right image)
+  int circle_matches = 0;  ///< ... whose circle closed in this pair
+  int inliers = 0;
+  double rms = 0.0;        ///< px
+  double dt = 0.0;         ///< s since the previous pair
+  double ms = 0.0;         ///< wall time spent on this pair
+  MotionFit motion;        ///< from the key pair (motion.ok when the fit converged)
+  Pose3 T_prev_cur = Pose3::Identity();  ///< trusted: the motion since the previous pair
+};
+
+/// The stateful front end: one rectified pair after the other (mono8, the camera's size).
+class StereoOdometry {
+ public:
+  /// Throws std::invalid_argument naming every bad parameter.
+  StereoOdometry(const StereoCamera& camera, const StereoOdometryParams& params);
+
+  /// Bad input (sizes, types, a stamp not after the last one) is refused with the reason
+  /// and changes nothing. A pair identical to the previous one (a frozen camera) is not
+  /// trusted. A pair that cannot be matched to the key pair becomes the key pair.
+  StereoFrame process(const cv::Mat& left, const cv::Mat& right, double stamp);
+  void reset();
+
+  const StereoCamera& camera() const { return camera_; }
+  const StereoOdometryParams& params() const { return p_; }
+
+ private:
+  struct Pair {
+    cv::Mat left, right;
+    std::vector<cv::Mat> pyr_left, pyr_right, pyr_left_stereo, pyr_right_stereo;
+    double stamp = 0.0;
+  };
+
+  /// Makes `pair` the key pair: features, their right matches, their points.
+  void makeKey(const Pair& pair);
+
+  StereoCamera camera_;
+  StereoOdometryParams p_;
+  bool have_key_ = false;
+  Pair key_, prev_;
+  std::vector<cv::Point2f> key_left_, key_right_;  ///< the key pair's matched features
+  std::vector<Vec3> key_points_;                   ///< ... triangulated (B.36), key left camera
+  Pose3 T_key_prev_ = Pose3::Identity();           ///< the previous pair in the key pair's camera
+  Pose3 last_motion_ = Pose3::Identity();          ///< the previous pair's motion (the prediction)
+  int key_inliers_ = 0;                            ///< inliers of the first fit against the key pair
+  float disparity_guess_ = 20.0f;  ///< px: the key pair's median disparity (the stereo legs' start)
+  std::mt19937 rng_;
+};
+
+/// Recent stamped poses (the wheel odometry, for bridging): the pose at any stamp between
+/// two of them, interpolated, or just after the newest.
+class PoseHistory {
+ public:
+  explicit PoseHistory(double max_gap = 0.2, double max_extrapolation = 0.1, std::size_t capacity = 200)
+      : max_gap_(max_gap), max_extrapolation_(max_extrapolation), capacity_(capacity) {}
+  /// Stamps must not go backwards (older ones are dropped).
+  void add(double stamp, const Pose3& pose);
+  /// Interpolated between the poses around `t` (at most max_gap s apart), or the newest
+  /// before `t` when it is at most max_extrapolation s older; else nothing.
+  std::optional<Pose3> at(double t) const;
+
+ private:
+  double max_gap_, max_extrapolation_;
+  std::size_t capacity_;
+  std::vector<std::pair<double, Pose3>> poses_;
+};
+
+/// The chain of camera motions as base_link poses in the VO's own odometry frame (the
+/// first pair's base_link), with velocities and covariances.
+class StereoTrajectory {
+ public:
+  struct Params {
+    double hold_time = 0.5;        ///< s an untrusted stretch keeps the last velocity; then standstill
+    double velocity_noise = 0.1;   ///< m/s (and rad/s) of velocity uncertainty per √s while not trusted
+    double bridge_noise = 0.05;    ///< 1σ error of a wheel-odometry increment bridging an untrusted pair, fraction of it
+  };
+  struct State {
+    double stamp = 0.0;
+    Pose3 T_odom_base = Pose3::Identity();
+    Mat6 pose_covariance = Mat6::Zero();  ///< (x y z, rotations about x y z), odom axes about the robot
+    Vec6 twist = Vec6::Zero();            ///< base_link: vx vy vz wx wy wz
+    Mat6 twist_covariance = Mat6::Identity();
+    bool trusted = false;                 ///< this update came from a trusted fit
+    bool holding = false;                 ///< ... or from the held velocity
+    bool bridged = false;                 ///< ... or from the wheel odometry's increment
+    std::string reason;
+  };
+
+  /// `T_base_cam`: the left camera (optical) in base_link.
+  StereoTrajectory(const Pose3& T_base_cam, const Params& params);
+  /// Adds one processed pair (refused pairs change nothing and return the last state).
+  /// `wheel_motion`: base_link's motion since the previous pair by the wheel odometry, when
+  /// known: an untrusted pair is bridged with it (else the last velocity is held for
+  /// hold_time, then standstill is assumed).
+  const State& add(const StereoFrame& f, double stamp, const Pose3* wheel_motion = nullptr);
+  const State& state() const { return s_; }
+  bool started() const { return started_; }
+
+ private:
+  Pose3 T_base_cam_;
+  Params p_;
+  State s_;
+  Pose3 key_pose_ = Pose3::Identity();  ///< base_link at the key pair, odom
+  Mat6 key_covariance_ = Mat6::Zero();
+  bool started_ = false;
+  double last_trusted_ = -1e9;
+};
+
+}  // namespace vs_nav_perception

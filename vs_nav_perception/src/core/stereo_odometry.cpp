@@ -1,0 +1,587 @@
+#include "vs_nav_perception/stereo_odometry.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+namespace vs_nav_perception {
+namespace {
+
+Mat3 skew(const Vec3& v) {
+  Mat3 S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+Mat3 expSO3(const Vec3& w) {
+  const double a = w.norm();
+  if (a < 1e-12) return Mat3::Identity() + skew(w);
+  return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
+}
+
+Vec3 logSO3(const Mat3& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+Vec2 toVec(const cv::Point2f& p) { return Vec2(p.x, p.y); }
+
+}  // namespace
+
+std::string validate(const StereoCamera& c) {
+  std::ostringstream os;
+  if (!(c.fx > 0) || !(c.fy > 0)) os << "focal lengths must be > 0 px; ";
+  if (c.width <= 0 || c.height <= 0) os << "image size must be > 0 px; ";
+  else if (!(c.cx >= 0 && c.cx < c.width && c.cy >= 0 && c.cy < c.height)) os << "principal point outside the image; ";
+  if (!(c.baseline > 0) || !std::isfinite(c.baseline))
+    os << "baseline must be > 0 m (right camera_info P[3] = -fx * baseline); ";
+  return os.str();
+}
+
+std::string validate(const StereoOdometryParams& p) {
+  std::ostringstream os;
+  if (p.bucket_cols < 1 || p.bucket_rows < 1 || p.features_per_bucket < 1) os << "buckets and features_per_bucket must be >= 1; ";
+  if (!(p.feature_quality > 0 && p.feature_quality < 1)) os << "feature_quality must be in (0, 1); ";
+  if (!(p.feature_min_distance >= 1)) os << "feature_min_distance must be >= 1 px; ";
+  if (p.border < 0) os << "border must be >= 0 px; ";
+  if (p.klt_window < 5 || p.klt_window % 2 == 0) os << "klt_window must be odd and >= 5 px; ";
+  if (p.klt_levels < 0 || p.stereo_levels < 0 || p.klt_levels > 8 || p.stereo_levels > 8) os << "pyramid levels must be in [0, 8]; ";
+  if (!(p.max_row_error > 0)) os << "max_row_error must be > 0 px; ";
+  if (!(p.min_disparity > 0) || !(p.max_disparity > p.min_disparity)) os << "need 0 < min_disparity < max_disparity (px); ";
+  if (!(p.circle_tolerance > 0)) os << "circle_tolerance must be > 0 px; ";
+  if (p.ransac_iterations < 1 || p.gauss_newton_iterations < 1) os << "ransac_iterations and gauss_newton_iterations must be >= 1; ";
+  if (!(p.inlier_threshold > 0)) os << "inlier_threshold must be > 0 px; ";
+  if (p.min_inliers < 3) os << "min_inliers must be >= 3; ";
+  if (!(p.min_inlier_ratio >= 0 && p.min_inlier_ratio <= 1)) os << "min_inlier_ratio must be in [0, 1]; ";
+  if (!(p.max_speed > 0) || !(p.max_turn_rate > 0) || !(p.max_dt > 0)) os << "max_speed, max_turn_rate and max_dt must be > 0; ";
+  return os.str();
+}
+
+std::string stereoCameraFromProjections(const double* Pl, const double* Pr, int width, int height, StereoCamera& c) {
+  if (Pl[0] != Pr[0] || Pl[5] != Pr[5] || Pl[2] != Pr[2] || Pl[6] != Pr[6])
+    return "left and right projection matrices differ in fx, fy, cx or cy (not a rectified pair)";
+  c.fx = Pl[0];
+  c.fy = Pl[5];
+  c.cx = Pl[2];
+  c.cy = Pl[6];
+  c.width = width;
+  c.height = height;
+  c.baseline = c.fx > 0 ? -Pr[3] / c.fx : 0.0;  // right P[3] = -fx * baseline
+  return validate(c);
+}
+
+Vec3 triangulate(const StereoCamera& c, const Vec2& l, const Vec2& r) {
+  const double d = l.x() - r.x();  // the parallax u_lp - u_rp
+  const double Z = c.fx * c.baseline / d;  // (B.36)
+  const double v = 0.5 * (l.y() + r.y());
+  return Vec3((l.x() - c.cx) * Z / c.fx, (v - c.cy) * Z / c.fy, Z);
+}
+
+Vec2 projectLeft(const StereoCamera& c, const Vec3& X) {
+  return Vec2(c.fx * X.x() / X.z() + c.cx, c.fy * X.y() / X.z() + c.cy);  // (B.37), d = 0
+}
+
+Vec2 projectRight(const StereoCamera& c, const Vec3& X) {
+  return Vec2(c.fx * (X.x() - c.baseline) / X.z() + c.cx, c.fy * X.y() / X.z() + c.cy);  // (B.37)-(B.38), d = b
+}
+
+bool refineMotion(const StereoCamera& c, const std::vector<Vec3>& X, const std::vector<Vec2>& left,
+                  const std::vector<Vec2>& right, int iterations, Pose3& T, Mat6* JtJ_out, double* sse_out) {
+  // T = T_prev_cur = (Rm, tm); a previous point X is at Y = Rmᵀ (X - tm) in the current
+  // left camera. Perturbation tm' = tm + δt, Rm' = exp(δω) Rm:
+  //   dY/dδt = -Rmᵀ, dY/dδω = Rmᵀ [X - tm]×
+  const std::size_t n = X.size();
+  if (n < 3 || left.size() != n || right.size() != n) return false;
+  Mat6 JtJ;
+  Vec6 Jtr;
+  double sse = 0;
+  for (int it = 0; it <= iterations; ++it) {
+    JtJ.setZero();
+    Jtr.setZero();
+    sse = 0;
+    const Mat3 Rt = T.linear().transpose();
+    const Vec3 tm = T.translation();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 D = X[i] - tm;
+      const Vec3 Y = Rt * D;
+      if (!(Y.z() > 1e-3)) return false;
+      Eigen::Matrix<double, 3, 6> dY;
+      dY.leftCols<3>() = -Rt;
+      dY.rightCols<3>() = Rt * skew(D);
+      const double iz = 1.0 / Y.z(), iz2 = iz * iz;
+      Eigen::Matrix<double, 2, 3> Pl, Pr;
+      Pl << c.fx * iz, 0, -c.fx * Y.x() * iz2, 0, c.fy * iz, -c.fy * Y.y() * iz2;
+      Pr << c.fx * iz, 0, -c.fx * (Y.x() - c.baseline) * iz2, 0, c.fy * iz, -c.fy * Y.y() * iz2;
+      const Vec2 rl = projectLeft(c, Y) - left[i], rr = projectRight(c, Y) - right[i];  // (B.39)
+      const Eigen::Matrix<double, 2, 6> Jl = Pl * dY, Jr = Pr * dY;
+      JtJ.noalias() += Jl.transpose() * Jl + Jr.transpose() * Jr;
+      Jtr.noalias() += Jl.transpose() * rl + Jr.transpose() * rr;
+      sse += rl.squaredNorm() + rr.squaredNorm();
+    }
+    if (it == iterations) break;
+    const Eigen::LDLT<Mat6> ldlt(JtJ);
+    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return false;
+    const Vec6 delta = -ldlt.solve(Jtr);  // (B.32)
+    if (!delta.allFinite()) return false;
+    T.translation() += delta.head<3>();
+    T.linear() = expSO3(delta.tail<3>()) * T.linear();
+    if (delta.squaredNorm() < 1e-16) {
+      // converged: one more pass for the Jacobian at the solution
+      iterations = it + 1;
+    }
+  }
+  if (JtJ_out) *JtJ_out = JtJ;
+  if (sse_out) *sse_out = sse;
+  return T.matrix().allFinite();
+}
+
+MotionFit estimateMotion(const StereoCamera& c, const std::vector<CircleMatch>& m, const StereoOdometryParams& p,
+                         std::mt19937& rng) {
+  MotionFit fit;
+  const int n = static_cast<int>(m.size());
+  if (n < 3) return fit;
+  std::vector<Vec3> X(n);
+  std::vector<Vec2> L(n), R(n);
+  for (int i = 0; i < n; ++i) {
+    X[i] = triangulate(c, m[i].left_prev, m[i].right_prev);
+    L[i] = m[i].left_cur;
+    R[i] = m[i].right_cur;
+  }
+  const double thr2 = p.inlier_threshold * p.inlier_threshold;
+  auto inliersOf = [&](const Pose3& T) {
+    std::vector<int> in;
+    const Mat3 Rt = T.linear().transpose();
+    for (int i = 0; i < n; ++i) {
+      const Vec3 Y = Rt * (X[i] - T.translation());
+      if (!(Y.z() > 1e-3)) continue;
+      if ((projectLeft(c, Y) - L[i]).squaredNorm() < thr2 && (projectRight(c, Y) - R[i]).squaredNorm() < thr2)
+        in.push_back(i);
+    }
+    return in;
+  };
+  // RANSAC: minimal sets of 3, each fitted from no motion
+  std::uniform_int_distribution<int> pick(0, n - 1);
+  std::vector<int> best;
+  for (int k = 0; k < p.ransac_iterations; ++k) {
+    int a = pick(rng), b = pick(rng), d = pick(rng);
+    if (a == b || a == d || b == d) continue;
+    Pose3 T = Pose3::Identity();
+    if (!refineMotion(c, {X[a], X[b], X[d]}, {L[a], L[b], L[d]}, {R[a], R[b], R[d]}, 5, T)) continue;
+    auto in = inliersOf(T);
+    if (in.size() > best.size()) best.swap(in);
+    if (static_cast<int>(best.size()) > 0.9 * n) break;  // hardly any outliers left to find
+  }
+  if (best.size() < 3) return fit;
+  // all inliers, twice (the set may grow once the motion is refined)
+  Pose3 T = Pose3::Identity();
+  Mat6 JtJ;
+  double sse = 0;
+  for (int round = 0; round < 2; ++round) {
+    std::vector<Vec3> Xi;
+    std::vector<Vec2> Li, Ri;
+    for (int i : best) Xi.push_back(X[i]), Li.push_back(L[i]), Ri.push_back(R[i]);
+    if (!refineMotion(c, Xi, Li, Ri, p.gauss_newton_iterations, T, &JtJ, &sse)) return fit;
+    if (round == 0) {
+      auto in = inliersOf(T);
+      if (in.size() < 3) return fit;
+      best.swap(in);
+    }
+  }
+  const int dof = 4 * static_cast<int>(best.size()) - 6;
+  const double sigma2 = dof > 0 ? std::max(sse / dof, 1e-4) : 1.0;  // px², floored at 0.01 px
+  const Eigen::LDLT<Mat6> ldlt(JtJ);
+  fit.covariance = sigma2 * ldlt.solve(Mat6::Identity());
+  fit.T_prev_cur = T;
+  fit.inliers = best;
+  fit.rms = std::sqrt(sse / std::max(1, 4 * static_cast<int>(best.size())));
+  fit.ok = fit.covariance.allFinite();
+  return fit;
+}
+
+// ---- features and the stereo legs ----------------------------------------------------------
+
+std::vector<cv::Point2f> detectBucketed(const cv::Mat& image, const StereoOdometryParams& p) {
+  const int max_total = p.bucket_cols * p.bucket_rows * p.features_per_bucket;
+  std::vector<cv::Point2f> all;
+  cv::Mat mask = cv::Mat::zeros(image.size(), CV_8U);
+  const int b = p.border;
+  if (image.cols > 2 * b && image.rows > 2 * b) mask(cv::Rect(b, b, image.cols - 2 * b, image.rows - 2 * b)).setTo(255);
+  cv::goodFeaturesToTrack(image, all, 8 * max_total, p.feature_quality, p.feature_min_distance, mask, 5);
+  std::vector<int> count(static_cast<std::size_t>(p.bucket_cols * p.bucket_rows), 0);
+  std::vector<cv::Point2f> out;
+  out.reserve(static_cast<std::size_t>(max_total));
+  for (const auto& q : all) {
+    const int bx = std::min(p.bucket_cols - 1, static_cast<int>(q.x * p.bucket_cols / image.cols));
+    const int by = std::min(p.bucket_rows - 1, static_cast<int>(q.y * p.bucket_rows / image.rows));
+    int& k = count[static_cast<std::size_t>(by * p.bucket_cols + bx)];
+    if (k < p.features_per_bucket) {
+      ++k;
+      out.push_back(q);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+bool stereoOk(const StereoOdometryParams& p, const cv::Point2f& l, const cv::Point2f& r) {
+  const double d = l.x - r.x;
+  return std::abs(l.y - r.y) <= p.max_row_error && d >= p.min_disparity && d <= p.max_disparity;
+}
+
+bool inside(const cv::Mat& im, const cv::Point2f& q) { return q.x >= 0 && q.y >= 0 && q.x <= im.cols - 1 && q.y <= im.rows - 1; }
+
+const cv::TermCriteria kTerm(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
+
+/// left -> right along the rows, on pyramids, from `guess` px of disparity
+std::vector<int> stereoLeg(const std::vector<cv::Mat>& pl, const std::vector<cv::Mat>& pr, const cv::Mat& right,
+                           const std::vector<cv::Point2f>& pts, const StereoOdometryParams& p, float guess,
+                           std::vector<cv::Point2f>& out) {
+  out.resize(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) out[i] = cv::Point2f(std::max(0.0f, pts[i].x - guess), pts[i].y);
+  std::vector<int> kept;
+  if (pts.empty()) return kept;
+  std::vector<uchar> st;
+  std::vector<float> err;
+  cv::calcOpticalFlowPyrLK(pl, pr, pts, out, st, err, cv::Size(p.klt_window, p.klt_window), p.stereo_levels, kTerm,
+                           cv::OPTFLOW_USE_INITIAL_FLOW);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (st[i] && inside(right, out[i]) && stereoOk(p, pts[i], out[i])) kept.push_back(static_cast<int>(i));
+  return kept;
+}
+
+}  // namespace
+
+std::vector<int> matchStereo(const cv::Mat& left, const cv::Mat& right, const std::vector<cv::Point2f>& points,
+                             const StereoOdometryParams& p, float disparity_guess, std::vector<cv::Point2f>& right_points) {
+  std::vector<cv::Mat> pl, pr;
+  const cv::Size win(p.klt_window, p.klt_window);
+  cv::buildOpticalFlowPyramid(left, pl, win, p.stereo_levels);
+  cv::buildOpticalFlowPyramid(right, pr, win, p.stereo_levels);
+  return stereoLeg(pl, pr, right, points, p, disparity_guess, right_points);
+}
+
+// ---- the front end -----------------------------------------------------------------------
+
+StereoOdometry::StereoOdometry(const StereoCamera& camera, const StereoOdometryParams& params)
+    : camera_(camera), p_(params), rng_(params.seed) {
+  const std::string err = validate(camera_) + validate(p_);
+  if (!err.empty()) throw std::invalid_argument("bad stereo odometry parameters: " + err);
+}
+
+void StereoOdometry::reset() {
+  have_key_ = false;
+  key_ = prev_ = Pair{};
+  key_left_.clear();
+  key_right_.clear();
+  key_points_.clear();
+  T_key_prev_ = last_motion_ = Pose3::Identity();
+  rng_.seed(p_.seed);
+}
+
+void StereoOdometry::makeKey(const Pair& pair) {
+  key_ = pair;
+  have_key_ = true;
+  key_inliers_ = 0;
+  T_key_prev_ = Pose3::Identity();
+  key_left_.clear();
+  key_right_.clear();
+  key_points_.clear();
+  const std::vector<cv::Point2f> pts = detectBucketed(pair.left, p_);
+  std::vector<cv::Point2f> right;
+  const std::vector<int> kept = stereoLeg(pair.pyr_left_stereo, pair.pyr_right_stereo, pair.right, pts, p_, disparity_guess_, right);
+  std::vector<float> disparities;
+  for (int i : kept) {
+    const auto& l = pts[static_cast<std::size_t>(i)];
+    const auto& r = right[static_cast<std::size_t>(i)];
+    key_left_.push_back(l);
+    key_right_.push_back(r);
+    key_points_.push_back(triangulate(camera_, toVec(l), toVec(r)));  // (B.36)
+    disparities.push_back(l.x - r.x);
+  }
+  if (!disparities.empty()) {
+    std::nth_element(disparities.begin(), disparities.begin() + disparities.size() / 2, disparities.end());
+    disparity_guess_ = disparities[disparities.size() / 2];
+  }
+}
+
+StereoFrame StereoOdometry::process(const cv::Mat& left, const cv::Mat& right, double stamp) {
+  const auto t0 = std::chrono::steady_clock::now();
+  StereoFrame f;
+  auto refuse = [&](const std::string& why) {
+    f.refused = true;
+    f.reason = why;
+    return f;
+  };
+  if (left.empty() || right.empty()) return refuse("empty image");
+  if (left.type() != CV_8UC1 || right.type() != CV_8UC1) return refuse("images must be mono8");
+  if (left.size() != right.size()) return refuse("left and right images differ in size");
+  if (left.cols != camera_.width || left.rows != camera_.height)
+    return refuse("image size " + std::to_string(left.cols) + "x" + std::to_string(left.rows) + " is not the calibration's " +
+                  std::to_string(camera_.width) + "x" + std::to_string(camera_.height));
+  if (!std::isfinite(stamp)) return refuse("non-finite stamp");
+  if (have_key_ && !(stamp > prev_.stamp)) return refuse("stamp not after the previous pair's");
+
+  Pair cur;
+  cur.left = left.clone();
+  cur.right = right.clone();
+  cur.stamp = stamp;
+  const cv::Size win(p_.klt_window, p_.klt_window);
+  cv::buildOpticalFlowPyramid(cur.left, cur.pyr_left, win, p_.klt_levels);
+  cv::buildOpticalFlowPyramid(cur.right, cur.pyr_right, win, p_.klt_levels);
+  cv::buildOpticalFlowPyramid(cur.left, cur.pyr_left_stereo, win, p_.stereo_levels);
+  cv::buildOpticalFlowPyramid(cur.right, cur.pyr_right_stereo, win, p_.stereo_levels);
+  auto finish = [&]() {
+    f.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return f;
+  };
+  if (!have_key_) {
+    makeKey(cur);
+    prev_ = std::move(cur);
+    f.first = f.trusted = f.new_key = true;
+    f.features = static_cast<int>(key_points_.size());
+    f.reason = "first pair";
+    return finish();
+  }
+  f.dt = stamp - prev_.stamp;
+  f.features = static_cast<int>(key_points_.size());
+  // not trusted: the key pair cannot be matched any more, this pair is the next one (the
+  // trajectory anchors it where the held velocity puts it)
+  auto untrusted = [&](const std::string& why, bool renew_key) {
+    f.reason = why;
+    last_motion_ = Pose3::Identity();
+    if (renew_key) {
+      makeKey(cur);
+      f.new_key = true;
+    }
+    prev_ = std::move(cur);
+    return finish();
+  };
+  if (cv::norm(cur.left, prev_.left, cv::NORM_INF) == 0 && cv::norm(cur.right, prev_.right, cv::NORM_INF) == 0)
+    return untrusted("frozen camera: the pair is identical to the previous one", false);
+  if (key_points_.size() < 3)
+    return untrusted("too few features in the key pair (" + std::to_string(key_points_.size()) + "): textureless view", true);
+  if (f.dt > p_.max_dt) return untrusted("pairs " + std::to_string(f.dt) + " s apart (max_dt)", true);
+
+  // where the key points should be now: constant velocity from the previous pair
+  const Pose3 T_key_pred = T_key_prev_ * last_motion_;
+  const Pose3 T_pred_key = T_key_pred.inverse();
+  std::vector<cv::Point2f> kl, kr, rc;
+  std::vector<int> ids;
+  for (std::size_t i = 0; i < key_points_.size(); ++i) {
+    const Vec3 Y = T_pred_key * key_points_[i];
+    if (!(Y.z() > 0.1)) continue;
+    const Vec2 r = projectRight(camera_, Y);
+    ids.push_back(static_cast<int>(i));
+    kl.push_back(key_left_[i]);
+    kr.push_back(key_right_[i]);
+    rc.emplace_back(static_cast<float>(r.x()), static_cast<float>(r.y()));
+  }
+  // the circle (Fig. B.2): left_key -> right_key (the key pair's match) -> right_cur ->
+  // left_cur -> left_key
+  std::vector<uchar> st2, st3, st4;
+  std::vector<float> err;
+  if (!kr.empty())
+    cv::calcOpticalFlowPyrLK(key_.pyr_right, cur.pyr_right, kr, rc, st2, err, win, p_.klt_levels, kTerm,
+                             cv::OPTFLOW_USE_INITIAL_FLOW);
+  std::vector<cv::Point2f> lc(rc.size());
+  for (std::size_t i = 0; i < rc.size(); ++i) lc[i] = cv::Point2f(rc[i].x + (kl[i].x - kr[i].x), rc[i].y);
+  if (!rc.empty())
+    cv::calcOpticalFlowPyrLK(cur.pyr_right_stereo, cur.pyr_left_stereo, rc, lc, st3, err, win, p_.stereo_levels, kTerm,
+                             cv::OPTFLOW_USE_INITIAL_FLOW);
+  std::vector<cv::Point2f> back = kl;
+  if (!lc.empty())
+    cv::calcOpticalFlowPyrLK(cur.pyr_left, key_.pyr_left, lc, back, st4, err, win, p_.klt_levels, kTerm,
+                             cv::OPTFLOW_USE_INITIAL_FLOW);
+  std::vector<CircleMatch> matches;
+  const double tol2 = p_.circle_tolerance * p_.circle_tolerance;
+  for (std::size_t i = 0; i < kl.size(); ++i) {
+    if (!st2[i] || !st3[i] || !st4[i]) continue;
+    if (!inside(cur.left, rc[i]) || !inside(cur.left, lc[i]) || !stereoOk(p_, lc[i], rc[i])) continue;
+    const double dx = back[i].x - kl[i].x, dy = back[i].y - kl[i].y;
+    if (dx * dx + dy * dy > tol2) continue;
+    matches.push_back(CircleMatch{toVec(kl[i]), toVec(kr[i]), toVec(rc[i]), toVec(lc[i])});
+  }
+  f.circle_matches = static_cast<int>(matches.size());
+  if (matches.size() < 3) return untrusted("too few circle matches (" + std::to_string(matches.size()) + ")", true);
+
+  // the motion from the key pair (B.39)
+  f.motion = estimateMotion(camera_, matches, p_, rng_);
+  f.inliers = static_cast<int>(f.motion.inliers.size());
+  f.rms = f.motion.rms;
+  if (!f.motion.ok) return untrusted("the motion fit did not converge", true);
+  if (f.inliers < p_.min_inliers)
+    return untrusted("too few inliers (" + std::to_string(f.inliers) + " < " + std::to_string(p_.min_inliers) + ")", true);
+  if (f.inliers < p_.min_inlier_ratio * f.circle_matches)
+    return untrusted("inlier ratio " + std::to_string(f.inliers) + "/" + std::to_string(f.circle_matches) +
+                         " below min_inlier_ratio",
+                     true);
+  const Pose3 step = T_key_prev_.inverse() * f.motion.T_prev_cur;
+  if (step.translation().norm() > p_.max_speed * f.dt || Eigen::AngleAxisd(step.linear()).angle() > p_.max_turn_rate * f.dt)
+    return untrusted("implausible motion (faster than max_speed / max_turn_rate)", true);
+  f.trusted = true;
+  f.T_prev_cur = step;
+  last_motion_ = step;
+  T_key_prev_ = f.motion.T_prev_cur;
+  // renew the key pair when the overlap shrinks
+  if (key_inliers_ == 0) key_inliers_ = f.inliers;
+  if (f.inliers < p_.key_min_inlier_ratio * key_inliers_ ||
+      f.motion.T_prev_cur.translation().norm() > p_.key_max_distance ||
+      Eigen::AngleAxisd(f.motion.T_prev_cur.linear()).angle() > p_.key_max_angle) {
+    makeKey(cur);
+    f.new_key = true;
+  }
+  prev_ = std::move(cur);
+  return finish();
+}
+
+// ---- the wheel odometry's poses ------------------------------------------------------------
+
+void PoseHistory::add(double stamp, const Pose3& pose) {
+  if (!std::isfinite(stamp) || !pose.matrix().allFinite()) return;
+  if (!poses_.empty() && stamp < poses_.back().first) return;
+  poses_.emplace_back(stamp, pose);
+  if (poses_.size() > capacity_) poses_.erase(poses_.begin(), poses_.begin() + static_cast<long>(poses_.size() - capacity_));
+}
+
+std::optional<Pose3> PoseHistory::at(double t) const {
+  const auto after = std::upper_bound(poses_.begin(), poses_.end(), t,
+                                      [](double v, const std::pair<double, Pose3>& p) { return v < p.first; });
+  if (after == poses_.begin()) return std::nullopt;
+  const auto& before = *std::prev(after);
+  if (after != poses_.end() && after->first - before.first <= max_gap_) {
+    const double u = (t - before.first) / (after->first - before.first);
+    Pose3 T = Pose3::Identity();
+    T.translation() = (1 - u) * before.second.translation() + u * after->second.translation();
+    T.linear() = Eigen::Quaterniond(before.second.linear()).slerp(u, Eigen::Quaterniond(after->second.linear())).toRotationMatrix();
+    return T;
+  }
+  if (t - before.first <= max_extrapolation_) return before.second;
+  return std::nullopt;
+}
+
+// ---- the trajectory ------------------------------------------------------------------------
+
+StereoTrajectory::StereoTrajectory(const Pose3& T_base_cam, const Params& params) : T_base_cam_(T_base_cam), p_(params) {
+  if (!T_base_cam_.matrix().allFinite()) throw std::invalid_argument("stereo trajectory: non-finite camera mount");
+  if (!(p_.hold_time >= 0) || !(p_.velocity_noise >= 0) || !(p_.bridge_noise >= 0))
+    throw std::invalid_argument("stereo trajectory: hold_time, velocity_noise and bridge_noise must be >= 0");
+}
+
+namespace {
+
+/// A motion of the left camera as a motion of base_link, M = T_bc C T_bc⁻¹, and the map of
+/// C's perturbation (δt, δω) onto M's: δM_t = R_bc δt + [M_R p_bc]× R_bc δω, δM_ω = R_bc δω
+Pose3 baseMotion(const Pose3& T_bc, const Pose3& C, Mat6* A) {
+  const Pose3 M = T_bc * C * T_bc.inverse();
+  if (A) {
+    const Mat3 Rbc = T_bc.linear();
+    A->setZero();
+    A->topLeftCorner<3, 3>() = Rbc;
+    A->topRightCorner<3, 3>() = skew(M.linear() * T_bc.translation()) * Rbc;
+    A->bottomRightCorner<3, 3>() = Rbc;
+  }
+  return M;
+}
+
+/// T = T0 M with covariances in odom axes about the robot: p = p0 + R0 M_t, R = R0 M_R
+Mat6 composeCovariance(const Pose3& T0, const Mat6& cov0, const Pose3& M, const Mat6& cov_M) {
+  const Mat3 R = T0.linear();
+  Mat6 F = Mat6::Identity();
+  F.topRightCorner<3, 3>() = -skew(R * M.translation());
+  Mat6 G = Mat6::Zero();
+  G.topLeftCorner<3, 3>() = R;
+  G.bottomRightCorner<3, 3>() = R;
+  return F * cov0 * F.transpose() + G * cov_M * G.transpose();
+}
+
+Pose3 orthonormal(Pose3 T) {
+  T.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();
+  return T;
+}
+
+}  // namespace
+
+const StereoTrajectory::State& StereoTrajectory::add(const StereoFrame& f, double stamp, const Pose3* wheel_motion) {
+  if (f.refused) return s_;
+  if (f.first || !started_) {
+    started_ = true;
+    s_ = State{};
+    s_.stamp = stamp;
+    s_.trusted = true;
+    s_.reason = f.first ? "first pair: the origin" : f.reason;
+    s_.twist_covariance = Mat6::Identity() * (p_.velocity_noise * p_.velocity_noise);
+    key_pose_ = Pose3::Identity();
+    key_covariance_.setZero();
+    last_trusted_ = stamp;
+    return s_;
+  }
+  const double dt = stamp - s_.stamp;
+  if (!(dt > 0)) return s_;
+  const Pose3 before = s_.T_odom_base;
+  if (f.trusted) {
+    // from the key pair: its pose and covariance, composed with the fit's
+    Mat6 A;
+    const Pose3 M = baseMotion(T_base_cam_, f.motion.T_prev_cur, &A);
+    const Mat6 cov_M = A * f.motion.covariance * A.transpose();
+    s_.T_odom_base = orthonormal(key_pose_ * M);
+    s_.pose_covariance = composeCovariance(key_pose_, key_covariance_, M, cov_M);
+    const Pose3 step = before.inverse() * s_.T_odom_base;
+    s_.twist.head<3>() = step.translation() / dt;
+    s_.twist.tail<3>() = logSO3(step.linear()) / dt;
+    // two fits from the same key pair, their errors taken as independent
+    s_.twist_covariance = 2.0 * cov_M / (dt * dt);
+    s_.trusted = true;
+    s_.holding = s_.bridged = false;
+    s_.reason.clear();
+    last_trusted_ = stamp;
+  } else if (wheel_motion && wheel_motion->matrix().allFinite()) {
+    // not trusted, bridged by the wheel odometry's increment
+    s_.trusted = s_.holding = false;
+    s_.bridged = true;
+    const Pose3& M = *wheel_motion;
+    const double e = p_.bridge_noise;
+    Vec6 sd;
+    sd.head<3>().setConstant(e * M.translation().norm() + 1e-4);
+    sd.tail<3>().setConstant(e * Eigen::AngleAxisd(M.linear()).angle() + 1e-4);
+    const Mat6 cov_M = sd.cwiseAbs2().asDiagonal();
+    s_.twist.head<3>() = M.translation() / dt;
+    s_.twist.tail<3>() = logSO3(M.linear()) / dt;
+    s_.twist_covariance = cov_M / (dt * dt);
+    s_.pose_covariance = composeCovariance(before, s_.pose_covariance, M, cov_M);
+    s_.T_odom_base = orthonormal(before * M);
+    s_.reason = f.reason + " (bridged by the wheel odometry)";
+  } else {
+    // not trusted: the last velocity for hold_time, then standstill; never a jump
+    s_.trusted = s_.bridged = false;
+    Pose3 M = Pose3::Identity();
+    if (stamp - last_trusted_ <= p_.hold_time) {
+      s_.holding = true;
+      M.translation() = s_.twist.head<3>() * dt;
+      M.linear() = expSO3(s_.twist.tail<3>() * dt);
+      s_.reason = f.reason + " (holding the last velocity)";
+    } else {
+      s_.holding = false;
+      s_.twist.setZero();
+      s_.reason = f.reason + " (held longer than hold_time: standstill assumed)";
+    }
+    s_.twist_covariance += Mat6::Identity() * p_.velocity_noise * p_.velocity_noise * dt;
+    s_.pose_covariance = composeCovariance(before, s_.pose_covariance, M, s_.twist_covariance * dt * dt);
+    s_.T_odom_base = orthonormal(before * M);
+  }
+  if (f.new_key) {
+    key_pose_ = s_.T_odom_base;
+    key_covariance_ = s_.pose_covariance;
+  }
+  s_.stamp = stamp;
+  return s_;
+}
+
+}  // namespace vs_nav_perception

@@ -1,0 +1,245 @@
+// vs_nav_perception/StereoOdometry: stereo visual odometry (Appendix B.6) on the rectified
+// pair stereo/{left,right}/image_raw + camera_info. Publishes vo/odom (nav_msgs/Odometry,
+// frame ~odom_frame, child ~base_frame, covariances from the fits), vo/info
+// (vs_nav_msgs/StereoOdometryInfo, one per pair) and, with ~publish_tf, the transform
+// ~odom_frame -> ~base_frame (off by default: base_frame usually has the wheel odometry's
+// parent already). Pairs the fit cannot be trusted on are bridged by the wheel odometry on
+// ~bridge_odom_topic when it is there, else the last velocity is held for ~hold_time, then
+// standstill is assumed. The maths is in the core (vs_nav_perception/stereo_odometry.h).
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include <cv_bridge/cv_bridge.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/image_encodings.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
+#include <vs_nav_msgs/StereoOdometryInfo.h>
+
+#include "params.h"
+#include "vs_nav_perception/stereo_odometry.h"
+
+namespace vs_nav_perception {
+
+class StereoOdometryNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    ParamReader r(pnh);
+    auto& p = params_;
+    p.bucket_cols = r.integer("features/bucket_cols", p.bucket_cols);
+    p.bucket_rows = r.integer("features/bucket_rows", p.bucket_rows);
+    p.features_per_bucket = r.integer("features/per_bucket", p.features_per_bucket);
+    p.feature_quality = r.num("features/quality", p.feature_quality);
+    p.feature_min_distance = r.num("features/min_distance", p.feature_min_distance);
+    p.border = r.integer("features/border", p.border);
+    p.klt_window = r.integer("tracking/window", p.klt_window);
+    p.klt_levels = r.integer("tracking/levels", p.klt_levels);
+    p.stereo_levels = r.integer("tracking/stereo_levels", p.stereo_levels);
+    p.max_row_error = r.num("tracking/max_row_error", p.max_row_error);
+    p.min_disparity = r.num("tracking/min_disparity", p.min_disparity);
+    p.max_disparity = r.num("tracking/max_disparity", p.max_disparity);
+    p.circle_tolerance = r.num("tracking/circle_tolerance", p.circle_tolerance);
+    p.ransac_iterations = r.integer("motion/ransac_iterations", p.ransac_iterations);
+    p.inlier_threshold = r.num("motion/inlier_threshold", p.inlier_threshold);
+    p.gauss_newton_iterations = r.integer("motion/gauss_newton_iterations", p.gauss_newton_iterations);
+    p.min_inliers = r.integer("motion/min_inliers", p.min_inliers);
+    p.min_inlier_ratio = r.num("motion/min_inlier_ratio", p.min_inlier_ratio);
+    p.max_speed = r.num("motion/max_speed", p.max_speed);
+    p.max_turn_rate = r.num("motion/max_turn_rate", p.max_turn_rate);
+    p.max_dt = r.num("motion/max_dt", p.max_dt);
+    p.key_min_inlier_ratio = r.num("key/min_inlier_ratio", p.key_min_inlier_ratio);
+    p.key_max_distance = r.num("key/max_distance", p.key_max_distance);
+    p.key_max_angle = r.num("key/max_angle", p.key_max_angle);
+    traj_params_.hold_time = r.num("hold_time", traj_params_.hold_time);
+    traj_params_.velocity_noise = r.num("velocity_noise", traj_params_.velocity_noise);
+    traj_params_.bridge_noise = r.num("bridge_noise", traj_params_.bridge_noise);
+    bridge_topic_ = r.str("bridge_odom_topic", "odom");
+    odom_frame_ = r.str("odom_frame", "vo_odom");
+    base_frame_ = r.str("base_frame", "base_link");
+    publish_tf_ = r.flag("publish_tf", false);
+    std::string errors = r.errors() + validate(params_);
+    if (!(traj_params_.hold_time >= 0)) errors += "~hold_time must be >= 0 s; ";
+    if (!(traj_params_.velocity_noise >= 0)) errors += "~velocity_noise must be >= 0 m/s; ";
+    if (!(traj_params_.bridge_noise >= 0)) errors += "~bridge_noise must be >= 0; ";
+    if (odom_frame_.empty() || base_frame_.empty()) errors += "~odom_frame and ~base_frame must not be empty; ";
+    if (!errors.empty()) {
+      NODELET_FATAL("StereoOdometry: bad parameters, not started: %s", errors.c_str());
+      return;
+    }
+    ros::NodeHandle& nh = getNodeHandle();
+    tf_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh);
+    if (publish_tf_) tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("vo/odom", 20);
+    info_pub_ = nh.advertise<vs_nav_msgs::StereoOdometryInfo>("vo/info", 20);
+    left_info_sub_ = nh.subscribe("stereo/left/camera_info", 1, &StereoOdometryNodelet::onLeftInfo, this);
+    right_info_sub_ = nh.subscribe("stereo/right/camera_info", 1, &StereoOdometryNodelet::onRightInfo, this);
+    left_sub_ = nh.subscribe("stereo/left/image_raw", 3, &StereoOdometryNodelet::onLeft, this);
+    right_sub_ = nh.subscribe("stereo/right/image_raw", 3, &StereoOdometryNodelet::onRight, this);
+    if (!bridge_topic_.empty()) odom_sub_ = nh.subscribe(bridge_topic_, 100, &StereoOdometryNodelet::onOdom, this);
+    NODELET_INFO("StereoOdometry: %s -> %s, key pair renewed below %.0f %% inliers or beyond %.2f m / %.2f rad",
+                 odom_frame_.c_str(), base_frame_.c_str(), 100 * p.key_min_inlier_ratio, p.key_max_distance,
+                 p.key_max_angle);
+  }
+
+  void onLeftInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    left_info_ = m;
+  }
+  void onRightInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    right_info_ = m;
+  }
+  void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Pose3 T;
+    tf2::fromMsg(m->pose.pose, T);
+    wheel_.add(m->header.stamp.toSec(), T);
+  }
+
+  void onLeft(const sensor_msgs::Image::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    left_ = m;
+    tryPair();
+  }
+  void onRight(const sensor_msgs::Image::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    right_ = m;
+    tryPair();
+  }
+
+  /// The camera from the two camera_infos (rectified: P of both), or why not.
+  std::string cameraFromInfo(StereoCamera& c) const {
+    if (!left_info_ || !right_info_) return "no camera_info yet on stereo/left/camera_info and stereo/right/camera_info";
+    const auto& L = *left_info_;
+    const auto& R = *right_info_;
+    if (L.width != R.width || L.height != R.height) return "left and right camera_info differ in size";
+    return stereoCameraFromProjections(L.P.data(), R.P.data(), static_cast<int>(L.width), static_cast<int>(L.height), c);
+  }
+
+  void tryPair() {
+    if (!left_ || !right_) return;
+    const double dt = (left_->header.stamp - right_->header.stamp).toSec();
+    if (dt != 0.0) {
+      // one side ahead of the other is normal for a moment; apart for long, it is a fault
+      if (std::abs(dt) > 0.5)
+        NODELET_ERROR_THROTTLE(5.0, "StereoOdometry: left and right stamps differ by %.3f s: not a synchronised pair, "
+                                    "nothing published", dt);
+      return;
+    }
+    const auto left = left_, right = right_;
+    left_.reset();
+    right_.reset();
+    if (!vo_) {
+      StereoCamera c;
+      const std::string why = cameraFromInfo(c);
+      if (!why.empty()) {
+        NODELET_ERROR_THROTTLE(5.0, "StereoOdometry: %s; nothing published", why.c_str());
+        return;
+      }
+      geometry_msgs::TransformStamped T;
+      try {
+        T = tf_->lookupTransform(base_frame_, left->header.frame_id, ros::Time(0));
+      } catch (const tf2::TransformException& e) {
+        NODELET_WARN_THROTTLE(5.0, "StereoOdometry: no transform %s -> %s yet (%s)", base_frame_.c_str(),
+                              left->header.frame_id.c_str(), e.what());
+        return;
+      }
+      vo_ = std::make_unique<StereoOdometry>(c, params_);
+      traj_ = std::make_unique<StereoTrajectory>(tf2::transformToEigen(T), traj_params_);
+      NODELET_INFO("StereoOdometry: %dx%d, fx %.1f, baseline %.3f m", c.width, c.height, c.fx, c.baseline);
+    }
+    cv_bridge::CvImageConstPtr l, r;
+    try {
+      l = cv_bridge::toCvShare(left, sensor_msgs::image_encodings::MONO8);
+      r = cv_bridge::toCvShare(right, sensor_msgs::image_encodings::MONO8);
+    } catch (const cv_bridge::Exception& e) {
+      NODELET_ERROR_THROTTLE(5.0, "StereoOdometry: cannot read the images as mono8 (%s)", e.what());
+      return;
+    }
+    const double stamp = left->header.stamp.toSec();
+    const StereoFrame f = vo_->process(l->image, r->image, stamp);
+    if (f.refused) {
+      NODELET_ERROR_THROTTLE(5.0, "StereoOdometry: pair refused: %s", f.reason.c_str());
+      return;
+    }
+    // the wheel odometry's motion since the previous pair, for untrusted pairs
+    const std::optional<Pose3> wheel = bridge_topic_.empty() ? std::nullopt : wheel_.at(stamp);
+    std::optional<Pose3> dw;
+    if (wheel && last_wheel_) dw = last_wheel_->inverse() * *wheel;
+    last_wheel_ = wheel;
+    const auto& s = traj_->add(f, stamp, dw ? &*dw : nullptr);
+    if (!f.trusted) NODELET_WARN_THROTTLE(5.0, "StereoOdometry: not trusted: %s", s.reason.c_str());
+    publish(left->header.stamp, f, s);
+  }
+
+  void publish(const ros::Time& stamp, const StereoFrame& f, const StereoTrajectory::State& s) {
+    nav_msgs::Odometry o;
+    o.header.stamp = stamp;
+    o.header.frame_id = odom_frame_;
+    o.child_frame_id = base_frame_;
+    o.pose.pose = tf2::toMsg(s.T_odom_base);
+    o.twist.twist.linear.x = s.twist(0);
+    o.twist.twist.linear.y = s.twist(1);
+    o.twist.twist.linear.z = s.twist(2);
+    o.twist.twist.angular.x = s.twist(3);
+    o.twist.twist.angular.y = s.twist(4);
+    o.twist.twist.angular.z = s.twist(5);
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) {
+        o.pose.covariance[static_cast<std::size_t>(6 * i + j)] = s.pose_covariance(i, j);
+        o.twist.covariance[static_cast<std::size_t>(6 * i + j)] = s.twist_covariance(i, j);
+      }
+    odom_pub_.publish(o);
+    vs_nav_msgs::StereoOdometryInfo info;
+    info.header = o.header;
+    info.trusted = f.trusted;
+    info.holding = s.holding;
+    info.bridged = s.bridged;
+    info.new_key = f.new_key;
+    info.reason = f.trusted ? "" : s.reason;
+    info.key_points = f.features;
+    info.circle_matches = f.circle_matches;
+    info.inliers = f.inliers;
+    info.rms = f.rms;
+    info.processing_ms = f.ms;
+    info_pub_.publish(info);
+    if (tf_broadcaster_) {
+      geometry_msgs::TransformStamped t = tf2::eigenToTransform(s.T_odom_base);
+      t.header = o.header;
+      t.child_frame_id = base_frame_;
+      tf_broadcaster_->sendTransform(t);
+    }
+  }
+
+  std::mutex mutex_;
+  StereoOdometryParams params_;
+  StereoTrajectory::Params traj_params_;
+  std::string odom_frame_, base_frame_, bridge_topic_;
+  PoseHistory wheel_;
+  std::optional<Pose3> last_wheel_;
+  bool publish_tf_ = false;
+  std::unique_ptr<StereoOdometry> vo_;
+  std::unique_ptr<StereoTrajectory> traj_;
+  std::unique_ptr<tf2_ros::Buffer> tf_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
+  ros::Publisher odom_pub_, info_pub_;
+  ros::Subscriber left_info_sub_, right_info_sub_, left_sub_, right_sub_, odom_sub_;
+  sensor_msgs::CameraInfo::ConstPtr left_info_, right_info_;
+  sensor_msgs::Image::ConstPtr left_, right_;
+};
+
+}  // namespace vs_nav_perception
+
+PLUGINLIB_EXPORT_CLASS(vs_nav_perception::StereoOdometryNodelet, nodelet::Nodelet)

@@ -1,0 +1,468 @@
+// Stereo visual odometry: the geometry exactly, the stereo legs on a real pair with true
+// disparity (Middlebury "aloe", Debian's opencv-doc), and the whole chain on stereo pairs
+// the simulator's core renders (noise off) along known paths.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <random>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "vs_nav_perception/stereo_odometry.h"
+#include "vs_nav_sim/camera.h"
+#include "vs_nav_sim/physics.h"
+#include "vs_nav_sim/renderer.h"
+#include "vs_nav_sim/world.h"
+#include "vs_nav_sim/world_geometry.h"
+
+using namespace vs_nav_perception;
+
+namespace {
+
+StereoCamera simCamera() {
+  StereoCamera c;
+  c.fx = c.fy = 554.0;
+  c.cx = 319.5;
+  c.cy = 239.5;
+  c.width = 640;
+  c.height = 480;
+  c.baseline = 0.12;
+  return c;
+}
+
+/// The simulator's stereo pair (its default mounting: left camera 6 cm left of the axis,
+/// 0.9 m up), rendered from a robot pose in a shipped world.
+class StereoRig {
+ public:
+  explicit StereoRig(const std::string& world = "thesis_experiment.yaml") {
+    world_ = vs_nav_sim::loadWorld(std::string(VS_NAV_SIM_WORLDS) + "/" + world);
+    geometry_ = vs_nav_sim::buildGeometry(world_);
+    renderer_ = std::make_unique<vs_nav_sim::SceneRenderer>(geometry_);
+    physics_ = std::make_unique<vs_nav_sim::PhysicsWorld>(geometry_, world_.robot.radius, world_.robot.height);
+    mount_ = vs_nav_sim::Mount{0.0, 0.06, 0.9, 0.0};
+  }
+  /// The true disparity of the left pixel `m` (ray cast to the scene), or -1.
+  double trueDisparity(double x, double y, double yaw, const Vec2& m) const {
+    const Pose3 Tl = leftCamera(x, y, yaw);
+    const Vec3 ray = Tl.linear() * Vec3((m.x() - K_.cx) / K_.fx, (m.y() - K_.cy) / K_.fy, 1.0);
+    const double r = physics_->castRay(Tl.translation(), ray.normalized(), 50.0);
+    if (!std::isfinite(r)) return -1;
+    const double Z = r / ray.norm();
+    return K_.fx * 0.12 / Z;
+  }
+  /// mono8 left and right views for the robot at (x, y, yaw)
+  void render(double x, double y, double yaw, cv::Mat& left, cv::Mat& right) {
+    const Pose3 Tl = vs_nav_sim::opticalInWorld({x, y, yaw}, mount_);
+    Pose3 Tr = Tl;
+    Tr.translation() += Tl.linear() * Vec3(0.12, 0, 0);
+    cv::cvtColor(renderer_->render(K_, Tl), left, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(renderer_->render(K_, Tr), right, cv::COLOR_BGR2GRAY);
+  }
+  Pose3 leftCamera(double x, double y, double yaw) const { return vs_nav_sim::opticalInWorld({x, y, yaw}, mount_); }
+  /// the left camera (optical) in base_link
+  Pose3 mount() const { return vs_nav_sim::opticalInWorld({0, 0, 0}, mount_); }
+
+ private:
+  vs_nav_sim::World world_;
+  vs_nav_sim::SceneGeometry geometry_;
+  std::unique_ptr<vs_nav_sim::SceneRenderer> renderer_;
+  std::unique_ptr<vs_nav_sim::PhysicsWorld> physics_;
+  vs_nav_sim::PinholeIntrinsics K_;
+  vs_nav_sim::Mount mount_;
+};
+
+struct Pose2 {
+  double x, y, yaw;
+};
+
+double angleOf(const Mat3& R) { return Eigen::AngleAxisd(R).angle(); }
+
+struct RunStats {
+  double max_fit_translation_error = 0, max_fit_rotation_error = 0;  ///< each fit (from its key pair), m, rad
+  double max_path_error = 0;                                         ///< the pose against the truth along the way, m
+  Pose3 final_error = Pose3::Identity();
+  double distance = 0;
+  int untrusted = 0, frames = 0, keys = 0;
+  double mean_ms = 0;
+};
+
+Pose3 basePose(const Pose2& p) {
+  Pose3 T = Pose3::Identity();
+  T.translation() = Vec3(p.x, p.y, 0);
+  T.linear() = Eigen::AngleAxisd(p.yaw, Vec3::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+/// VO along `path` (robot poses, 15 Hz), every pair against the truth.
+RunStats runPath(StereoRig& rig, const std::vector<Pose2>& path) {
+  StereoOdometry vo(simCamera(), StereoOdometryParams{});
+  StereoTrajectory traj(rig.mount(), StereoTrajectory::Params{});
+  RunStats s;
+  cv::Mat l, r;
+  double ms = 0;
+  std::size_t key = 0;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    rig.render(path[k].x, path[k].y, path[k].yaw, l, r);
+    const double t = k / 15.0;
+    const StereoFrame f = vo.process(l, r, t);
+    const auto& st = traj.add(f, t);
+    ms += f.ms;
+    ++s.frames;
+    if (k > 0) s.distance += std::hypot(path[k].x - path[k - 1].x, path[k].y - path[k - 1].y);
+    const Pose3 truth = basePose(path.front()).inverse() * basePose(path[k]);
+    const Pose3 e = truth.inverse() * st.T_odom_base;
+    s.max_path_error = std::max(s.max_path_error, e.translation().norm());
+    if (k > 0 && !f.trusted) {
+      ++s.untrusted;
+      std::printf("pair %zu untrusted: %s\n", k, f.reason.c_str());
+    } else if (k > 0) {
+      const Pose3 fit_truth = rig.leftCamera(path[key].x, path[key].y, path[key].yaw).inverse() *
+                              rig.leftCamera(path[k].x, path[k].y, path[k].yaw);
+      const Pose3 fe = fit_truth.inverse() * f.motion.T_prev_cur;
+      s.max_fit_translation_error = std::max(s.max_fit_translation_error, fe.translation().norm());
+      s.max_fit_rotation_error = std::max(s.max_fit_rotation_error, angleOf(fe.linear()));
+      if (std::getenv("VS_NAV_VO_TRACE"))
+        std::printf("pair %zu: fit error %.2f mm %.3f deg (key %zu, %d points, %d circles, %d inliers, rms %.2f px)%s\n", k,
+                    1e3 * fe.translation().norm(), angleOf(fe.linear()) * 180 / M_PI, key, f.features, f.circle_matches,
+                    f.inliers, f.rms, f.new_key ? " new key" : "");
+    }
+    if (f.new_key) key = k, ++s.keys;
+    if (k + 1 == path.size()) s.final_error = e;
+  }
+  s.mean_ms = ms / s.frames;
+  std::printf("%d pairs (%d keys), %d untrusted, %.2f m: fits within %.2f mm %.4f deg; path within %.1f mm; final %.1f mm "
+              "%.3f deg; %.1f ms/pair\n",
+              s.frames, s.keys, s.untrusted, s.distance, 1e3 * s.max_fit_translation_error,
+              s.max_fit_rotation_error * 180 / M_PI, 1e3 * s.max_path_error, 1e3 * s.final_error.translation().norm(),
+              angleOf(s.final_error.linear()) * 180 / M_PI, s.mean_ms);
+  return s;
+}
+
+}  // namespace
+
+TEST(StereoGeometry, TriangulationAndProjectionAreInverse) {
+  const StereoCamera c = simCamera();
+  for (const Vec3 X : {Vec3(0.3, -0.2, 2.0), Vec3(-1.5, 0.4, 6.0), Vec3(0.0, 0.0, 0.8)}) {
+    const Vec2 l = projectLeft(c, X), r = projectRight(c, X);
+    EXPECT_NEAR(l.y(), r.y(), 1e-12);
+    EXPECT_NEAR(l.x() - r.x(), c.fx * c.baseline / X.z(), 1e-9);  // the disparity of (B.36)
+    EXPECT_LT((triangulate(c, l, r) - X).norm(), 1e-9);
+  }
+}
+
+TEST(StereoGeometry, MotionFromExactMatchesWithOutliers) {
+  // 80 points, a known motion, 25 % of the matches wrong: RANSAC + Gauss–Newton recover the
+  // motion exactly and flag exactly the wrong ones
+  const StereoCamera c = simCamera();
+  Pose3 T = Pose3::Identity();  // the current camera in the previous one
+  T.linear() = Eigen::AngleAxisd(0.05, Vec3(0.1, 1.0, -0.05).normalized()).toRotationMatrix();
+  T.translation() = Vec3(0.03, -0.01, 0.2);
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::vector<CircleMatch> m;
+  std::vector<bool> wrong;
+  for (int i = 0; i < 80; ++i) {
+    const Vec3 X(2 * U(gen), 0.8 * U(gen), 4 + 2.5 * U(gen));
+    const Vec3 Y = T.inverse() * X;
+    CircleMatch cm{projectLeft(c, X), projectRight(c, X), projectRight(c, Y), projectLeft(c, Y)};
+    const bool bad = i % 4 == 0;
+    if (bad) cm.left_cur += Vec2(8 + 10 * U(gen), 6 * U(gen));
+    m.push_back(cm);
+    wrong.push_back(bad);
+  }
+  std::mt19937 rng(1);
+  const MotionFit fit = estimateMotion(c, m, StereoOdometryParams{}, rng);
+  ASSERT_TRUE(fit.ok);
+  EXPECT_LT((fit.T_prev_cur.translation() - T.translation()).norm(), 1e-8);
+  EXPECT_LT(angleOf(fit.T_prev_cur.linear().transpose() * T.linear()), 1e-9);
+  EXPECT_EQ(fit.inliers.size(), 60u);
+  for (int i : fit.inliers) EXPECT_FALSE(wrong[static_cast<std::size_t>(i)]) << i;
+  EXPECT_LT(fit.rms, 1e-6);
+}
+
+TEST(StereoGeometry, CovarianceShrinksWithPixelNoiseAndPointCount) {
+  // σ² (JᵀJ)⁻¹: the fit's translation uncertainty scales with the pixel noise, and its
+  // reported standard deviation matches the scatter of repeated fits
+  const StereoCamera c = simCamera();
+  Pose3 T = Pose3::Identity();
+  T.translation() = Vec3(0.0, 0.0, 0.1);
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::normal_distribution<double> N(0, 0.3);
+  std::vector<double> tz;
+  double reported = 0;
+  const int trials = 60;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<CircleMatch> m;
+    for (int i = 0; i < 100; ++i) {
+      const Vec3 X(2 * U(gen), 0.8 * U(gen), 3 + 2 * U(gen));
+      const Vec3 Y = T.inverse() * X;
+      const Vec2 n1(N(gen), N(gen)), n2(N(gen), N(gen));
+      m.push_back({projectLeft(c, X), projectRight(c, X), projectRight(c, Y) + n1, projectLeft(c, Y) + n2});
+    }
+    std::mt19937 rng(1);
+    const MotionFit fit = estimateMotion(c, m, StereoOdometryParams{}, rng);
+    ASSERT_TRUE(fit.ok);
+    tz.push_back(fit.T_prev_cur.translation().z());
+    reported += std::sqrt(fit.covariance(2, 2)) / trials;
+  }
+  double mean = 0, var = 0;
+  for (double v : tz) mean += v / trials;
+  for (double v : tz) var += (v - mean) * (v - mean) / (trials - 1);
+  std::printf("tz scatter %.5f m, reported %.5f m\n", std::sqrt(var), reported);
+  EXPECT_NEAR(mean, 0.1, 3 * std::sqrt(var));
+  // the previous points' triangulation is taken as exact: the fit's σ is a lower bound
+  EXPECT_GT(std::sqrt(var), 0.5 * reported);
+  EXPECT_LT(std::sqrt(var), 4.0 * reported);
+}
+
+TEST(StereoMatching, RealPairWithTrueDisparity) {
+  // Middlebury "aloe" (opencv-doc), half size: the stereo legs' disparities against the
+  // true disparity map (0 = unknown)
+  const std::string dir = "/usr/share/doc/opencv-doc/examples/data/";
+  cv::Mat L = cv::imread(dir + "aloeL.jpg", cv::IMREAD_GRAYSCALE), R = cv::imread(dir + "aloeR.jpg", cv::IMREAD_GRAYSCALE),
+          GT = cv::imread(dir + "aloeGT.png", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(L.empty() || R.empty() || GT.empty()) << "opencv-doc's aloe pair is missing";
+  cv::pyrDown(L, L);
+  cv::pyrDown(R, R);
+  StereoOdometryParams p;
+  p.max_disparity = 120;
+  p.stereo_levels = 5;
+  const auto pts = detectBucketed(L, p);
+  std::vector<cv::Point2f> right;
+  const auto kept = matchStereo(L, R, pts, p, 60.0f, right);
+  int known = 0, within1 = 0;
+  std::vector<double> errors;
+  for (int i : kept) {
+    const auto& q = pts[static_cast<std::size_t>(i)];
+    const int u = static_cast<int>(std::lround(2 * q.x)), v = static_cast<int>(std::lround(2 * q.y));
+    if (u < 0 || v < 0 || u >= GT.cols || v >= GT.rows || GT.at<uchar>(v, u) == 0) continue;
+    const double truth = GT.at<uchar>(v, u) / 2.0, d = q.x - right[static_cast<std::size_t>(i)].x;
+    ++known;
+    errors.push_back(std::abs(d - truth));
+    within1 += std::abs(d - truth) <= 1.0;
+  }
+  ASSERT_GT(known, 100);
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  std::printf("aloe: %zu features, %zu matched, %d with truth, median error %.3f px, %.1f %% within 1 px\n", pts.size(),
+              kept.size(), known, errors[errors.size() / 2], 100.0 * within1 / known);
+  EXPECT_GT(kept.size(), 0.4 * pts.size());  // occlusions, and disparities of 21-105 px from one start
+  EXPECT_LT(errors[errors.size() / 2], 0.5);
+  EXPECT_GT(within1, 0.85 * known);
+}
+
+TEST(StereoMatching, RenderedPairAgainstRayCastDepth) {
+  // the simulator's pair: the stereo legs' disparities against the ray-cast truth
+  StereoRig rig;
+  StereoOdometryParams p;
+  int n = 0, within = 0;
+  std::vector<double> errors, signed_err;
+  for (const Pose2 q : {Pose2{0.0, 0.1, 0.0}, Pose2{1.0, 0.0, 0.6}, Pose2{2.0, -1.0, -0.8}}) {
+    cv::Mat l, r;
+    rig.render(q.x, q.y, q.yaw, l, r);
+    const auto pts = detectBucketed(l, p);
+    std::vector<cv::Point2f> right;
+    const auto kept = matchStereo(l, r, pts, p, 20.0f, right);
+    for (int i : kept) {
+      const auto& m = pts[static_cast<std::size_t>(i)];
+      const double truth = rig.trueDisparity(q.x, q.y, q.yaw, Vec2(m.x, m.y));
+      if (truth < 0) continue;
+      const double e = (m.x - right[static_cast<std::size_t>(i)].x) - truth;
+      ++n;
+      errors.push_back(std::abs(e));
+      signed_err.push_back(e);
+      within += std::abs(e) < 0.5;
+    }
+  }
+  ASSERT_GT(n, 200);
+  std::sort(errors.begin(), errors.end());
+  std::sort(signed_err.begin(), signed_err.end());
+  std::printf("rendered: %d matches, |error| median %.3f px, p90 %.3f px, signed median %.3f px, %.1f %% within 0.5 px\n", n,
+              errors[errors.size() / 2], errors[errors.size() * 9 / 10], signed_err[signed_err.size() / 2], 100.0 * within / n);
+  EXPECT_LT(errors[errors.size() / 2], 0.1);
+  EXPECT_GT(within, 0.9 * n);
+}
+
+TEST(StereoOdometryRendered, ForwardMotionFrameByFrame) {
+  // straight ahead at 0.3 m/s (2 cm per pair), 2 m
+  StereoRig rig;
+  std::vector<Pose2> path;
+  for (int k = 0; k <= 100; ++k) path.push_back({-0.5 + 0.02 * k, -1.0, 0.0});
+  const RunStats s = runPath(rig, path);
+  EXPECT_EQ(s.untrusted, 0);
+  EXPECT_LT(s.max_fit_translation_error, 0.01);  // each fit, noise-free images, up to 0.4 m from its key pair
+  EXPECT_LT(s.max_fit_rotation_error, 0.1 * M_PI / 180);
+  EXPECT_LT(s.max_path_error, 0.01 * s.distance);  // under 1 % of the distance, all the way
+  EXPECT_LT(angleOf(s.final_error.linear()), 0.2 * M_PI / 180);
+}
+
+TEST(StereoOdometryRendered, RotationInPlace) {
+  // 0.6 rad/s (0.04 rad per pair), 120°
+  StereoRig rig;
+  std::vector<Pose2> path;
+  for (int k = 0; k <= 52; ++k) path.push_back({1.0, 0.0, 0.04 * k});
+  const RunStats s = runPath(rig, path);
+  EXPECT_EQ(s.untrusted, 0);
+  EXPECT_LT(s.max_fit_rotation_error, 0.1 * M_PI / 180);
+  EXPECT_LT(angleOf(s.final_error.linear()), 0.2 * M_PI / 180);  // of 120°
+  EXPECT_LT(s.max_path_error, 0.01);  // the robot turned on the spot
+}
+
+TEST(StereoOdometryRendered, Arc) {
+  // v = 0.3 m/s, w = 0.3 rad/s: a quarter circle of radius 1 m
+  StereoRig rig;
+  std::vector<Pose2> path;
+  for (int k = 0; k <= 79; ++k) {
+    const double th = 0.02 * k;
+    path.push_back({0.5 + std::sin(th), 0.5 - std::cos(th), th});
+  }
+  const RunStats s = runPath(rig, path);
+  EXPECT_EQ(s.untrusted, 0);
+  EXPECT_LT(s.max_fit_translation_error, 0.005);
+  EXPECT_LT(s.max_path_error, 0.01 * s.distance);
+  EXPECT_LT(angleOf(s.final_error.linear()), 0.3 * M_PI / 180);  // of 90°
+}
+
+TEST(StereoOdometryRendered, TexturelessAndFrozenFramesAreNotTrustedAndNeverJump) {
+  StereoRig rig;
+  StereoOdometry vo(simCamera(), StereoOdometryParams{});
+  StereoTrajectory::Params tp;
+  tp.hold_time = 0.5;
+  StereoTrajectory traj(rig.mount(), tp);
+  StereoTrajectory bridged(rig.mount(), tp);  // the wheel odometry (exact here) over untrusted pairs
+  cv::Mat l, r;
+  double t = 0, last_x = 0;
+  int shade = 0;  // blank walls, but not the same image twice (that is a frozen camera)
+  auto step = [&](double x, bool blank, bool frozen) {
+    if (!frozen) {
+      rig.render(x, 0.0, 0.0, l, r);
+      if (blank) l.setTo(100 + (++shade % 50)), r.setTo(100 + shade % 50);
+    }
+    const StereoFrame f = vo.process(l, r, t);
+    const auto st = traj.add(f, t);
+    Pose3 wheel = Pose3::Identity();
+    wheel.translation().x() = x - last_x;
+    last_x = x;
+    const auto& b = bridged.add(f, t, &wheel);
+    EXPECT_EQ(b.bridged, !f.trusted && !f.first);
+    if (b.bridged) EXPECT_NEAR(b.T_odom_base.translation().x(), x, 0.01);
+    t += 1.0 / 15;
+    return std::make_pair(f, st);
+  };
+  double x = 0;
+  for (int k = 0; k < 10; ++k, x += 0.02) step(x, false, false);
+  const double v = traj.state().twist.x();
+  EXPECT_NEAR(v, 0.3, 0.01);
+  // a blank wall: not trusted, the last velocity carries the pose on smoothly for hold_time
+  double px_last = traj.state().T_odom_base.translation().x();
+  for (int k = 0; k < 5; ++k, x += 0.02) {
+    const auto [f, st] = step(x, true, false);
+    EXPECT_FALSE(f.trusted);
+    EXPECT_FALSE(st.trusted);
+    // the first blank pair breaks the circle; from the second on there is nothing to detect
+    if (k > 0) EXPECT_NE(f.reason.find("textureless"), std::string::npos) << f.reason;
+    const double px = st.T_odom_base.translation().x();
+    EXPECT_NEAR(px - px_last, st.holding ? v / 15 : 0.0, 1e-4);
+    px_last = px;
+  }
+  // held for 5 pairs (0.33 s < 0.5 s); 5 more: standstill, no jump, covariance growing
+  double cov = traj.state().pose_covariance(0, 0);
+  for (int k = 0; k < 5; ++k, x += 0.02) {
+    const auto [f, st] = step(x, true, false);
+    EXPECT_LE(std::abs(st.T_odom_base.translation().x() - px_last), v / 15 + 1e-4);
+    px_last = st.T_odom_base.translation().x();
+    EXPECT_GT(st.pose_covariance(0, 0), cov);
+    cov = st.pose_covariance(0, 0);
+  }
+  EXPECT_FALSE(traj.state().holding);
+  EXPECT_EQ(traj.state().twist.norm(), 0.0);
+  // a frozen camera: the same pair again
+  x -= 0.02;
+  step(x, false, false);
+  const auto [f, st] = step(x, false, true);
+  EXPECT_FALSE(f.trusted);
+  EXPECT_NE(f.reason.find("frozen"), std::string::npos) << f.reason;
+  // texture again: trusted at once
+  x += 0.02;
+  EXPECT_TRUE(step(x, false, false).first.trusted);
+}
+
+TEST(StereoOdometryInput, PoseHistoryInterpolatesAndRefusesGaps) {
+  PoseHistory h(0.2, 0.1);
+  Pose3 a = Pose3::Identity(), b = Pose3::Identity();
+  b.translation() = Vec3(1, 0, 0);
+  b.linear() = Eigen::AngleAxisd(0.2, Vec3::UnitZ()).toRotationMatrix();
+  EXPECT_FALSE(h.at(0.0));
+  h.add(0.0, a);
+  h.add(0.1, b);
+  const auto m = h.at(0.05);
+  ASSERT_TRUE(m);
+  EXPECT_NEAR(m->translation().x(), 0.5, 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(m->linear()).angle(), 0.1, 1e-12);
+  EXPECT_TRUE(h.at(0.15));   // just after the newest
+  EXPECT_FALSE(h.at(0.3));   // too long after it
+  EXPECT_FALSE(h.at(-0.1));  // before the oldest
+  h.add(0.5, a);             // a gap of 0.4 s: not interpolated across
+  EXPECT_FALSE(h.at(0.35));
+  h.add(0.4, b);             // backwards: dropped
+  EXPECT_TRUE(h.at(0.55)->isApprox(a));
+}
+
+TEST(StereoOdometryInput, BadInputIsRefusedAndChangesNothing) {
+  StereoCamera c = simCamera();
+  StereoOdometry vo(c, StereoOdometryParams{});
+  const cv::Mat l(480, 640, CV_8UC1, cv::Scalar(0)), small(240, 320, CV_8UC1, cv::Scalar(0)),
+      colour(480, 640, CV_8UC3, cv::Scalar(0));
+  auto f = vo.process(l, small, 0.0);
+  EXPECT_TRUE(f.refused);
+  EXPECT_NE(f.reason.find("differ in size"), std::string::npos) << f.reason;
+  f = vo.process(small, small, 0.0);
+  EXPECT_TRUE(f.refused);
+  EXPECT_NE(f.reason.find("calibration"), std::string::npos) << f.reason;
+  f = vo.process(colour, colour, 0.0);
+  EXPECT_TRUE(f.refused);
+  EXPECT_NE(f.reason.find("mono8"), std::string::npos) << f.reason;
+  f = vo.process(l, l, 1.0);
+  EXPECT_TRUE(f.first);
+  f = vo.process(l, l, 1.0);
+  EXPECT_TRUE(f.refused);
+  EXPECT_NE(f.reason.find("stamp"), std::string::npos) << f.reason;
+  f = vo.process(l, l, std::nan(""));
+  EXPECT_TRUE(f.refused);
+  // refused pairs leave the trajectory alone
+  StereoTrajectory traj(Pose3::Identity(), StereoTrajectory::Params{});
+  traj.add(vo.process(l, l, 2.0), 2.0);
+  const auto before = traj.state().T_odom_base;
+  traj.add(vo.process(l, small, 3.0), 3.0);
+  EXPECT_TRUE(traj.state().T_odom_base.isApprox(before));
+  // a zero baseline, no calibration: a clear error naming it
+  c.baseline = 0;
+  try {
+    StereoOdometry bad(c, StereoOdometryParams{});
+    ADD_FAILURE() << "zero baseline accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("baseline"), std::string::npos) << e.what();
+  }
+  EXPECT_NE(validate(StereoCamera{}).find("focal"), std::string::npos);
+  // from camera_info's P: the simulator's pair, then a right view with another focal length
+  const double Pl[12] = {554, 0, 319.5, 0, 0, 554, 239.5, 0, 0, 0, 1, 0};
+  double Pr[12] = {554, 0, 319.5, -554 * 0.12, 0, 554, 239.5, 0, 0, 0, 1, 0};
+  StereoCamera from;
+  EXPECT_EQ(stereoCameraFromProjections(Pl, Pr, 640, 480, from), "");
+  EXPECT_NEAR(from.baseline, 0.12, 1e-12);
+  Pr[0] = 500;
+  EXPECT_NE(stereoCameraFromProjections(Pl, Pr, 640, 480, from).find("rectified"), std::string::npos);
+  Pr[0] = 554;
+  Pr[3] = 0;
+  EXPECT_NE(stereoCameraFromProjections(Pl, Pr, 640, 480, from).find("baseline"), std::string::npos);
+  StereoOdometryParams p;
+  p.min_inliers = 1;
+  p.klt_window = 4;
+  const std::string why = validate(p);
+  EXPECT_NE(why.find("min_inliers"), std::string::npos) << why;
+  EXPECT_NE(why.find("klt_window"), std::string::npos) << why;
+}
