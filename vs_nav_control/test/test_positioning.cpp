@@ -139,6 +139,29 @@ TEST(Positioning, EndsWhenTheEstimateKeepsArrivingJustBesideTheGoal) {
   }
 }
 
+TEST(Positioning, EndsWhenTheEstimateShiftsDuringTheFinalRotation) {
+  // nav_narrow_gap (rostest), 2 of 14 runs: the axis scheme arrived within position_tolerance
+  // and began its final rotation; the homography's pose then shifted to 1.2-2 cm as the
+  // heading changed. Step 2 holds up to 2 × position_tolerance (no new approach for that),
+  // but ending needed ρ < position_tolerance: rotation done, never done, for ever
+  const PositioningParams p;
+  PositioningController pc(PositioningScheme::kAxis, p);
+  bool done = false;
+  Pose2D q{-0.003, 0.002, 0.3};
+  pc.compute(q, done);  // on the goal's abscissa within the tolerance: the final rotation
+  ASSERT_FALSE(done);
+  ASSERT_EQ(pc.step(), 2);
+  for (int i = 0; i < 400 && !done; ++i) {
+    Pose2D seen = q;
+    seen.y += 0.014 * std::min(1.0, i / 20.0);  // the estimate drifts sideways by 1.4 cm
+    const Command c = pc.compute(seen, done);
+    EXPECT_EQ(c.v, 0.0);
+    q.theta += c.w * 0.05;
+  }
+  EXPECT_TRUE(done);
+  EXPECT_LT(std::abs(q.theta), p.heading_tolerance);
+}
+
 TEST(Positioning, SphericalSchemeReachesTheGoalFromAnyHeading) {
   // §3.6.4.5 on spherical features: from behind, beside, and facing away from the poster
   // (its virtual points behind the image plane), within the tolerances

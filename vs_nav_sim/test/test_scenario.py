@@ -53,8 +53,13 @@ class Scenario(unittest.TestCase):
                 self.assertRegex(e["text"], r"^[A-Z_]+ -> [A-Z_]+: .+")
         last = m.last_state
         self.assertIsNotNone(last, "no navigator state")
+        # what the navigator said last, for a failure's message
+        st = m.states
+        said = "navigator: %d states, last at %.2f s: %s, controller %s, missing '%s', cmd %.2f %.2f, robot (%.2f, %.2f)" % (
+            len(st), st[-1][0] if st else -1, last.behaviour, last.controller, last.missing, last.cmd.linear.x,
+            last.cmd.angular.z, last.robot.x, last.robot.y)
         if expect == "success":
-            self.assertEqual(r["behaviour"], "GOAL_REACHED", "%s\n%s" % (r["failure"], timeline))
+            self.assertEqual(r["behaviour"], "GOAL_REACHED", "%s\n%s\n%s" % (r["failure"], said, timeline))
             self.assertLess(r["final_position_error"], 0.10, timeline)
             self.assertLess(r["final_heading_error_deg"], 5.0, timeline)
             self.assertTrue(r["success"])

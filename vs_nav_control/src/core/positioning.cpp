@@ -148,7 +148,11 @@ HeadingWindow viewWindow(const std::vector<Vec2>& corners, double theta, double 
 
 Command PositioningController::compute(const Pose2D& q, bool& done, const HeadingWindow& view) {
   const double rho = std::hypot(q.x, q.y);
-  done = (rho < p_.position_tolerance || (settled_ && rho < 2 * p_.lateral_tolerance)) &&
+  // the axis scheme's final rotation holds while ρ stays within 2 × position_tolerance (the
+  // pose estimate shifts a little as the heading changes): it ends there too
+  const bool final_rotation = scheme_ == PositioningScheme::kAxis && !fallback_ && step_ == 2;
+  done = (rho < p_.position_tolerance || (settled_ && rho < 2 * p_.lateral_tolerance) ||
+          (final_rotation && rho <= 2 * p_.position_tolerance)) &&
          std::abs(q.theta) < p_.heading_tolerance;
   if (done || failed_ || scheme_ == PositioningScheme::kNone) return Command{};
   if (sphere_) {
