@@ -151,26 +151,41 @@ class StereoOdometryInSim(unittest.TestCase):
         self.assertEqual(len(self.vo), n, "vo/odom without stereo pairs")
         self.assertTrue(mute("stereo", True).success)
 
-        # bad input to the second instance: mismatched stamps, then a zero baseline
+        # bad input to the second instance: no camera_info, mismatched stamps, a zero
+        # baseline, then (a valid camera) left and right of different sizes
         pubs = {k: rospy.Publisher("/bad/stereo/%s" % k, Image if k.endswith("raw") else CameraInfo, queue_size=5)
                 for k in ("left/image_raw", "right/image_raw", "left/camera_info", "right/camera_info")}
         rospy.sleep(1.0)
-        info = CameraInfo(width=64, height=48, P=[50, 0, 32, 0, 0, 50, 24, 0, 0, 0, 1, 0])
-        info_r = CameraInfo(width=64, height=48, P=[50, 0, 32, 0, 0, 50, 24, 0, 0, 0, 1, 0])  # P[3] = 0: no baseline
-        img = Image(width=64, height=48, encoding="mono8", step=64, data=bytes(64 * 48))
-        for k in range(20):
-            now = rospy.Time.now()
-            for m, key in ((info, "left/camera_info"), (info_r, "right/camera_info")):
-                m.header.stamp = now
-                pubs[key].publish(m)
-            img.header.stamp = now
-            pubs["left/image_raw"].publish(img)
-            img.header.stamp = now - rospy.Duration(1.0) if k < 10 else now
-            pubs["right/image_raw"].publish(img)
-            rospy.sleep(0.1)
+        P = [50, 0, 32, 0, 0, 50, 24, 0, 0, 0, 1, 0]
+        no_baseline = CameraInfo(width=64, height=48, P=P)
+        good_right = CameraInfo(width=64, height=48, P=P[:3] + [-50 * 0.1] + P[4:])
+        left_info = CameraInfo(width=64, height=48, P=P)
+
+        def image(w, h, stamp):
+            m = Image(width=w, height=h, encoding="mono8", step=w, data=bytes(w * h))
+            m.header.stamp, m.header.frame_id = stamp, "stereo_left_optical"
+            return m
+
+        def send(right_info, right_w, right_lag, frames):
+            for _ in range(frames):
+                now = rospy.Time.now()
+                if right_info is not None:
+                    for m, key in ((left_info, "left/camera_info"), (right_info, "right/camera_info")):
+                        m.header.stamp = now
+                        pubs[key].publish(m)
+                pubs["left/image_raw"].publish(image(64, 48, now))
+                pubs["right/image_raw"].publish(image(right_w, right_w * 3 // 4, now - rospy.Duration(right_lag)))
+                rospy.sleep(0.1)
+
+        send(None, 64, 0.0, 5)          # no camera_info
+        send(no_baseline, 64, 1.0, 10)  # the right image a second behind
+        send(no_baseline, 64, 0.0, 10)  # a zero baseline
+        send(good_right, 32, 0.0, 15)   # a valid camera, a smaller right image
+
         def said(phrase):
             return any(phrase in m.msg for m in self.logs if m.name.startswith("/bad/"))
-        self.wait(lambda: said("stamps differ") and said("baseline"), 10, "the bad instance's errors")
+        for phrase in ("no camera_info", "stamps differ", "baseline", "differ in size"):
+            self.wait(lambda: said(phrase), 10, "the bad instance saying '%s'" % phrase)
         self.assertEqual(self.bad_vo, [], "published from bad input")
 
 

@@ -118,6 +118,15 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     tryPair();
   }
 
+  /// An error that stops the output: logged when it is new, then every 5 s while it lasts.
+  void complain(const std::string& why) {
+    const ros::WallTime now = ros::WallTime::now();
+    if (why == last_complaint_ && (now - last_complaint_time_).toSec() < 5.0) return;
+    last_complaint_ = why;
+    last_complaint_time_ = now;
+    NODELET_ERROR("StereoOdometry: %s; nothing published", why.c_str());
+  }
+
   /// The camera from the two camera_infos (rectified: P of both), or why not.
   std::string cameraFromInfo(StereoCamera& c) const {
     if (!left_info_ || !right_info_) return "no camera_info yet on stereo/left/camera_info and stereo/right/camera_info";
@@ -132,9 +141,7 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     const double dt = (left_->header.stamp - right_->header.stamp).toSec();
     if (dt != 0.0) {
       // one side ahead of the other is normal for a moment; apart for long, it is a fault
-      if (std::abs(dt) > 0.5)
-        NODELET_ERROR_THROTTLE(5.0, "StereoOdometry: left and right stamps differ by %.3f s: not a synchronised pair, "
-                                    "nothing published", dt);
+      if (std::abs(dt) > 0.5) complain("left and right stamps differ (by more than 0.5 s): not a synchronised pair");
       return;
     }
     const auto left = left_, right = right_;
@@ -144,7 +151,7 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
       StereoCamera c;
       const std::string why = cameraFromInfo(c);
       if (!why.empty()) {
-        NODELET_ERROR_THROTTLE(5.0, "StereoOdometry: %s; nothing published", why.c_str());
+        complain(why);
         return;
       }
       geometry_msgs::TransformStamped T;
@@ -164,13 +171,13 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
       l = cv_bridge::toCvShare(left, sensor_msgs::image_encodings::MONO8);
       r = cv_bridge::toCvShare(right, sensor_msgs::image_encodings::MONO8);
     } catch (const cv_bridge::Exception& e) {
-      NODELET_ERROR_THROTTLE(5.0, "StereoOdometry: cannot read the images as mono8 (%s)", e.what());
+      complain(std::string("cannot read the images as mono8 (") + e.what() + ")");
       return;
     }
     const double stamp = left->header.stamp.toSec();
     const StereoFrame f = vo_->process(l->image, r->image, stamp);
     if (f.refused) {
-      NODELET_ERROR_THROTTLE(5.0, "StereoOdometry: pair refused: %s", f.reason.c_str());
+      complain("pair refused: " + f.reason);
       return;
     }
     // the wheel odometry's motion since the previous pair, for untrusted pairs
@@ -226,6 +233,8 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
   StereoOdometryParams params_;
   StereoTrajectory::Params traj_params_;
   std::string odom_frame_, base_frame_, bridge_topic_;
+  std::string last_complaint_;
+  ros::WallTime last_complaint_time_;
   PoseHistory wheel_;
   std::optional<Pose3> last_wheel_;
   bool publish_tf_ = false;
