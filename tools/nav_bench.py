@@ -28,7 +28,7 @@ MONITOR = os.path.join(ROOT, "vs_nav_sim", "scripts", "nav_monitor.py")
 COLUMNS = ["scenario", "run", "seed", "success", "collision", "timeout", "final_position_error",
            "final_heading_error_deg", "min_clearance", "time_within_d0_pct", "path_length", "time",
            "mean_abs_dw", "w_sign_changes", "lambda_switches", "target_losses", "recoveries", "re_detections",
-           "image_latency_median_ms", "behaviour", "failure"]
+           "image_latency_median_ms", "behaviour", "failure", "recovery_error_median_px"]
 
 
 def load_scenario(path):
@@ -203,8 +203,8 @@ def summary(rows, args):
              "(errors: over the successful runs)." % (time.strftime("%Y-%m-%d"), args.rate, args.law), "",
              "| scenario | runs | success | 95 % CI | collisions | timeouts | final error median (cm) | "
              "heading median (deg) | min clearance (m) | within d0 (%) | path (m) | time (s) | sign changes | "
-             "losses / recovered | re-detections | latency median (ms) |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "losses / recovered | re-detections | estimate vs re-detection, median px (n) | latency median (ms) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     names = []
     for r in rows:
         if r["scenario"] not in names:
@@ -217,14 +217,16 @@ def summary(rows, args):
         lo, hi = wilson(ok, n)
         clear = [r["min_clearance"] for r in rs
                  if isinstance(r.get("min_clearance"), (int, float)) and math.isfinite(r["min_clearance"])]
-        lines.append("| %s | %d | %d/%d | %.0f-%.0f %% | %d | %d | %.1f | %.2f | %.3f | %.1f | %.2f | %.1f | %.0f | %d / %d | %d | %.1f |" % (
+        rec = sorted(e for r in rs for e in (r.get("recovery_errors_px") or []))
+        lines.append("| %s | %d | %d/%d | %.0f-%.0f %% | %d | %d | %.1f | %.2f | %.3f | %.1f | %.2f | %.1f | %.0f | %d / %d | %d | %s | %.1f |" % (
             ("**all**" if name == "all" else name), n, ok, n, 100 * lo, 100 * hi,
             sum(1 for r in rs if r.get("collision")), sum(1 for r in rs if r.get("timeout")),
             100 * median(rs, "final_position_error", True), median(rs, "final_heading_error_deg", True),
             min(clear) if clear else float("nan"), median(rs, "time_within_d0_pct"), median(rs, "path_length"),
             median(rs, "time"), median(rs, "w_sign_changes"),
             sum(r.get("target_losses", 0) for r in rs), sum(r.get("recoveries", 0) for r in rs),
-            sum(r.get("re_detections", 0) for r in rs), median(rs, "image_latency_median_ms")))
+            sum(r.get("re_detections", 0) for r in rs),
+            ("%.1f (%d)" % (rec[len(rec) // 2], len(rec))) if rec else "–", median(rs, "image_latency_median_ms")))
     fails = [r for r in rows if not r.get("success")]
     if fails:
         lines += ["", "## Runs that did not succeed", ""]

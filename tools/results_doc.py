@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Writes docs/results.md from the latest results: results/nav/summary.md (./vsnav bench nav),
 results/nav_spherical/summary.md (the same with positioning:=spherical) and the two
-runs.csv compared run by run, results/vo/summary.md (./vsnav bench vo), results/demo/
+runs.csv compared run by run, results/nav_wheel_est and results/nav_stereo (the lost poster
+estimated from the wheel odometry or the stereo VO, run by run), results/vo/summary.md
+(./vsnav bench vo), results/demo/
 (./vsnav demo) and docs/img/sibvs_*.png (./vsnav bench spherical), copying the demo's
 trajectory.png and camera snapshots to docs/img/."""
 import csv
@@ -46,7 +48,12 @@ if os.path.exists(run):
 summary = os.path.join(ROOT, "results", "nav", "summary.md")
 if os.path.exists(summary):
     text = open(summary).read().split("\n", 1)[1]
-    out += ["## Scenario benchmark (positioning `axis`, the default)", text]
+    out += ["## Scenario benchmark (positioning `axis`, the default)", "",
+            "Run with the wheel odometry as the tracker's motion source and before the known-target estimation fix "
+            "(every loss said \"the poster's plane is not estimated yet\": the lost poster was never ESTIMATED and "
+            "the navigator turned back to its own remembered target point; vs_nav_perception/README.md). The "
+            "comparison further down (\"The lost poster estimated from ...\") is on the current build, 3 runs per "
+            "scenario; `./vsnav bench nav` now runs the stereo default.", text]
 sph = os.path.join(ROOT, "results", "nav_spherical", "summary.md")
 if os.path.exists(sph):
     text = open(sph).read().split("\n", 1)[1]
@@ -85,6 +92,38 @@ if both:
             100 * med(S, "final_position_error"), med(S, "final_heading_error_deg"),
             med(A, "time"), med(S, "time"), med(A, "mean_abs_dw"), med(S, "mean_abs_dw"),
             med(A, "w_sign_changes"), med(S, "w_sign_changes")))
+    out.append("")
+# the lost poster estimated from the wheel odometry or the stereo VO, the same runs
+def run_jsons(name):
+    return {(r["scenario"], r["run"]): r for r in (json.load(open(f)) for f in
+            glob.glob(os.path.join(ROOT, "results", name, "runs", "*.json")))}
+
+
+est_sets = [("wheel odometry (`odom`)", run_jsons("nav_wheel_est")),
+            ("stereo VO (`stereo:=true`, `vo/odom`)", run_jsons("nav_stereo"))]
+common = sorted(set(est_sets[0][1]) & set(est_sets[1][1]))
+if common:
+    out += ["## The lost poster estimated from the wheel odometry or the stereo VO, the same runs", "",
+            "`./vsnav bench nav --runs 3 --launch-arg stereo:=false --out results/nav_wheel_est` and `./vsnav bench nav "
+            "--runs 3 --out results/nav_stereo` (stereo:=true, the default; same seeds). While the poster is out of view the tracker "
+            "estimates it from the motion since its last tracked frame, (3.31); the estimate's corners are compared "
+            "with the re-detection's on the same frame (px, mean over the 4 corners). Latency: both ran while the "
+            "host was about 1.6× slower than for the 80 runs above (bench_vo, same code: 7.6 → 12.1 ms per pair).", "",
+            "| motion source | runs | success | collisions | losses / recovered | estimates scored | estimate vs "
+            "re-detection median (px) | p90 (px) | final error median (cm / deg) | latency median (ms) |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
+    for label, rs in est_sets:
+        R = [rs[k] for k in common]
+        errs = sorted(e for r in R for e in (r.get("recovery_errors_px") or []))
+        ok = [r for r in R if r.get("success")]
+        q = lambda v, f: v[min(len(v) - 1, int(f * (len(v) - 1)))] if v else float("nan")
+        out.append("| %s | %d | %d/%d | %d | %d / %d | %d | %.1f | %.1f | %.1f / %.2f | %.1f |" % (
+            label, len(R), len(ok), len(R), sum(1 for r in R if r.get("collision")),
+            sum(r.get("target_losses", 0) for r in R), sum(r.get("recoveries", 0) for r in R), len(errs),
+            q(errs, 0.5), q(errs, 0.9),
+            100 * statistics.median(r["final_position_error"] for r in ok) if ok else float("nan"),
+            statistics.median(r["final_heading_error_deg"] for r in ok) if ok else float("nan"),
+            statistics.median(r["image_latency_median_ms"] for r in R)))
     out.append("")
 vo = os.path.join(ROOT, "results", "vo", "summary.md")
 if os.path.exists(vo):

@@ -1,5 +1,6 @@
 // bench_vo OUT_DIR [--noise GREY] [--runs NAME,...] [--quality Q] [--key-ratio R] [--key-distance M]
-//          [--window PX] [--circle PX] [--per-bucket N]   (parameters other than the defaults, for tuning)
+//          [--window PX] [--circle PX] [--per-bucket N] [--planar-height M] [--planar-tilt RAD]
+//          [--planar-lateral M]   (parameters other than the defaults, for tuning; 0 = that prior term off)
 // Stereo visual odometry on simulated runs of 20 m and more in the shipped worlds: the
 // simulator's core drives the robot round waypoints (on the ground truth), renders the
 // stereo pair at 15 Hz, integrates its drifting wheel odometry; the VO runs on every pair
@@ -75,15 +76,11 @@ struct Sink : vs_nav_sim::SensorSink {
   std::ofstream gt, est, est_bridged, wheel, timing;
   std::vector<double> ms;
   int untrusted = 0, pairs = 0, keys = 0;
-  Pose3 last_wheel = Pose3::Identity();
   void onStereo(std::int64_t t_ns, const cv::Mat& left, const cv::Mat& right) override {
     const double t = 1e-9 * static_cast<double>(t_ns);
     const StereoFrame f = vo->process(left, right, t);
     const auto& s = traj->add(f, t);
-    const Pose3 w = planar(sim->odometry().pose());
-    const Pose3 dw = last_wheel.inverse() * w;
-    last_wheel = w;
-    writeTum(est_bridged, t, bridged->add(f, t, &dw).T_odom_base);
+    writeTum(est_bridged, t, bridged->add(f, t, planar(sim->odometry().pose())).T_odom_base);
     ++pairs;
     untrusted += !f.trusted;
     keys += f.new_key;
@@ -116,6 +113,9 @@ int main(int argc, char** argv) {
     else if (a == "--window" && i + 1 < argc) vp.klt_window = std::atoi(argv[++i]);
     else if (a == "--circle" && i + 1 < argc) vp.circle_tolerance = std::atof(argv[++i]);
     else if (a == "--per-bucket" && i + 1 < argc) vp.features_per_bucket = std::atoi(argv[++i]);
+    else if (a == "--planar-height" && i + 1 < argc) vp.planar_height_sigma = std::atof(argv[++i]);
+    else if (a == "--planar-tilt" && i + 1 < argc) vp.planar_tilt_sigma = std::atof(argv[++i]);
+    else if (a == "--planar-lateral" && i + 1 < argc) vp.planar_lateral_sigma = std::atof(argv[++i]);
     else {
       std::fprintf(stderr, "bench_vo: unknown option %s\n", a.c_str());
       return 2;
@@ -139,15 +139,15 @@ int main(int argc, char** argv) {
     cam.width = config.stereo.K.width;
     cam.height = config.stereo.K.height;
     cam.baseline = config.stereo.baseline;
-    StereoOdometry vo(cam, vp);
-    StereoTrajectory traj(vs_nav_sim::opticalInWorld({0, 0, 0}, config.stereo.mount), StereoTrajectory::Params{});
-    StereoTrajectory bridged(vs_nav_sim::opticalInWorld({0, 0, 0}, config.stereo.mount), StereoTrajectory::Params{});
+    const Pose3 T_base_cam = vs_nav_sim::opticalInWorld({0, 0, 0}, config.stereo.mount);
+    StereoOdometry vo(cam, vp, T_base_cam);
+    StereoTrajectory traj(T_base_cam, StereoTrajectory::Params{});
+    StereoTrajectory bridged(T_base_cam, StereoTrajectory::Params{});
     Sink sink;
     sink.sim = &sim;
     sink.vo = &vo;
     sink.traj = &traj;
     sink.bridged = &bridged;
-    sink.last_wheel = planar(sim.odometry().pose());
     sink.gt.open(out + "/" + run.name + "_gt.tum");
     sink.est.open(out + "/" + run.name + "_vo.tum");
     sink.est_bridged.open(out + "/" + run.name + "_vo_bridged.tum");

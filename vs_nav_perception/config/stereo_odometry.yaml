@@ -4,6 +4,12 @@ base_frame: base_link       # child frame; the left camera's mounting is looked 
 publish_tf: false           # also odom_frame -> base_frame on tf (base_link has the wheel odometry's parent already)
 bridge_odom_topic: odom     # untrusted pairs are bridged by this wheel odometry's increments ("" = none: hold, then standstill)
 bridge_noise: 0.05          # [-] 1-sigma error of a bridging increment, fraction of it
+bridge_calibration:         # the wheel odometry's systematic errors learnt from the trusted VO, bridges corrected by them
+  enabled: true
+  memory: 120.0             # [s] time constant of forgetting
+  min_turn: 1.0             # [rad] turned before the turn scale is used
+  min_distance: 2.0         # [m] driven before the distance scale and heading drift are used
+  max_correction: 0.1       # [-, rad/m] |scale - 1| and |heading drift| at most
 hold_time: 0.5              # [s] without bridging, untrusted pairs carry the last velocity this long, then standstill is assumed
 velocity_noise: 0.1         # [m/s, rad/s per sqrt(s)] velocity uncertainty added while not trusted
 features:
@@ -34,3 +40,7 @@ key:                        # the key pair is renewed when, for the current pair
   min_inlier_ratio: 0.8     # [-] ... the inliers fall below this share of the first fit's against the key pair
   max_distance: 0.4         # [m] ... or it is this far from the key pair
   max_angle: 0.25           # [rad] ... or turned this much
+planar_prior:               # base_link moves on the floor along arcs (a differential drive); 0 = that term off
+  height_sigma: 0.005       # [m] vertical motion since the key pair
+  tilt_sigma: 0.005         # [rad] roll and pitch since the key pair
+  lateral_sigma: 0.002      # [m] sideways offset from the arc of its heading change (no slip)

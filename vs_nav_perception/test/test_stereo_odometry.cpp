@@ -14,8 +14,10 @@
 
 #include "vs_nav_perception/stereo_odometry.h"
 #include "vs_nav_sim/camera.h"
+#include "vs_nav_sim/odometry.h"
 #include "vs_nav_sim/physics.h"
 #include "vs_nav_sim/renderer.h"
+#include "vs_nav_sim/simulation.h"
 #include "vs_nav_sim/world.h"
 #include "vs_nav_sim/world_geometry.h"
 
@@ -23,14 +25,17 @@ using namespace vs_nav_perception;
 
 namespace {
 
+/// The simulator's stereo pair, as its defaults make it.
 StereoCamera simCamera() {
+  const vs_nav_sim::StereoSensor sim;
   StereoCamera c;
-  c.fx = c.fy = 554.0;
-  c.cx = 319.5;
-  c.cy = 239.5;
-  c.width = 640;
-  c.height = 480;
-  c.baseline = 0.12;
+  c.fx = sim.K.fx;
+  c.fy = sim.K.fy;
+  c.cx = sim.K.cx;
+  c.cy = sim.K.cy;
+  c.width = sim.K.width;
+  c.height = sim.K.height;
+  c.baseline = sim.baseline;
   return c;
 }
 
@@ -43,7 +48,10 @@ class StereoRig {
     geometry_ = vs_nav_sim::buildGeometry(world_);
     renderer_ = std::make_unique<vs_nav_sim::SceneRenderer>(geometry_);
     physics_ = std::make_unique<vs_nav_sim::PhysicsWorld>(geometry_, world_.robot.radius, world_.robot.height);
-    mount_ = vs_nav_sim::Mount{0.0, 0.06, 0.9, 0.0};
+    const vs_nav_sim::StereoSensor sim;
+    K_ = sim.K;
+    mount_ = sim.mount;
+    baseline_ = sim.baseline;
   }
   /// The true disparity of the left pixel `m` (ray cast to the scene), or -1.
   double trueDisparity(double x, double y, double yaw, const Vec2& m) const {
@@ -52,13 +60,13 @@ class StereoRig {
     const double r = physics_->castRay(Tl.translation(), ray.normalized(), 50.0);
     if (!std::isfinite(r)) return -1;
     const double Z = r / ray.norm();
-    return K_.fx * 0.12 / Z;
+    return K_.fx * baseline_ / Z;
   }
   /// mono8 left and right views for the robot at (x, y, yaw)
   void render(double x, double y, double yaw, cv::Mat& left, cv::Mat& right) {
     const Pose3 Tl = vs_nav_sim::opticalInWorld({x, y, yaw}, mount_);
     Pose3 Tr = Tl;
-    Tr.translation() += Tl.linear() * Vec3(0.12, 0, 0);
+    Tr.translation() += Tl.linear() * Vec3(baseline_, 0, 0);
     cv::cvtColor(renderer_->render(K_, Tl), left, cv::COLOR_BGR2GRAY);
     cv::cvtColor(renderer_->render(K_, Tr), right, cv::COLOR_BGR2GRAY);
   }
@@ -73,6 +81,7 @@ class StereoRig {
   std::unique_ptr<vs_nav_sim::PhysicsWorld> physics_;
   vs_nav_sim::PinholeIntrinsics K_;
   vs_nav_sim::Mount mount_;
+  double baseline_ = 0.0;
 };
 
 struct Pose2 {
@@ -99,7 +108,7 @@ Pose3 basePose(const Pose2& p) {
 
 /// VO along `path` (robot poses, 15 Hz), every pair against the truth.
 RunStats runPath(StereoRig& rig, const std::vector<Pose2>& path) {
-  StereoOdometry vo(simCamera(), StereoOdometryParams{});
+  StereoOdometry vo(simCamera(), StereoOdometryParams{}, rig.mount());
   StereoTrajectory traj(rig.mount(), StereoTrajectory::Params{});
   RunStats s;
   cv::Mat l, r;
@@ -144,9 +153,21 @@ RunStats runPath(StereoRig& rig, const std::vector<Pose2>& path) {
 
 }  // namespace
 
+namespace {
+
+/// The circle match of a point X of the previous left camera after the motion T (the
+/// current camera in the previous one), `n` added to the current pair's (right, left) pixels.
+CircleMatch circleMatchOf(const StereoCamera& c, const Pose3& T, const Vec3& X, const Vec2& n_right = Vec2::Zero(),
+                          const Vec2& n_left = Vec2::Zero()) {
+  const Vec3 Y = T.inverse() * X;
+  return {projectLeft(c, X), projectRight(c, X), projectRight(c, Y) + n_right, projectLeft(c, Y) + n_left};
+}
+
+}  // namespace
+
 TEST(StereoGeometry, TriangulationAndProjectionAreInverse) {
   const StereoCamera c = simCamera();
-  for (const Vec3 X : {Vec3(0.3, -0.2, 2.0), Vec3(-1.5, 0.4, 6.0), Vec3(0.0, 0.0, 0.8)}) {
+  for (const Vec3& X : {Vec3(0.3, -0.2, 2.0), Vec3(-1.5, 0.4, 6.0), Vec3(0.0, 0.0, 0.8)}) {
     const Vec2 l = projectLeft(c, X), r = projectRight(c, X);
     EXPECT_NEAR(l.y(), r.y(), 1e-12);
     EXPECT_NEAR(l.x() - r.x(), c.fx * c.baseline / X.z(), 1e-9);  // the disparity of (B.36)
@@ -167,8 +188,7 @@ TEST(StereoGeometry, MotionFromExactMatchesWithOutliers) {
   std::vector<bool> wrong;
   for (int i = 0; i < 80; ++i) {
     const Vec3 X(2 * U(gen), 0.8 * U(gen), 4 + 2.5 * U(gen));
-    const Vec3 Y = T.inverse() * X;
-    CircleMatch cm{projectLeft(c, X), projectRight(c, X), projectRight(c, Y), projectLeft(c, Y)};
+    CircleMatch cm = circleMatchOf(c, T, X);
     const bool bad = i % 4 == 0;
     if (bad) cm.left_cur += Vec2(8 + 10 * U(gen), 6 * U(gen));
     m.push_back(cm);
@@ -200,9 +220,8 @@ TEST(StereoGeometry, CovarianceShrinksWithPixelNoiseAndPointCount) {
     std::vector<CircleMatch> m;
     for (int i = 0; i < 100; ++i) {
       const Vec3 X(2 * U(gen), 0.8 * U(gen), 3 + 2 * U(gen));
-      const Vec3 Y = T.inverse() * X;
       const Vec2 n1(N(gen), N(gen)), n2(N(gen), N(gen));
-      m.push_back({projectLeft(c, X), projectRight(c, X), projectRight(c, Y) + n1, projectLeft(c, Y) + n2});
+      m.push_back(circleMatchOf(c, T, X, n1, n2));
     }
     std::mt19937 rng(1);
     const MotionFit fit = estimateMotion(c, m, StereoOdometryParams{}, rng);
@@ -218,6 +237,168 @@ TEST(StereoGeometry, CovarianceShrinksWithPixelNoiseAndPointCount) {
   // the previous points' triangulation is taken as exact: the fit's σ is a lower bound
   EXPECT_GT(std::sqrt(var), 0.5 * reported);
   EXPECT_LT(std::sqrt(var), 4.0 * reported);
+}
+
+namespace {
+
+/// base_link's motion along an arc (chord at half the heading change), as the camera's
+Pose3 cameraMotionOfArc(const Pose3& T_bc, double distance, double yaw, double sideways = 0.0) {
+  Pose3 M = Pose3::Identity();
+  M.translation() = Vec3(distance * std::cos(yaw / 2), distance * std::sin(yaw / 2), 0.0) +
+                    sideways * Vec3(-std::sin(yaw / 2), std::cos(yaw / 2), 0.0);
+  M.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+  return T_bc.inverse() * M * T_bc;
+}
+
+double baseYaw(const Pose3& T_bc, const Pose3& C) {
+  const Pose3 M = T_bc * C * T_bc.inverse();
+  return std::atan2(M(1, 0), M(0, 0));
+}
+
+PlanarPrior defaultPrior(const Pose3& T_bc) {
+  const StereoOdometryParams p;
+  PlanarPrior prior;
+  prior.T_base_cam = T_bc;
+  prior.height_sigma = p.planar_height_sigma;
+  prior.tilt_sigma = p.planar_tilt_sigma;
+  prior.lateral_sigma = p.planar_lateral_sigma;
+  return prior;
+}
+
+}  // namespace
+
+TEST(StereoGeometry, PlanarPriorSettlesTheYawSidewaysTradeOnAWall) {
+  // 40 features on a patch of wall 1.5 m ahead (60 × 40 cm: ±110 px), 0.3 px of noise: the
+  // 6-DoF fit trades yaw for a sideways shift (both move the image alike); the planar prior
+  // (the robot drives along arcs on the floor) settles the trade. Exact matches: exact with
+  // the prior too.
+  const StereoCamera c = simCamera();
+  const Pose3 T_bc = vs_nav_sim::opticalInWorld({0, 0, 0}, vs_nav_sim::StereoSensor{}.mount);
+  const Pose3 C = cameraMotionOfArc(T_bc, 0.3, 0.08);
+  const double true_yaw = baseYaw(T_bc, C);
+  const PlanarPrior prior = defaultPrior(T_bc);
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (const double noise : {0.0, 0.3}) {
+    std::normal_distribution<double> N(0, std::max(noise, 1e-12));
+    double sq_free = 0, sq_prior = 0;
+    const int trials = 40;
+    for (int k = 0; k < trials; ++k) {
+      std::vector<CircleMatch> m;
+      for (int i = 0; i < 40; ++i) {
+        const Vec3 X(0.3 * U(gen), 0.2 * U(gen), 1.5 + 0.02 * U(gen));
+        const Vec2 n1(N(gen), N(gen)), n2(N(gen), N(gen));
+        m.push_back(circleMatchOf(c, C, X, n1, n2));
+      }
+      std::mt19937 r1(1), r2(1);
+      const MotionFit free = estimateMotion(c, m, StereoOdometryParams{}, r1);
+      const MotionFit held = estimateMotion(c, m, StereoOdometryParams{}, r2, &prior);
+      ASSERT_TRUE(free.ok && held.ok);
+      sq_free += std::pow(baseYaw(T_bc, free.T_prev_cur) - true_yaw, 2) / trials;
+      sq_prior += std::pow(baseYaw(T_bc, held.T_prev_cur) - true_yaw, 2) / trials;
+      if (noise == 0.0) {
+        EXPECT_LT((held.T_prev_cur.translation() - C.translation()).norm(), 1e-6);
+        EXPECT_LT(angleOf(held.T_prev_cur.linear().transpose() * C.linear()), 1e-7);
+      }
+    }
+    std::printf("noise %.1f px: yaw error rms %.4f deg free, %.4f deg with the planar prior\n", noise,
+                std::sqrt(sq_free) * 180 / M_PI, std::sqrt(sq_prior) * 180 / M_PI);
+    if (noise > 0) {
+      EXPECT_LT(std::sqrt(sq_prior), 0.5 * std::sqrt(sq_free));
+    }
+  }
+}
+
+TEST(StereoGeometry, PlanarPriorYieldsToTheImagesWhenTheRobotSlips) {
+  // a sideways slip of 3 cm the prior does not expect, seen by 100 well-spread points: the
+  // images win, the fit stays within a few mm (the prior is soft)
+  const StereoCamera c = simCamera();
+  const Pose3 T_bc = vs_nav_sim::opticalInWorld({0, 0, 0}, vs_nav_sim::StereoSensor{}.mount);
+  const Pose3 C = cameraMotionOfArc(T_bc, 0.2, 0.05, 0.03);
+  const PlanarPrior prior = defaultPrior(T_bc);
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::normal_distribution<double> N(0, 0.3);
+  std::vector<CircleMatch> m;
+  for (int i = 0; i < 100; ++i) {
+    const Vec3 X(2 * U(gen), 0.8 * U(gen), 4 + 2 * U(gen));
+    const Vec2 n1(N(gen), N(gen)), n2(N(gen), N(gen));
+    m.push_back(circleMatchOf(c, C, X, n1, n2));
+  }
+  std::mt19937 rng(1);
+  const MotionFit fit = estimateMotion(c, m, StereoOdometryParams{}, rng, &prior);
+  ASSERT_TRUE(fit.ok);
+  const double e = (fit.T_prev_cur.translation() - C.translation()).norm();
+  std::printf("slip 3 cm: fit off by %.2f mm with the prior\n", 1e3 * e);
+  EXPECT_LT(e, 0.005);
+  EXPECT_EQ(fit.inliers.size(), 100u);
+}
+
+TEST(StereoTrajectory, BridgesAreCorrectedByTheWheelOdometrysLearntErrors) {
+  // trusted VO (exact here) over 6 m and 270 deg of turns teaches the wheel odometry's
+  // systematic errors (the simulator's model: 1 % distance, 2 % turn scale, 0.005 rad/m
+  // drift; its noise off); then a 90 deg turn and 1 m the VO cannot see, bridged by the wheel
+  // odometry: corrected, the heading is off by a fraction of the raw bridge's error
+  const Pose3 T_bc = vs_nav_sim::opticalInWorld({0, 0, 0}, vs_nav_sim::StereoSensor{}.mount);
+  vs_nav_sim::OdometryModel model;
+  model.linear_noise = model.angular_noise = 0.0;
+  struct Leg {
+    double v, w, t;
+    bool seen;
+  };
+  std::vector<Leg> legs;
+  for (int k = 0; k < 3; ++k) {
+    legs.push_back({0.3, 0.0, 2.0 / 0.3, true});
+    legs.push_back({0.0, k == 1 ? -0.6 : 0.6, (M_PI / 2) / 0.6, true});
+  }
+  legs.push_back({0.0, 0.6, (M_PI / 2) / 0.6, false});
+  legs.push_back({0.3, 0.05, 1.0 / 0.3, false});
+  double final_error[2] = {0, 0};
+  for (const bool calibrate : {false, true}) {
+    StereoTrajectory::Params tp;
+    tp.calibrate_wheel = calibrate;
+    StereoTrajectory traj(T_bc, tp);
+    vs_nav_sim::WheelOdometry wheel(model, 1);
+    vs_nav_sim::Pose2D truth{0, 0, 0};
+    const double dt = 1.0 / 15;
+    double t = 0;
+    auto wheelPose = [&]() { return basePose({wheel.pose().x, wheel.pose().y, wheel.pose().theta}); };
+    StereoFrame first;
+    first.first = first.trusted = first.new_key = true;
+    traj.add(first, t, wheelPose());
+    for (const Leg& leg : legs) {
+      for (int k = 0; k < static_cast<int>(std::round(leg.t / dt)); ++k) {
+        const double ds = leg.v * dt, dth = leg.w * dt;
+        // the true step along the arc, as the camera's motion
+        Pose3 M = Pose3::Identity();
+        M.translation() = Vec3(ds * std::cos(dth / 2), ds * std::sin(dth / 2), 0);
+        M.linear() = Eigen::AngleAxisd(dth, Vec3::UnitZ()).toRotationMatrix();
+        truth = {truth.x + ds * std::cos(truth.theta + dth / 2), truth.y + ds * std::sin(truth.theta + dth / 2),
+                 truth.theta + dth};
+        wheel.update(ds, dth);
+        t += dt;
+        StereoFrame f;
+        f.trusted = leg.seen;
+        f.new_key = true;  // every pair a key pair: the fit is the step
+        f.reason = leg.seen ? "" : "textureless";
+        f.motion.ok = leg.seen;
+        f.motion.T_prev_cur = T_bc.inverse() * M * T_bc;
+        f.motion.covariance = Mat6::Identity() * 1e-10;
+        traj.add(f, t, wheelPose());
+      }
+    }
+    const Pose3 e = basePose({truth.x, truth.y, truth.theta}).inverse() * traj.state().T_odom_base;
+    final_error[calibrate] = angleOf(e.linear());
+    std::printf("calibrate %d: heading off by %.3f deg, position by %.1f mm (%s)\n", calibrate,
+                angleOf(e.linear()) * 180 / M_PI, 1e3 * e.translation().norm(), traj.calibration().describe().c_str());
+    if (calibrate) {
+      EXPECT_NEAR(traj.calibration().distanceScale(), 1 / model.linear_scale, 0.002);
+      EXPECT_NEAR(traj.calibration().turnScale(), 1 / model.angular_scale, 0.002);
+      EXPECT_NEAR(traj.calibration().headingDrift(), -model.heading_drift / model.angular_scale, 0.001);
+    }
+  }
+  EXPECT_GT(final_error[0], 1.5 * M_PI / 180);  // 2 % of 90 deg and the drift
+  EXPECT_LT(final_error[1], 0.1 * final_error[0]);
 }
 
 TEST(StereoMatching, RealPairWithTrueDisparity) {
@@ -329,13 +510,13 @@ TEST(StereoOdometryRendered, Arc) {
 
 TEST(StereoOdometryRendered, TexturelessAndFrozenFramesAreNotTrustedAndNeverJump) {
   StereoRig rig;
-  StereoOdometry vo(simCamera(), StereoOdometryParams{});
+  StereoOdometry vo(simCamera(), StereoOdometryParams{}, rig.mount());
   StereoTrajectory::Params tp;
   tp.hold_time = 0.5;
   StereoTrajectory traj(rig.mount(), tp);
   StereoTrajectory bridged(rig.mount(), tp);  // the wheel odometry (exact here) over untrusted pairs
   cv::Mat l, r;
-  double t = 0, last_x = 0;
+  double t = 0;
   int shade = 0;  // blank walls, but not the same image twice (that is a frozen camera)
   auto step = [&](double x, bool blank, bool frozen) {
     if (!frozen) {
@@ -344,12 +525,13 @@ TEST(StereoOdometryRendered, TexturelessAndFrozenFramesAreNotTrustedAndNeverJump
     }
     const StereoFrame f = vo.process(l, r, t);
     const auto st = traj.add(f, t);
-    Pose3 wheel = Pose3::Identity();
-    wheel.translation().x() = x - last_x;
-    last_x = x;
-    const auto& b = bridged.add(f, t, &wheel);
+    Pose3 wheel = Pose3::Identity();  // the wheel odometry's pose, offset from the VO's origin
+    wheel.translation() = Vec3(x + 5.0, -2.0, 0.0);
+    const auto& b = bridged.add(f, t, wheel);
     EXPECT_EQ(b.bridged, !f.trusted && !f.first);
-    if (b.bridged) EXPECT_NEAR(b.T_odom_base.translation().x(), x, 0.01);
+    if (b.bridged) {
+      EXPECT_NEAR(b.T_odom_base.translation().x(), x, 0.01);
+    }
     t += 1.0 / 15;
     return std::make_pair(f, st);
   };
@@ -364,7 +546,9 @@ TEST(StereoOdometryRendered, TexturelessAndFrozenFramesAreNotTrustedAndNeverJump
     EXPECT_FALSE(f.trusted);
     EXPECT_FALSE(st.trusted);
     // the first blank pair breaks the circle; from the second on there is nothing to detect
-    if (k > 0) EXPECT_NE(f.reason.find("textureless"), std::string::npos) << f.reason;
+    if (k > 0) {
+      EXPECT_NE(f.reason.find("textureless"), std::string::npos) << f.reason;
+    }
     const double px = st.T_odom_base.translation().x();
     EXPECT_NEAR(px - px_last, st.holding ? v / 15 : 0.0, 1e-4);
     px_last = px;

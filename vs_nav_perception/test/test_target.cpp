@@ -13,13 +13,15 @@ namespace {
 const std::string kThesis = std::string(VS_NAV_SIM_WORLDS) + "/thesis_experiment.yaml";
 }
 
-TEST(TargetManager, DetectTrackLoseEstimateAndAskAgain) {
+namespace {
+
+void detectTrackLoseEstimateAndAskAgain(const TargetParams& params) {
   PosterScene scene(kThesis);
   const cv::Mat ref = scene.render(5.0, 0.0, 0.0);
   Quad region;
   scene.corners(5.0, 0.0, 0.0, region);
   LandmarkDetector detector(ref, region, DetectorParams{});
-  TargetManager tm(region, TargetParams{});
+  TargetManager tm(region, params);
   tm.setIntrinsics(scene.K());
 
   // a path: approach (tracking), a turn left that loses the poster, a turn back
@@ -74,6 +76,21 @@ TEST(TargetManager, DetectTrackLoseEstimateAndAskAgain) {
   EXPECT_GT(asked_in_view, 0);
   // perfect odometry: the estimate is as good as the plane estimated from the tracked frames
   EXPECT_LT(worst_est, 10.0);
+}
+
+}  // namespace
+
+TEST(TargetManager, DetectTrackLoseEstimateAndAskAgain) { detectTrackLoseEstimateAndAskAgain(TargetParams{}); }
+
+TEST(TargetManager, KnownTargetEstimatesTooWhenLost) {
+  // the plane from the poster's size (PnP, §3.5.5.1; navigate.launch's default): the lost
+  // poster is estimated from the last tracked frame all the same (it never was: the last
+  // frame was only remembered by the homography method's plane estimation)
+  TargetParams p;
+  p.estimation = EstimationMethod::kKnownTarget;
+  p.target_width = 0.558;
+  p.target_height = 0.735;
+  detectTrackLoseEstimateAndAskAgain(p);
 }
 
 TEST(TargetManager, NoOdometryWhileLostMeansLost) {

@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  StereoOdometry vo(cam, StereoOdometryParams{});
+  StereoOdometry vo(cam, StereoOdometryParams{}, T_base_cam);
   StereoTrajectory traj(T_base_cam, StereoTrajectory::Params{});
   std::ofstream out(out_file), gt, wheel, info;
   if (!out) {
@@ -136,7 +136,6 @@ int main(int argc, char** argv) {
   }
   std::map<ros::Time, sensor_msgs::Image::ConstPtr> lefts, rights;
   PoseHistory wheel_poses;
-  std::optional<Pose3> last_wheel;
   int pairs = 0, untrusted = 0, refused = 0;
   auto process = [&](const sensor_msgs::Image::ConstPtr& l, const sensor_msgs::Image::ConstPtr& r) {
     cv_bridge::CvImageConstPtr a, b;
@@ -154,11 +153,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "stereo_odometry_offline: pair at %.3f refused: %s\n", t, f.reason.c_str());
       return;
     }
-    const std::optional<Pose3> w = bridge_topic.empty() ? std::nullopt : wheel_poses.at(t);
-    std::optional<Pose3> dw;
-    if (w && last_wheel) dw = last_wheel->inverse() * *w;
-    last_wheel = w;
-    const auto& s = traj.add(f, t, dw ? &*dw : nullptr);
+    const auto& s = traj.add(f, t, bridge_topic.empty() ? std::nullopt : wheel_poses.at(t));
     ++pairs;
     untrusted += !f.trusted;
     writeTum(out, t, s.T_odom_base);

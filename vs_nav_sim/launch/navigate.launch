@@ -18,12 +18,14 @@
   <arg name="estimation" default="known_target"/>
   <arg name="target_width" default="0.558"/>   <!-- m -->
   <arg name="target_height" default="0.735"/>  <!-- m -->
-  <!-- stereo:=true renders the stereo pair (two renders at 15 Hz) and runs StereoOdometry
-       in the manager; the tracker then estimates the lost poster from vo/odom (wheel-bridged
-       VO: 0.44 % / 0.14 deg/m against the wheel odometry's 1.22 % / 0.64 deg/m,
-       vs_nav_perception/README.md). Off by default: on 2 cores the extra load slows the
-       camera chain (the scenario benchmark runs with it off) -->
-  <arg name="stereo" default="false"/>
+  <!-- stereo:=true (the default) renders the stereo pair (two renders at 15 Hz) and runs
+       StereoOdometry in the manager; the tracker estimates the lost poster from vo/odom (the
+       thesis's motion source, §3.5.5.2: wheel-bridged VO 0.32 % / 0.078 deg/m against the
+       wheel odometry's 1.22 % / 0.64 deg/m, vs_nav_perception/README.md; in the scenario
+       benchmark the estimate met the re-detection within 4.2 px median against 5.6 px from
+       the wheel odometry, 24/24 runs either way, docs/results.md). stereo:=false: the wheel
+       odometry (odom_topic) and no stereo rendering, for a lighter machine -->
+  <arg name="stereo" default="true"/>
   <arg name="estimation_odom" default="$(eval 'vo/odom' if arg('stereo') else arg('odom_topic'))"/>
   <arg name="manager" default="vs_nav_manager"/>
   <arg name="bag" default="$(find vs_nav_sim)/../results/nav/navigate.bag"/>

@@ -105,6 +105,8 @@ class Monitor:
         self.target_losses = 0
         self.recoveries = 0
         self.lost_since = None
+        self.estimates = {}         # stamp -> corners of the recent ESTIMATED messages
+        self.recovery_errors = []   # px: the estimate's corners against a re-detection's on the same frame
         self.start = None     # the world's start pose (map), odometry starts there at zero
         rs = (self.world.get("robot") or {}).get("start", [0, 0, 0])
         self.start = (rs[0], rs[1], math.radians(rs[2]))
@@ -142,6 +144,14 @@ class Monitor:
             t = m.header.stamp.to_sec()
             first = self.detections_found == 0
             again = self.lost_since is not None and t > self.lost_since + 0.05 and not self.redetected_this_loss
+            if self.lost_since is not None:
+                # how well the motion-based estimate predicted the poster: its corners against
+                # the detection's on the same frame (the first detection of each loss)
+                e = self.estimates.get(m.header.stamp.to_nsec())
+                if e is not None and not self.redetected_this_loss:
+                    c = list(m.corners)
+                    self.recovery_errors.append(sum(math.hypot(e[2 * i] - c[2 * i], e[2 * i + 1] - c[2 * i + 1])
+                                                    for i in range(4)) / 4)
             if not (first or again):
                 return
             if first:
@@ -159,6 +169,10 @@ class Monitor:
             t = m.header.stamp.to_sec()
             prev = self.last_target_status
             self.last_target_status = m.status
+            if m.status == ESTIMATED:
+                self.estimates[m.header.stamp.to_nsec()] = list(m.corners)
+                if len(self.estimates) > 200:
+                    self.estimates.pop(min(self.estimates))
             if self.done_at is not None or prev is None or prev == m.status:
                 return
             if prev == TRACKING:
@@ -362,6 +376,10 @@ class Monitor:
         r["target_losses"] = self.target_losses
         r["recoveries"] = self.recoveries
         r["re_detections"] = self.re_detections
+        r["estimated_losses"] = sum(1 for _, k, x in self.events if k == "poster lost" and "estimated from the motion" in x)
+        errs = sorted(self.recovery_errors)
+        r["recovery_errors_px"] = [round(e, 2) for e in self.recovery_errors]
+        r["recovery_error_median_px"] = errs[len(errs) // 2] if errs else float("nan")
         r["events"] = [{"t": round(t - begin, 2), "kind": k, "text": x} for t, k, x in sorted(self.events)]
         r["stop_after_fault_s"] = self.stop_after_fault(begin, gt)
         # paths, thinned to 10 Hz, with the behaviour

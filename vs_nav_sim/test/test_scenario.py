@@ -69,6 +69,11 @@ class Scenario(unittest.TestCase):
             if rospy.get_param("~need_recovery", False):
                 self.assertGreaterEqual(r["target_losses"], 1, "the poster was never lost\n" + timeline)
                 self.assertEqual(r["recoveries"], r["target_losses"], "a loss was not recovered\n" + timeline)
+                # the tracker estimated the lost poster from the motion (3.31), and where a
+                # re-detection scored it, within a tenth of the image's width
+                self.assertGreaterEqual(r["estimated_losses"], 1, "the lost poster was never estimated\n" + timeline)
+                for e in r["recovery_errors_px"]:
+                    self.assertLess(e, 64.0, "estimate vs re-detection %s px\n%s" % (r["recovery_errors_px"], timeline))
         elif expect == "stop":
             reason = rospy.get_param("~stop_reason")
             fault_t = next(e["t"] for e in r["events"] if e["kind"] == "fault")

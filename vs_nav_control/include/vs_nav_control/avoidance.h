@@ -121,6 +121,28 @@ struct SupervisorParams {
 
 std::string validate(const SupervisorParams& p);
 
+/// m: how far from the robot the supervisor's roll-outs can reach (the end's check looks
+/// twice the horizon ahead), beyond which no point needs checking
+inline double predictionReach(const SupervisorParams& p) {
+  return 2 * p.horizon * p.max_speed + p.avoidance.d_plus + p.robot_radius;
+}
+
+/// The points of `items` (each's point given by `pointOf`) within `reach` of `at` that `keep`
+/// accepts: what a roll-out about `at` can hit. Collision checks iterate only these.
+template <class Items, class PointOf, class Keep>
+vs_nav_obstacles::Points pointsWithin(const Items& items, const Vec2& at, double reach, PointOf pointOf, Keep keep) {
+  vs_nav_obstacles::Points near;
+  for (const auto& item : items) {
+    const Vec2& q = pointOf(item);
+    if ((q - at).squaredNorm() < reach * reach && keep(item)) near.push_back(q);
+  }
+  return near;
+}
+
+inline vs_nav_obstacles::Points pointsWithin(const vs_nav_obstacles::Points& pts, const Vec2& at, double reach) {
+  return pointsWithin(pts, at, reach, [](const Vec2& q) -> const Vec2& { return q; }, [](const Vec2&) { return true; });
+}
+
 struct SupervisorOutput {
   bool active = false;     ///< avoidance is running (this cycle's command is the blend)
   bool started = false;    ///< began this cycle

@@ -153,14 +153,9 @@ SupervisorOutput AvoidanceSupervisor::update(const std::vector<ObstacleModel>& o
 
   // collision prediction (§2.3.1) of the goal-driven controller, all the time
   // only the points the roll-outs can reach (the end's check looks twice as far)
-  const double reach = 2 * p_.horizon * p_.max_speed + p_.avoidance.d_plus + p_.robot_radius;
+  const double reach = predictionReach(p_);
   const Vec2 at(robot.x, robot.y);
-  auto nearOf = [&](const vs_nav_obstacles::Points& pts) {
-    vs_nav_obstacles::Points near;
-    for (const auto& q : pts)
-      if ((q - at).squaredNorm() < reach * reach) near.push_back(q);
-    return near;
-  };
+  auto nearOf = [&](const vs_nav_obstacles::Points& pts) { return pointsWithin(pts, at, reach); };
   std::vector<vs_nav_obstacles::Points> sets;  // index i: obstacles[i]
   sets.reserve(obstacles.size() + 2);
   for (const auto& o : obstacles) sets.push_back(nearOf(o.points));

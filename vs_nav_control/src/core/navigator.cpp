@@ -296,9 +296,9 @@ bool Navigator::positioningClear(const Pose2D& robot, const Pose2D& goal_pose) c
   const Pose2D goal = compose(robot, relative(goal_pose, Pose2D{}));
   const double reach = std::hypot(goal_pose.x, goal_pose.y) + 2 * p_.positioning_params.max_backup_distance +
                        p_.avoidance.robot_radius + p_.avoidance.margin;
-  vs_nav_obstacles::Points near;
-  for (const auto& m : memory_flat_)
-    if ((m.p - Vec2(goal.x, goal.y)).squaredNorm() < reach * reach) near.push_back(m.p);
+  const vs_nav_obstacles::Points near = pointsWithin(
+      memory_flat_, Vec2(goal.x, goal.y), reach, [](const Remembered& m) -> const Vec2& { return m.p; },
+      [](const Remembered&) { return true; });
   if (near.empty()) return true;
   PositioningController pc(p_.positioning, p_.positioning_params);
   const auto pred = vs_nav_obstacles::predictCollision(
@@ -506,12 +506,11 @@ NavigatorOutput Navigator::update(double now) {
             };
           }
           // what the latest scan does not already hold, within the predictions' reach
-          remembered_.clear();
-          const auto& sp = p_.avoidance;
-          const double reach = 2 * sp.horizon * sp.max_speed + sp.avoidance.d_plus + sp.robot_radius;
-          const Vec2 at(robot.x, robot.y);
-          for (const auto& m : memory_flat_)
-            if (m.stamp < obstacles_stamp_ && (m.p - at).squaredNorm() < reach * reach) remembered_.push_back(m.p);
+          const double stamp = obstacles_stamp_;
+          remembered_ = pointsWithin(
+              memory_flat_, Vec2(robot.x, robot.y), predictionReach(p_.avoidance),
+              [](const Remembered& m) -> const Vec2& { return m.p; },
+              [stamp](const Remembered& m) { return m.stamp < stamp; });
           const SupervisorOutput s = supervisor_.update(obstacles_, robot, go, predictor, visible(), targetBearing(robot),
                                                         dt, &remembered_);
           out.go = s.go;

@@ -87,6 +87,10 @@ class TargetEstimator {
   /// camera's pose in odom at that frame.
   void addTrackedFrame(const Mat3& G, const Pose3& T_odom_cam);
 
+  /// A frame in which the poster was tracked, remembered for `predict` alone (no plane
+  /// estimate from it: the known-target variant's plane comes from setPlaneFromKnownTarget).
+  void setLastTrackedFrame(const Mat3& G, const Pose3& T_odom_cam);
+
   /// The known-target variant: sets the plane from the poster's corners and size.
   bool setPlaneFromKnownTarget(const Quad& corners, const Pose3& T_odom_cam, double width, double height);
 

@@ -83,6 +83,11 @@ struct StereoOdometryParams {
   double key_min_inlier_ratio = 0.8;      ///< ... the inliers fall below this share of the first fit's against the key pair
   double key_max_distance = 0.4;          ///< m ... or it is this far from the key pair
   double key_max_angle = 0.25;            ///< rad ... or turned this much
+  // the planar, non-holonomic prior on base_link's motion since the key pair (needs the
+  // camera's mounting; any sigma 0 = that term off, all 0 = the 6-DoF fit of (B.39) alone)
+  double planar_height_sigma = 0.005;     ///< m: base_link's vertical motion (a flat floor)
+  double planar_tilt_sigma = 0.005;       ///< rad: its roll and pitch
+  double planar_lateral_sigma = 0.002;    ///< m: its sideways offset from the arc (a differential drive)
   unsigned seed = 1;                      ///< RANSAC's generator
 };
 
@@ -106,17 +111,36 @@ struct MotionFit {
   double rms = 0.0;                      ///< px over the inliers' 4 coordinates
 };
 
+/// What a wheeled robot's camera cannot do between two pairs: base_link (the camera's
+/// mounting `T_base_cam`) moves on the floor, without height change or tilt, and along the
+/// arc of its heading change (no sideways slip). Facing a single wall with few features the
+/// 6-DoF fit trades a yaw for a sideways shift (both move the image alike); the prior
+/// settles that trade. Residuals, each over its sigma, for base_link's motion M = T_bc C T_bc⁻¹
+/// (C the camera's), θ its yaw:
+///   r_h = M_t,z,  r_roll = M_R(1,2),  r_pitch = M_R(0,2),  r_lat = −sin(θ/2) M_t,x + cos(θ/2) M_t,y
+struct PlanarPrior {
+  Pose3 T_base_cam = Pose3::Identity();
+  double height_sigma = 0.0;   ///< m, 0 = off
+  double tilt_sigma = 0.0;     ///< rad, 0 = off
+  double lateral_sigma = 0.0;  ///< m, 0 = off
+  bool active() const { return height_sigma > 0 || tilt_sigma > 0 || lateral_sigma > 0; }
+  /// the residuals (each over its sigma; 0 for a term that is off) of the camera motion C
+  Eigen::Vector4d residuals(const Pose3& C) const;
+};
+
 /// RANSAC on minimal sets of 3 matches, each fitted by Gauss–Newton from no motion; then
-/// Gauss–Newton on all inliers of the best set (twice, re-selecting the inliers).
+/// Gauss–Newton on all inliers of the best set (twice, re-selecting the inliers; the second
+/// time with `prior` when given, weighed against the first fit's pixel residuals).
 MotionFit estimateMotion(const StereoCamera& c, const std::vector<CircleMatch>& matches, const StereoOdometryParams& p,
-                         std::mt19937& rng);
+                         std::mt19937& rng, const PlanarPrior* prior = nullptr);
 
 /// Gauss–Newton on (B.39) from `T_prev_cur`: the points X (previous left camera frame) seen
-/// at `left` / `right` (px) in the current pair. Returns false when the normal equations are
-/// singular or a point goes behind the camera.
+/// at `left` / `right` (px) in the current pair; with `prior`, its residuals times
+/// `pixel_sigma` (px) join the sum. Returns false when the normal equations are singular or a
+/// point goes behind the camera. `sse`: the image residuals' alone.
 bool refineMotion(const StereoCamera& c, const std::vector<Vec3>& X, const std::vector<Vec2>& left,
                   const std::vector<Vec2>& right, int iterations, Pose3& T_prev_cur, Mat6* JtJ = nullptr,
-                  double* sse = nullptr);
+                  double* sse = nullptr, const PlanarPrior* prior = nullptr, double pixel_sigma = 1.0);
 
 /// The stereo legs' matcher on its own: each left point (px) tracked into the right image
 /// along its row (pyramidal Lucas–Kanade from `disparity_guess` px), kept when the row and
@@ -148,8 +172,10 @@ struct StereoFrame {
 /// The stateful front end: one rectified pair after the other (mono8, the camera's size).
 class StereoOdometry {
  public:
-  /// Throws std::invalid_argument naming every bad parameter.
-  StereoOdometry(const StereoCamera& camera, const StereoOdometryParams& params);
+  /// Throws std::invalid_argument naming every bad parameter. `T_base_cam`: the left camera
+  /// (optical) in base_link, for the planar prior (without it the prior is off).
+  StereoOdometry(const StereoCamera& camera, const StereoOdometryParams& params,
+                 const std::optional<Pose3>& T_base_cam = std::nullopt);
 
   /// Bad input (sizes, types, a stamp not after the last one) is refused with the reason
   /// and changes nothing. A pair identical to the previous one (a frozen camera) is not
@@ -172,6 +198,7 @@ class StereoOdometry {
 
   StereoCamera camera_;
   StereoOdometryParams p_;
+  std::optional<PlanarPrior> prior_;
   bool have_key_ = false;
   Pair key_, prev_;
   std::vector<cv::Point2f> key_left_, key_right_;  ///< the key pair's matched features
@@ -201,6 +228,49 @@ class PoseHistory {
   std::vector<std::pair<double, Pose3>> poses_;
 };
 
+/// The wheel odometry's systematic errors, learnt from the trusted VO, for bridging the pairs
+/// the VO cannot be trusted on. A differential drive's usual model (as UMBmark's): a distance
+/// scale (wheel radii), a turn scale (the wheel base) and a heading drift per metre (unequal
+/// wheels):  ds = distance_scale · ds_wheel,  dθ = turn_scale · dθ_wheel + heading_drift · |ds_wheel|,
+/// by least squares over the increments both saw (base_link's planar motion between pairs),
+/// older ones forgotten with the time constant `memory`. A term is applied only once the
+/// motion seen excites it (`min_turn` rad turned, `min_distance` m driven), within
+/// ±`max_correction`; until then the wheel odometry is taken as it is.
+class WheelCalibration;
+
+/// WheelCalibration's parameters (outside the class: a default argument of its constructor).
+struct WheelCalibrationParams {
+  double memory = 120.0;        ///< s: time constant of forgetting
+  double min_turn = 1.0;        ///< rad turned (forgetting-weighted) before turn_scale is used
+  double min_distance = 2.0;    ///< m driven before distance_scale and heading_drift are used
+  double max_correction = 0.1;  ///< |scale − 1| and |heading_drift| (rad/m) at most
+};
+
+class WheelCalibration {
+ public:
+  using Params = WheelCalibrationParams;
+  /// Throws std::invalid_argument with `validate`'s reasons.
+  explicit WheelCalibration(const Params& p = Params{});
+  /// One increment of base_link seen by both, `dt` s after the previous one.
+  void add(const Pose3& wheel, const Pose3& vo, double dt);
+  /// The wheel increment corrected, as the planar arc it describes.
+  Pose3 correct(const Pose3& wheel) const;
+  double distanceScale() const;  ///< 1 until min_distance
+  double turnScale() const;      ///< 1 until min_turn
+  double headingDrift() const;   ///< rad/m, 0 until min_distance
+  std::string describe() const;  ///< the three, for a log line
+
+ private:
+  Params p_;
+  double dd_ = 0, dv_ = 0;                          ///< Σ ds_w², Σ ds_w ds_v
+  Eigen::Matrix2d A_ = Eigen::Matrix2d::Zero();     ///< Σ x xᵀ with x = (dθ_w, |ds_w|)
+  Eigen::Vector2d b_ = Eigen::Vector2d::Zero();     ///< Σ x dθ_v
+  double turned_ = 0, driven_ = 0;                  ///< Σ |dθ_w|, Σ |ds_w| (forgetting-weighted)
+};
+
+/// "" or every bad parameter, named.
+std::string validate(const WheelCalibrationParams& p);
+
 /// The chain of camera motions as base_link poses in the VO's own odometry frame (the
 /// first pair's base_link), with velocities and covariances.
 class StereoTrajectory {
@@ -209,6 +279,8 @@ class StereoTrajectory {
     double hold_time = 0.5;        ///< s an untrusted stretch keeps the last velocity; then standstill
     double velocity_noise = 0.1;   ///< m/s (and rad/s) of velocity uncertainty per √s while not trusted
     double bridge_noise = 0.05;    ///< 1σ error of a wheel-odometry increment bridging an untrusted pair, fraction of it
+    bool calibrate_wheel = true;   ///< learn the wheel odometry's systematic errors from the trusted VO, correct bridges by them
+    WheelCalibration::Params calibration;
   };
   struct State {
     double stamp = 0.0;
@@ -225,12 +297,14 @@ class StereoTrajectory {
   /// `T_base_cam`: the left camera (optical) in base_link.
   StereoTrajectory(const Pose3& T_base_cam, const Params& params);
   /// Adds one processed pair (refused pairs change nothing and return the last state).
-  /// `wheel_motion`: base_link's motion since the previous pair by the wheel odometry, when
-  /// known: an untrusted pair is bridged with it (else the last velocity is held for
-  /// hold_time, then standstill is assumed).
-  const State& add(const StereoFrame& f, double stamp, const Pose3* wheel_motion = nullptr);
+  /// `wheel_pose`: base_link at `stamp` by the wheel odometry (in its own odom frame), when
+  /// known: an untrusted pair is bridged with the wheel odometry's motion since the previous
+  /// pair's (both known), else the last velocity is held for hold_time, then standstill is
+  /// assumed.
+  const State& add(const StereoFrame& f, double stamp, const std::optional<Pose3>& wheel_pose = std::nullopt);
   const State& state() const { return s_; }
   bool started() const { return started_; }
+  const WheelCalibration& calibration() const { return calibration_; }
 
  private:
   Pose3 T_base_cam_;
@@ -240,6 +314,8 @@ class StereoTrajectory {
   Mat6 key_covariance_ = Mat6::Zero();
   bool started_ = false;
   double last_trusted_ = -1e9;
+  std::optional<Pose3> last_wheel_;     ///< the wheel odometry's pose at the previous pair
+  WheelCalibration calibration_;
 };
 
 }  // namespace vs_nav_perception

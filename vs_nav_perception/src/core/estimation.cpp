@@ -165,10 +165,14 @@ void TargetEstimator::reset() {
   n_estimates_ = 0;
 }
 
-void TargetEstimator::addTrackedFrame(const Mat3& G, const Pose3& T_odom_cam) {
+void TargetEstimator::setLastTrackedFrame(const Mat3& G, const Pose3& T_odom_cam) {
   G_last_ = G;
   T_last_ = T_odom_cam;
   have_last_ = true;
+}
+
+void TargetEstimator::addTrackedFrame(const Mat3& G, const Pose3& T_odom_cam) {
+  setLastTrackedFrame(G, T_odom_cam);
   if (!have_base_) {
     G_base_ = G;
     T_base_ = T_odom_cam;

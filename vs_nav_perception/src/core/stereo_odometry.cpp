@@ -61,6 +61,9 @@ std::string validate(const StereoOdometryParams& p) {
   if (p.min_inliers < 3) os << "min_inliers must be >= 3; ";
   if (!(p.min_inlier_ratio >= 0 && p.min_inlier_ratio <= 1)) os << "min_inlier_ratio must be in [0, 1]; ";
   if (!(p.max_speed > 0) || !(p.max_turn_rate > 0) || !(p.max_dt > 0)) os << "max_speed, max_turn_rate and max_dt must be > 0; ";
+  if (!(p.planar_height_sigma >= 0 && p.planar_tilt_sigma >= 0 && p.planar_lateral_sigma >= 0) ||
+      !std::isfinite(p.planar_height_sigma + p.planar_tilt_sigma + p.planar_lateral_sigma))
+    os << "planar_height_sigma, planar_tilt_sigma and planar_lateral_sigma must be >= 0 (0 = off); ";
   return os.str();
 }
 
@@ -92,8 +95,23 @@ Vec2 projectRight(const StereoCamera& c, const Vec3& X) {
   return Vec2(c.fx * (X.x() - c.baseline) / X.z() + c.cx, c.fy * X.y() / X.z() + c.cy);  // (B.37)-(B.38), d = b
 }
 
+Eigen::Vector4d PlanarPrior::residuals(const Pose3& C) const {
+  const Pose3 M = T_base_cam * C * T_base_cam.inverse();  // base_link's motion
+  const double half = 0.5 * std::atan2(M(1, 0), M(0, 0));
+  Eigen::Vector4d r = Eigen::Vector4d::Zero();
+  if (height_sigma > 0) r(0) = M.translation().z() / height_sigma;
+  if (tilt_sigma > 0) {
+    r(1) = M(1, 2) / tilt_sigma;  // roll: the z axis leaning sideways
+    r(2) = M(0, 2) / tilt_sigma;  // pitch
+  }
+  // sideways of the chord of an arc turning by 2·half (no slip)
+  if (lateral_sigma > 0) r(3) = (-std::sin(half) * M.translation().x() + std::cos(half) * M.translation().y()) / lateral_sigma;
+  return r;
+}
+
 bool refineMotion(const StereoCamera& c, const std::vector<Vec3>& X, const std::vector<Vec2>& left,
-                  const std::vector<Vec2>& right, int iterations, Pose3& T, Mat6* JtJ_out, double* sse_out) {
+                  const std::vector<Vec2>& right, int iterations, Pose3& T, Mat6* JtJ_out, double* sse_out,
+                  const PlanarPrior* prior, double pixel_sigma) {
   // T = T_prev_cur = (Rm, tm); a previous point X is at Y = Rmᵀ (X - tm) in the current
   // left camera. Perturbation tm' = tm + δt, Rm' = exp(δω) Rm:
   //   dY/dδt = -Rmᵀ, dY/dδω = Rmᵀ [X - tm]×
@@ -125,6 +143,26 @@ bool refineMotion(const StereoCamera& c, const std::vector<Vec3>& X, const std::
       Jtr.noalias() += Jl.transpose() * rl + Jr.transpose() * rr;
       sse += rl.squaredNorm() + rr.squaredNorm();
     }
+    if (prior && prior->active()) {
+      // the prior's residuals in pixel units; its Jacobian by central differences on the same
+      // perturbation as the image terms'
+      const Eigen::Vector4d r0 = prior->residuals(T);
+      Eigen::Matrix<double, 4, 6> Jp;
+      const double h = 1e-6;
+      for (int k = 0; k < 6; ++k) {
+        Pose3 Tp = T, Tm = T;
+        Vec6 d = Vec6::Zero();
+        d(k) = h;
+        Tp.translation() += d.head<3>();
+        Tp.linear() = expSO3(d.tail<3>()) * T.linear();
+        Tm.translation() -= d.head<3>();
+        Tm.linear() = expSO3(-d.tail<3>()) * T.linear();
+        Jp.col(k) = (prior->residuals(Tp) - prior->residuals(Tm)) / (2 * h);
+      }
+      const double w = pixel_sigma * pixel_sigma;
+      JtJ.noalias() += w * Jp.transpose() * Jp;
+      Jtr.noalias() += w * Jp.transpose() * r0;
+    }
     if (it == iterations) break;
     const Eigen::LDLT<Mat6> ldlt(JtJ);
     if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return false;
@@ -143,7 +181,7 @@ bool refineMotion(const StereoCamera& c, const std::vector<Vec3>& X, const std::
 }
 
 MotionFit estimateMotion(const StereoCamera& c, const std::vector<CircleMatch>& m, const StereoOdometryParams& p,
-                         std::mt19937& rng) {
+                         std::mt19937& rng, const PlanarPrior* prior) {
   MotionFit fit;
   const int n = static_cast<int>(m.size());
   if (n < 3) return fit;
@@ -179,7 +217,8 @@ MotionFit estimateMotion(const StereoCamera& c, const std::vector<CircleMatch>& 
     if (static_cast<int>(best.size()) > 0.9 * n) break;  // hardly any outliers left to find
   }
   if (best.size() < 3) return fit;
-  // all inliers, twice (the set may grow once the motion is refined)
+  // all inliers, twice (the set may grow once the motion is refined); the second time with
+  // the prior, weighed by the first fit's pixel residuals
   Pose3 T = Pose3::Identity();
   Mat6 JtJ;
   double sse = 0;
@@ -187,7 +226,10 @@ MotionFit estimateMotion(const StereoCamera& c, const std::vector<CircleMatch>& 
     std::vector<Vec3> Xi;
     std::vector<Vec2> Li, Ri;
     for (int i : best) Xi.push_back(X[i]), Li.push_back(L[i]), Ri.push_back(R[i]);
-    if (!refineMotion(c, Xi, Li, Ri, p.gauss_newton_iterations, T, &JtJ, &sse)) return fit;
+    const int dof0 = 4 * static_cast<int>(best.size()) - 6;
+    const double pixel_sigma = dof0 > 0 ? std::max(std::sqrt(sse / dof0), 0.05) : 1.0;
+    if (!refineMotion(c, Xi, Li, Ri, p.gauss_newton_iterations, T, &JtJ, &sse, round == 1 ? prior : nullptr, pixel_sigma))
+      return fit;
     if (round == 0) {
       auto in = inliersOf(T);
       if (in.size() < 3) return fit;
@@ -270,10 +312,20 @@ std::vector<int> matchStereo(const cv::Mat& left, const cv::Mat& right, const st
 
 // ---- the front end -----------------------------------------------------------------------
 
-StereoOdometry::StereoOdometry(const StereoCamera& camera, const StereoOdometryParams& params)
+StereoOdometry::StereoOdometry(const StereoCamera& camera, const StereoOdometryParams& params,
+                               const std::optional<Pose3>& T_base_cam)
     : camera_(camera), p_(params), rng_(params.seed) {
-  const std::string err = validate(camera_) + validate(p_);
+  std::string err = validate(camera_) + validate(p_);
+  if (T_base_cam && !T_base_cam->matrix().allFinite()) err += "non-finite camera mounting; ";
   if (!err.empty()) throw std::invalid_argument("bad stereo odometry parameters: " + err);
+  PlanarPrior prior;
+  prior.height_sigma = p_.planar_height_sigma;
+  prior.tilt_sigma = p_.planar_tilt_sigma;
+  prior.lateral_sigma = p_.planar_lateral_sigma;
+  if (T_base_cam && prior.active()) {
+    prior.T_base_cam = *T_base_cam;
+    prior_ = prior;
+  }
 }
 
 void StereoOdometry::reset() {
@@ -413,7 +465,7 @@ StereoFrame StereoOdometry::process(const cv::Mat& left, const cv::Mat& right, d
   if (matches.size() < 3) return untrusted("too few circle matches (" + std::to_string(matches.size()) + ")", true);
 
   // the motion from the key pair (B.39)
-  f.motion = estimateMotion(camera_, matches, p_, rng_);
+  f.motion = estimateMotion(camera_, matches, p_, rng_, prior_ ? &*prior_ : nullptr);
   f.inliers = static_cast<int>(f.motion.inliers.size());
   f.rms = f.motion.rms;
   if (!f.motion.ok) return untrusted("the motion fit did not converge", true);
@@ -467,9 +519,95 @@ std::optional<Pose3> PoseHistory::at(double t) const {
   return std::nullopt;
 }
 
+// ---- the wheel odometry's systematic errors -----------------------------------------------
+
+namespace {
+
+/// base_link's planar motion as an arc: signed distance along it, heading change
+std::pair<double, double> arcOf(const Pose3& M) {
+  const double yaw = std::atan2(M(1, 0), M(0, 0));
+  const Vec3 t = M.translation();
+  const double d = std::hypot(t.x(), t.y());
+  // forwards when the chord points ahead of the mid-heading
+  const double along = std::cos(yaw / 2) * t.x() + std::sin(yaw / 2) * t.y();
+  return {along < 0 ? -d : d, yaw};
+}
+
+}  // namespace
+
+std::string validate(const WheelCalibrationParams& p) {
+  std::ostringstream os;
+  if (!(p.memory > 0) || !std::isfinite(p.memory)) os << "bridge_calibration/memory must be > 0 s; ";
+  if (!(p.min_turn >= 0) || !(p.min_distance >= 0)) os << "bridge_calibration/min_turn and min_distance must be >= 0; ";
+  if (!(p.max_correction >= 0 && p.max_correction < 0.5)) os << "bridge_calibration/max_correction must be in [0, 0.5); ";
+  return os.str();
+}
+
+WheelCalibration::WheelCalibration(const Params& p) : p_(p) {
+  const std::string err = validate(p_);
+  if (!err.empty()) throw std::invalid_argument("wheel calibration: " + err);
+}
+
+void WheelCalibration::add(const Pose3& wheel, const Pose3& vo, double dt) {
+  if (!(dt > 0) || !wheel.matrix().allFinite() || !vo.matrix().allFinite()) return;
+  const auto [ds_w, th_w] = arcOf(wheel);
+  const auto [ds_v, th_v] = arcOf(vo);
+  const double keep = std::exp(-dt / p_.memory);
+  dd_ = keep * dd_ + ds_w * ds_w;
+  dv_ = keep * dv_ + ds_w * ds_v;
+  const Eigen::Vector2d x(th_w, std::abs(ds_w));
+  A_ = keep * A_ + x * x.transpose();
+  b_ = keep * b_ + x * th_v;
+  turned_ = keep * turned_ + std::abs(th_w);
+  driven_ = keep * driven_ + std::abs(ds_w);
+}
+
+double WheelCalibration::distanceScale() const {
+  if (driven_ < p_.min_distance || !(dd_ > 0)) return 1.0;
+  return std::clamp(dv_ / dd_, 1.0 - p_.max_correction, 1.0 + p_.max_correction);
+}
+
+double WheelCalibration::turnScale() const {
+  if (turned_ < p_.min_turn) return 1.0;
+  if (driven_ < p_.min_distance) {
+    // turns only: the scale alone
+    return A_(0, 0) > 0 ? std::clamp(b_(0) / A_(0, 0), 1.0 - p_.max_correction, 1.0 + p_.max_correction) : 1.0;
+  }
+  const Eigen::Vector2d c = A_.ldlt().solve(b_);
+  return c.allFinite() ? std::clamp(c(0), 1.0 - p_.max_correction, 1.0 + p_.max_correction) : 1.0;
+}
+
+double WheelCalibration::headingDrift() const {
+  if (driven_ < p_.min_distance) return 0.0;
+  if (turned_ < p_.min_turn) {
+    // straight driving only: the drift alone (the turns taken as they are)
+    return A_(1, 1) > 0 ? std::clamp((b_(1) - A_(0, 1)) / A_(1, 1), -p_.max_correction, p_.max_correction) : 0.0;
+  }
+  const Eigen::Vector2d c = A_.ldlt().solve(b_);
+  return c.allFinite() ? std::clamp(c(1), -p_.max_correction, p_.max_correction) : 0.0;
+}
+
+Pose3 WheelCalibration::correct(const Pose3& wheel) const {
+  const auto [ds, th] = arcOf(wheel);
+  const double d = distanceScale() * ds, yaw = turnScale() * th + headingDrift() * std::abs(ds);
+  Pose3 M = Pose3::Identity();
+  M.translation() = Vec3(d * std::cos(yaw / 2), d * std::sin(yaw / 2), 0.0);
+  M.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+  return M;
+}
+
+std::string WheelCalibration::describe() const {
+  std::ostringstream os;
+  os.precision(4);
+  os << "distance scale " << distanceScale() << ", turn scale " << turnScale() << ", heading drift " << headingDrift()
+     << " rad/m";
+  return os.str();
+}
+
 // ---- the trajectory ------------------------------------------------------------------------
 
-StereoTrajectory::StereoTrajectory(const Pose3& T_base_cam, const Params& params) : T_base_cam_(T_base_cam), p_(params) {
+StereoTrajectory::StereoTrajectory(const Pose3& T_base_cam, const Params& params)
+    : T_base_cam_(T_base_cam), p_(params), calibration_(params.calibration) {
   if (!T_base_cam_.matrix().allFinite()) throw std::invalid_argument("stereo trajectory: non-finite camera mount");
   if (!(p_.hold_time >= 0) || !(p_.velocity_noise >= 0) || !(p_.bridge_noise >= 0))
     throw std::invalid_argument("stereo trajectory: hold_time, velocity_noise and bridge_noise must be >= 0");
@@ -509,8 +647,14 @@ Pose3 orthonormal(Pose3 T) {
 
 }  // namespace
 
-const StereoTrajectory::State& StereoTrajectory::add(const StereoFrame& f, double stamp, const Pose3* wheel_motion) {
+const StereoTrajectory::State& StereoTrajectory::add(const StereoFrame& f, double stamp,
+                                                     const std::optional<Pose3>& wheel_pose) {
   if (f.refused) return s_;
+  // the wheel odometry's motion since the previous pair
+  std::optional<Pose3> wheel_motion;
+  const bool wheel_ok = wheel_pose && wheel_pose->matrix().allFinite();
+  if (wheel_ok && last_wheel_) wheel_motion = last_wheel_->inverse() * *wheel_pose;
+  last_wheel_ = wheel_ok ? wheel_pose : std::nullopt;
   if (f.first || !started_) {
     started_ = true;
     s_ = State{};
@@ -534,6 +678,7 @@ const StereoTrajectory::State& StereoTrajectory::add(const StereoFrame& f, doubl
     s_.T_odom_base = orthonormal(key_pose_ * M);
     s_.pose_covariance = composeCovariance(key_pose_, key_covariance_, M, cov_M);
     const Pose3 step = before.inverse() * s_.T_odom_base;
+    if (p_.calibrate_wheel && wheel_motion) calibration_.add(*wheel_motion, step, dt);
     s_.twist.head<3>() = step.translation() / dt;
     s_.twist.tail<3>() = logSO3(step.linear()) / dt;
     // two fits from the same key pair, their errors taken as independent
@@ -542,11 +687,11 @@ const StereoTrajectory::State& StereoTrajectory::add(const StereoFrame& f, doubl
     s_.holding = s_.bridged = false;
     s_.reason.clear();
     last_trusted_ = stamp;
-  } else if (wheel_motion && wheel_motion->matrix().allFinite()) {
+  } else if (wheel_motion) {
     // not trusted, bridged by the wheel odometry's increment
     s_.trusted = s_.holding = false;
     s_.bridged = true;
-    const Pose3& M = *wheel_motion;
+    const Pose3 M = p_.calibrate_wheel ? calibration_.correct(*wheel_motion) : *wheel_motion;
     const double e = p_.bridge_noise;
     Vec6 sd;
     sd.head<3>().setConstant(e * M.translation().norm() + 1e-4);
@@ -557,7 +702,8 @@ const StereoTrajectory::State& StereoTrajectory::add(const StereoFrame& f, doubl
     s_.twist_covariance = cov_M / (dt * dt);
     s_.pose_covariance = composeCovariance(before, s_.pose_covariance, M, cov_M);
     s_.T_odom_base = orthonormal(before * M);
-    s_.reason = f.reason + " (bridged by the wheel odometry)";
+    s_.reason = f.reason + (p_.calibrate_wheel ? " (bridged by the wheel odometry: " + calibration_.describe() + ")"
+                                               : " (bridged by the wheel odometry)");
   } else {
     // not trusted: the last velocity for hold_time, then standstill; never a jump
     s_.trusted = s_.bridged = false;

@@ -68,10 +68,12 @@ TargetOutput TargetManager::fromTracking(const TrackResult& r, const std::option
   last_seen_ = stamp;
   T_last_seen_ = T;
   if (T) {
-    if (params_.estimation == EstimationMethod::kKnownTarget)
+    if (params_.estimation == EstimationMethod::kKnownTarget) {
+      estimator_->setLastTrackedFrame(r.G, *T);
       estimator_->setPlaneFromKnownTarget(r.corners, *T, params_.target_width, params_.target_height);
-    else
+    } else {
       estimator_->addTrackedFrame(r.G, *T);
+    }
   }
   o.time_since_seen = 0.0;
   return o;

@@ -60,14 +60,23 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     p.key_min_inlier_ratio = r.num("key/min_inlier_ratio", p.key_min_inlier_ratio);
     p.key_max_distance = r.num("key/max_distance", p.key_max_distance);
     p.key_max_angle = r.num("key/max_angle", p.key_max_angle);
+    p.planar_height_sigma = r.num("planar_prior/height_sigma", p.planar_height_sigma);
+    p.planar_tilt_sigma = r.num("planar_prior/tilt_sigma", p.planar_tilt_sigma);
+    p.planar_lateral_sigma = r.num("planar_prior/lateral_sigma", p.planar_lateral_sigma);
     traj_params_.hold_time = r.num("hold_time", traj_params_.hold_time);
     traj_params_.velocity_noise = r.num("velocity_noise", traj_params_.velocity_noise);
     traj_params_.bridge_noise = r.num("bridge_noise", traj_params_.bridge_noise);
+    traj_params_.calibrate_wheel = r.flag("bridge_calibration/enabled", traj_params_.calibrate_wheel);
+    auto& cal = traj_params_.calibration;
+    cal.memory = r.num("bridge_calibration/memory", cal.memory);
+    cal.min_turn = r.num("bridge_calibration/min_turn", cal.min_turn);
+    cal.min_distance = r.num("bridge_calibration/min_distance", cal.min_distance);
+    cal.max_correction = r.num("bridge_calibration/max_correction", cal.max_correction);
     bridge_topic_ = r.str("bridge_odom_topic", "odom");
     odom_frame_ = r.str("odom_frame", "vo_odom");
     base_frame_ = r.str("base_frame", "base_link");
     publish_tf_ = r.flag("publish_tf", false);
-    std::string errors = r.errors() + validate(params_);
+    std::string errors = r.errors() + validate(params_) + validate(traj_params_.calibration);
     if (!(traj_params_.hold_time >= 0)) errors += "~hold_time must be >= 0 s; ";
     if (!(traj_params_.velocity_noise >= 0)) errors += "~velocity_noise must be >= 0 m/s; ";
     if (!(traj_params_.bridge_noise >= 0)) errors += "~bridge_noise must be >= 0; ";
@@ -162,8 +171,9 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
                               left->header.frame_id.c_str(), e.what());
         return;
       }
-      vo_ = std::make_unique<StereoOdometry>(c, params_);
-      traj_ = std::make_unique<StereoTrajectory>(tf2::transformToEigen(T), traj_params_);
+      const Pose3 T_base_cam = tf2::transformToEigen(T);
+      vo_ = std::make_unique<StereoOdometry>(c, params_, T_base_cam);
+      traj_ = std::make_unique<StereoTrajectory>(T_base_cam, traj_params_);
       NODELET_INFO("StereoOdometry: %dx%d, fx %.1f, baseline %.3f m", c.width, c.height, c.fx, c.baseline);
     }
     cv_bridge::CvImageConstPtr l, r;
@@ -180,12 +190,8 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
       complain("pair refused: " + f.reason);
       return;
     }
-    // the wheel odometry's motion since the previous pair, for untrusted pairs
-    const std::optional<Pose3> wheel = bridge_topic_.empty() ? std::nullopt : wheel_.at(stamp);
-    std::optional<Pose3> dw;
-    if (wheel && last_wheel_) dw = last_wheel_->inverse() * *wheel;
-    last_wheel_ = wheel;
-    const auto& s = traj_->add(f, stamp, dw ? &*dw : nullptr);
+    // the wheel odometry's pose, for bridging untrusted pairs
+    const auto& s = traj_->add(f, stamp, bridge_topic_.empty() ? std::nullopt : wheel_.at(stamp));
     if (!f.trusted) NODELET_WARN_THROTTLE(5.0, "StereoOdometry: not trusted: %s", s.reason.c_str());
     publish(left->header.stamp, f, s);
   }
@@ -236,7 +242,6 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
   std::string last_complaint_;
   ros::WallTime last_complaint_time_;
   PoseHistory wheel_;
-  std::optional<Pose3> last_wheel_;
   bool publish_tf_ = false;
   std::unique_ptr<StereoOdometry> vo_;
   std::unique_ptr<StereoTrajectory> traj_;
