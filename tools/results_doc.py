@@ -125,6 +125,11 @@ if common:
             statistics.median(r["final_heading_error_deg"] for r in ok) if ok else float("nan"),
             statistics.median(r["image_latency_median_ms"] for r in R)))
     out.append("")
+    st = os.path.join(ROOT, "results", "nav_stereo", "summary.md")
+    if os.path.exists(st):
+        out += ["### The stereo default over all its runs in results/nav_stereo", "",
+                "(runs 3-4 of each scenario added with `./vsnav bench nav --runs 5 --out results/nav_stereo --only "
+                "SCENARIO:3 --only SCENARIO:4 ...`)", open(st).read().split("\n", 1)[1]]
 vo = os.path.join(ROOT, "results", "vo", "summary.md")
 if os.path.exists(vo):
     text = open(vo).read().split("\n", 1)[1]
