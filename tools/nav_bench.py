@@ -251,6 +251,9 @@ def main():
     ap.add_argument("--only", action="append", default=[], metavar="SCENARIO:RUN",
                     help="run only these runs (same seeds), then rebuild runs.csv and summary.md from every run in OUT")
     args = ap.parse_args()
+    # killed (SIGTERM): unwind, so that each run's clean-up stops its launch, scorer and master
+    # (a scorer left behind would write its half-run over the run's result when it ends)
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))
     args.out = os.path.abspath(args.out)  # the nodes run elsewhere: every path they get is absolute
     if args.snapshots:
         args.snapshots = os.path.abspath(args.snapshots)
