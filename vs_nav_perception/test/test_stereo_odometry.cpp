@@ -243,10 +243,8 @@ namespace {
 
 /// base_link's motion along an arc (chord at half the heading change), as the camera's
 Pose3 cameraMotionOfArc(const Pose3& T_bc, double distance, double yaw, double sideways = 0.0) {
-  Pose3 M = Pose3::Identity();
-  M.translation() = Vec3(distance * std::cos(yaw / 2), distance * std::sin(yaw / 2), 0.0) +
-                    sideways * Vec3(-std::sin(yaw / 2), std::cos(yaw / 2), 0.0);
-  M.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+  Pose3 M = arcMotion(distance, yaw);
+  M.translation() += sideways * Vec3(-std::sin(yaw / 2), std::cos(yaw / 2), 0.0);
   return T_bc.inverse() * M * T_bc;
 }
 
@@ -370,9 +368,7 @@ TEST(StereoTrajectory, BridgesAreCorrectedByTheWheelOdometrysLearntErrors) {
       for (int k = 0; k < static_cast<int>(std::round(leg.t / dt)); ++k) {
         const double ds = leg.v * dt, dth = leg.w * dt;
         // the true step along the arc, as the camera's motion
-        Pose3 M = Pose3::Identity();
-        M.translation() = Vec3(ds * std::cos(dth / 2), ds * std::sin(dth / 2), 0);
-        M.linear() = Eigen::AngleAxisd(dth, Vec3::UnitZ()).toRotationMatrix();
+        const Pose3 M = arcMotion(ds, dth);
         truth = {truth.x + ds * std::cos(truth.theta + dth / 2), truth.y + ds * std::sin(truth.theta + dth / 2),
                  truth.theta + dth};
         wheel.update(ds, dth);

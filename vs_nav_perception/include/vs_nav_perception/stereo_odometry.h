@@ -261,6 +261,8 @@ class WheelCalibration {
   std::string describe() const;  ///< the three, for a log line
 
  private:
+  /// (turn_scale, heading_drift) of the excited terms, the others at (1, 0)
+  Eigen::Vector2d turnModel() const;
   Params p_;
   double dd_ = 0, dv_ = 0;                          ///< Σ ds_w², Σ ds_w ds_v
   Eigen::Matrix2d A_ = Eigen::Matrix2d::Zero();     ///< Σ x xᵀ with x = (dθ_w, |ds_w|)
@@ -270,6 +272,10 @@ class WheelCalibration {
 
 /// "" or every bad parameter, named.
 std::string validate(const WheelCalibrationParams& p);
+
+/// base_link's motion along an arc on the floor: `distance` m along it (signed), heading
+/// change `yaw` rad, the chord at half the heading change.
+Pose3 arcMotion(double distance, double yaw);
 
 /// The chain of camera motions as base_link poses in the VO's own odometry frame (the
 /// first pair's base_link), with velocities and covariances.

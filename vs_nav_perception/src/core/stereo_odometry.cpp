@@ -567,33 +567,37 @@ double WheelCalibration::distanceScale() const {
   return std::clamp(dv_ / dd_, 1.0 - p_.max_correction, 1.0 + p_.max_correction);
 }
 
-double WheelCalibration::turnScale() const {
-  if (turned_ < p_.min_turn) return 1.0;
-  if (driven_ < p_.min_distance) {
-    // turns only: the scale alone
-    return A_(0, 0) > 0 ? std::clamp(b_(0) / A_(0, 0), 1.0 - p_.max_correction, 1.0 + p_.max_correction) : 1.0;
+Eigen::Vector2d WheelCalibration::turnModel() const {
+  const bool turns = turned_ >= p_.min_turn, drives = driven_ >= p_.min_distance;
+  Eigen::Vector2d c(1.0, 0.0);
+  if (turns && drives) {
+    c = A_.ldlt().solve(b_);
+    if (!c.allFinite()) c = Eigen::Vector2d(1.0, 0.0);
+  } else if (turns && A_(0, 0) > 0) {
+    c(0) = b_(0) / A_(0, 0);  // turns only: the scale alone
+  } else if (drives && A_(1, 1) > 0) {
+    c(1) = (b_(1) - A_(0, 1)) / A_(1, 1);  // straight driving only: the drift alone (turns as they are)
   }
-  const Eigen::Vector2d c = A_.ldlt().solve(b_);
-  return c.allFinite() ? std::clamp(c(0), 1.0 - p_.max_correction, 1.0 + p_.max_correction) : 1.0;
+  c(0) = std::clamp(c(0), 1.0 - p_.max_correction, 1.0 + p_.max_correction);
+  c(1) = std::clamp(c(1), -p_.max_correction, p_.max_correction);
+  return c;
 }
 
-double WheelCalibration::headingDrift() const {
-  if (driven_ < p_.min_distance) return 0.0;
-  if (turned_ < p_.min_turn) {
-    // straight driving only: the drift alone (the turns taken as they are)
-    return A_(1, 1) > 0 ? std::clamp((b_(1) - A_(0, 1)) / A_(1, 1), -p_.max_correction, p_.max_correction) : 0.0;
-  }
-  const Eigen::Vector2d c = A_.ldlt().solve(b_);
-  return c.allFinite() ? std::clamp(c(1), -p_.max_correction, p_.max_correction) : 0.0;
+double WheelCalibration::turnScale() const { return turnModel()(0); }
+
+double WheelCalibration::headingDrift() const { return turnModel()(1); }
+
+Pose3 arcMotion(double distance, double yaw) {
+  Pose3 M = Pose3::Identity();
+  M.translation() = Vec3(distance * std::cos(yaw / 2), distance * std::sin(yaw / 2), 0.0);
+  M.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+  return M;
 }
 
 Pose3 WheelCalibration::correct(const Pose3& wheel) const {
   const auto [ds, th] = arcOf(wheel);
-  const double d = distanceScale() * ds, yaw = turnScale() * th + headingDrift() * std::abs(ds);
-  Pose3 M = Pose3::Identity();
-  M.translation() = Vec3(d * std::cos(yaw / 2), d * std::sin(yaw / 2), 0.0);
-  M.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
-  return M;
+  const Eigen::Vector2d c = turnModel();
+  return arcMotion(distanceScale() * ds, c(0) * th + c(1) * std::abs(ds));
 }
 
 std::string WheelCalibration::describe() const {
