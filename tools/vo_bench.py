@@ -6,7 +6,8 @@ every stereo pair, one core) and scores its trajectory and the wheel odometry's 
 runs with evo (PyPI; installed into .build/venv on first use): translational drift = evo's
 RPE of the translation over 1 m steps, in % of the metre; rotational drift = RPE of the
 rotation angle over 1 m steps, deg/m; both the mean over all steps; and KITTI-style over
-every segment of 2, 5, 10 and 20 m (its error over its length). Also the end-point
+every segment of 2, 5, 10 and 20 m (its error over its length; by length, up to 50 m on the
+long run). Also the end-point
 error in % of the distance and the ms per stereo pair. Writes DIR/summary.md (default
 results/vo/) beside the TUM files, which evo's command-line tools read as they are
 (e.g. `evo_traj tum results/vo/room_loop_*.tum --ref results/vo/room_loop_gt.tum -p`).
@@ -58,17 +59,45 @@ for name in sys.argv[2:]:
     r["end_r"] = float(np.degrees(np.arccos(np.clip((np.trace(d) - 1) / 2, -1, 1))))
     # KITTI-style: every segment of 2, 5, 10 and 20 m that fits the run, its error over its length
     seg_t, seg_r = [], []
-    for L in (2.0, 5.0, 10.0, 20.0):
+    r["by_length"] = {}
+    for L in (2.0, 5.0, 10.0, 20.0, 50.0):
         if L > 0.8 * ref.path_length:
             continue
-        for rel, acc in ((metrics.PoseRelation.translation_part, seg_t), (metrics.PoseRelation.rotation_angle_deg, seg_r)):
+        e = []
+        for rel in (metrics.PoseRelation.translation_part, metrics.PoseRelation.rotation_angle_deg):
             m = metrics.RPE(rel, delta=L, delta_unit=metrics.Unit.meters, all_pairs=True)
             m.process_data((ref, est))
-            acc.append(m.get_statistic(metrics.StatisticsType.mean) / L)
+            e.append(m.get_statistic(metrics.StatisticsType.mean) / L)
+        r["by_length"]["%g" % L] = e
+        if L <= 20.0:  # the headline mean: the lengths every run has
+            seg_t.append(e[0])
+            seg_r.append(e[1])
     r["seg_t"] = float(np.mean(seg_t))
     r["seg_r"] = float(np.mean(seg_r))
     r["length"] = float(ref.path_length)
     out[name] = r
+print(json.dumps(out))
+'''
+
+# Where the heading error of VO+wheel comes from: its yaw error (against the ground truth)
+# summed over the pairs of each kind, by the timing CSV's trusted flag and the true turn.
+BUDGET = r'''
+import csv, json, sys
+import numpy as np
+from scipy.spatial.transform import Rotation
+gt, est = np.loadtxt(sys.argv[1]), np.loadtxt(sys.argv[2])
+rows = list(csv.DictReader(open(sys.argv[3])))
+assert len(gt) == len(est) == len(rows)
+yaw = lambda a: np.unwrap(Rotation.from_quat(a[:, 4:8]).as_euler("xyz")[:, 2])
+yg, ye = yaw(gt), yaw(est)
+de, dg = np.diff(ye - yg), np.diff(yg)
+step = np.linalg.norm(np.diff(gt[:, 1:3], axis=0), axis=1)
+trusted = np.array([r["trusted"] == "1" for r in rows])[1:]
+turning = np.abs(dg) > 1e-3  # rad per pair
+out = {}
+for name, m in (("turns", turning & trusted), ("straight", ~turning & trusted), ("bridged", ~trusted)):
+    out[name] = dict(pairs=int(m.sum()), error=float(np.degrees(de[m].sum())), turned=float(np.degrees(np.abs(dg[m]).sum())),
+                     driven=float(step[m].sum()))
 print(json.dumps(out))
 '''
 
@@ -77,13 +106,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "vo"))
     ap.add_argument("--noise", type=float, default=1.0, help="stereo pixel noise, grey levels (default 1)")
-    ap.add_argument("--runs", default="", help="comma-separated run names (default: all)")
+    ap.add_argument("--runs", default="room_loop,corridor_return,room_long",
+                    help="comma-separated run names (default: all three; room_long is the room six times round, 101 m)")
     ap.add_argument("extra", nargs="*", help="bench_vo options after --, e.g. -- --quality 0.01")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     py = evo_python()
     exe = os.path.join(ROOT, ".build", "devel", "lib", "vs_nav_perception", "bench_vo")
-    cmd = [exe, args.out, "--noise", str(args.noise)] + (["--runs", args.runs] if args.runs else []) + args.extra
+    cmd = [exe, args.out, "--noise", str(args.noise), "--runs", args.runs] + args.extra
     t0 = time.time()
     lines = subprocess.check_output(cmd, text=True).strip().splitlines()
     rows = []
@@ -104,7 +134,11 @@ def main():
                          vo_st=100 * vo["seg_t"], vo_sr=vo["seg_r"], vb_st=100 * vb["seg_t"], vb_sr=vb["seg_r"],
                          wh_st=100 * wh["seg_t"], wh_sr=wh["seg_r"], vo_er=vo["end_r"] / vo["length"],
                          vb_er=vb["end_r"] / vb["length"], wh_er=wh["end_r"] / wh["length"],
-                         ms_med=ms_med, ms_p95=ms_p95, ms_max=ms_max))
+                         ms_med=ms_med, ms_p95=ms_p95, ms_max=ms_max,
+                         vb_len=vb["by_length"], wh_len=wh["by_length"],
+                         budget=json.loads(subprocess.check_output(
+                             [py, "-c", BUDGET, base + "_gt.tum", base + "_vo_bridged.tum", base + "_timing.csv"],
+                             text=True))))
     md = ["# Stereo visual odometry", "",
           "`./vsnav bench vo` (%s): the simulator's stereo pair (640×480, 15 Hz, b = 0.12 m, pixel noise %.1f grey "
           "levels) on runs in the shipped worlds; drift is evo's RPE over 1 m steps (mean), end = end-point error in %% "
@@ -119,14 +153,16 @@ def main():
         md.append("| %(name)s | %(world)s | %(dist).1f | %(pairs)d | %(keys)d | %(untrusted)d | %(vo_t).2f | %(vo_r).3f | "
                   "%(vo_end).2f | %(vb_t).2f | %(vb_r).3f | %(vb_end).2f | %(wh_t).2f | %(wh_r).3f | %(wh_end).2f | "
                   "%(ms_med).1f | %(ms_p95).1f |" % r)
-    if rows:
-        md.append("| **all** | | %.1f | %d | %d | %d | %.2f | %.3f | %.2f | %.2f | %.3f | %.2f | %.2f | %.3f | %.2f | %.1f "
+    # the "all" rows: the two runs of 20-34 m (room_long repeats the room; it has its own row)
+    short = [r for r in rows if r["name"] != "room_long"]
+    if short:
+        md.append("| **all** (room_loop, corridor_return) | | %.1f | %d | %d | %d | %.2f | %.3f | %.2f | %.2f | %.3f | %.2f | %.2f | %.3f | %.2f | %.1f "
                   "| %.1f |" % (
-            sum(r["dist"] for r in rows), sum(r["pairs"] for r in rows), sum(r["keys"] for r in rows),
-            sum(r["untrusted"] for r in rows),
-            *(sum(r[k] * r["dist"] for r in rows) / sum(r["dist"] for r in rows)
+            sum(r["dist"] for r in short), sum(r["pairs"] for r in short), sum(r["keys"] for r in short),
+            sum(r["untrusted"] for r in short),
+            *(sum(r[k] * r["dist"] for r in short) / sum(r["dist"] for r in short)
               for k in ("vo_t", "vo_r", "vo_end", "vb_t", "vb_r", "vb_end", "wh_t", "wh_r", "wh_end")),
-            statistics.median(r["ms_med"] for r in rows), max(r["ms_p95"] for r in rows)))
+            statistics.median(r["ms_med"] for r in short), max(r["ms_p95"] for r in short)))
     md += ["", "Over segments (KITTI-style, as the libviso2 / ORB-SLAM2 figures are: every segment of 2, 5, 10 and "
            "20 m that fits the run, its end error over its length, the mean over segments and lengths; and the heading "
            "error at the run's end over its length):", "",
@@ -135,10 +171,34 @@ def main():
     for r in rows:
         md.append("| %(name)s | %(vo_st).2f | %(vo_sr).4f | %(vb_st).2f | %(vb_sr).4f | %(wh_st).2f | %(wh_sr).4f | "
                   "%(vo_er).4f | %(vb_er).4f | %(wh_er).4f |" % r)
-    if rows:
-        md.append("| **all** | %.2f | %.4f | %.2f | %.4f | %.2f | %.4f | %.4f | %.4f | %.4f |" % tuple(
-            sum(r[k] * r["dist"] for r in rows) / sum(r["dist"] for r in rows)
+    if short:
+        md.append("| **all** (room_loop, corridor_return) | %.2f | %.4f | %.2f | %.4f | %.2f | %.4f | %.4f | %.4f | %.4f |" % tuple(
+            sum(r[k] * r["dist"] for r in short) / sum(r["dist"] for r in short)
             for k in ("vo_st", "vo_sr", "vb_st", "vb_sr", "wh_st", "wh_sr", "vo_er", "vb_er", "wh_er")))
+    lengths = sorted({float(L) for r in rows for L in r["vb_len"]})
+    md += ["", "By segment length (VO+wheel, the nodelet's default; wheel odometry in brackets): translation %, "
+           "rotation deg/m. KITTI's protocol (100-800 m segments) is what the libviso2 / ORB-SLAM2 figures use; a "
+           "heading error that wanders (a random walk) falls per metre as 1/sqrt(L), one that drifts steadily does not; "
+           "the 101 m run shows how much of it drifts.", "",
+           "| run | " + " | ".join("%g m" % L for L in lengths) + " |", "|---|" + "---|" * len(lengths)]
+    for r in rows:
+        cells = []
+        for L in lengths:
+            k = "%g" % L
+            cells.append("%.2f %% / %.4f (%.2f / %.3f)" % (100 * r["vb_len"][k][0], r["vb_len"][k][1], 100 * r["wh_len"][k][0],
+                                                          r["wh_len"][k][1]) if k in r["vb_len"] else "")
+        md.append("| %s | " % r["name"] + " | ".join(cells) + " |")
+    md += ["", "Where the heading error of VO+wheel comes from: its yaw error summed over the pairs of each kind (turns "
+           "on the spot and straight driving where the VO is trusted; the untrusted pairs bridged by the wheel odometry), "
+           "with what the robot turned and drove over them; the VO's own drift per metre over its trusted pairs.", "",
+           "| run | turns, trusted | straight, trusted | bridged | trusted, deg/m |", "|---|---|---|---|---|"]
+    for r in rows:
+        b = r["budget"]
+        own = (b["turns"]["error"] + b["straight"]["error"]) / max(1e-9, b["turns"]["driven"] + b["straight"]["driven"])
+        md.append("| %s | %+.2f° over %.0f° (%d pairs) | %+.2f° over %.1f m (%d pairs) | %+.2f° over %.0f° and %.1f m (%d pairs) "
+                  "| %.4f |" % (r["name"], b["turns"]["error"], b["turns"]["turned"], b["turns"]["pairs"], b["straight"]["error"],
+                                b["straight"]["driven"], b["straight"]["pairs"], b["bridged"]["error"], b["bridged"]["turned"],
+                                b["bridged"]["driven"], b["bridged"]["pairs"], abs(own)))
     md += ["", "Aim (issue 6): ≤ 1 % translation drift, ≤ 0.01 deg/m, ≤ 30 ms per pair. For scale: libviso2 2.44 % "
            "on KITTI at 50 ms, ORB-SLAM2 stereo 1.15 %.", "", "Wall time %.0f s." % (time.time() - t0)]
     open(os.path.join(args.out, "summary.md"), "w").write("\n".join(md) + "\n")

@@ -53,6 +53,13 @@ std::vector<Run> runs() {
   for (auto it = out.rbegin() + 1; it != out.rend(); ++it) corridor.waypoints.push_back(*it);
   corridor.waypoints.push_back({0.0, 0.0});
   r.push_back(corridor);
+  // KITTI's protocol scores segments of 100-800 m: a long run for segments of 50 and 100 m
+  // (the room six times round, 101 m; only with --runs room_long)
+  Run room_long{"room_long", "thesis_experiment.yaml", {0.0, -2.0, 0.0}, {}};
+  for (int lap = 0; lap < 6; ++lap)
+    for (const Waypoint w : {Waypoint{5.0, -2.0}, Waypoint{5.0, 1.6}, Waypoint{0.0, 1.6}, Waypoint{0.0, -2.0}})
+      room_long.waypoints.push_back(w);
+  r.push_back(room_long);
   return r;
 }
 
@@ -123,7 +130,8 @@ int main(int argc, char** argv) {
   }
   cv::setNumThreads(1);  // the figures are for one core
   for (const Run& run : runs()) {
-    if (!only.empty() && ("," + only + ",").find("," + run.name + ",") == std::string::npos) continue;
+    const bool listed = ("," + only + ",").find("," + run.name + ",") != std::string::npos;
+    if (only.empty() ? run.name == "room_long" : !listed) continue;
     vs_nav_sim::World world = vs_nav_sim::loadWorld(std::string(VS_NAV_SIM_WORLDS) + "/" + run.world);
     world.robot.start = run.start;
     vs_nav_sim::SimConfig config;

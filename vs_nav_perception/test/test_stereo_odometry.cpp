@@ -253,15 +253,7 @@ double baseYaw(const Pose3& T_bc, const Pose3& C) {
   return std::atan2(M(1, 0), M(0, 0));
 }
 
-PlanarPrior defaultPrior(const Pose3& T_bc) {
-  const StereoOdometryParams p;
-  PlanarPrior prior;
-  prior.T_base_cam = T_bc;
-  prior.height_sigma = p.planar_height_sigma;
-  prior.tilt_sigma = p.planar_tilt_sigma;
-  prior.lateral_sigma = p.planar_lateral_sigma;
-  return prior;
-}
+PlanarPrior defaultPrior(const Pose3& T_bc) { return planarPriorOf(StereoOdometryParams{}, T_bc); }
 
 }  // namespace
 

@@ -11,6 +11,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "cli.h"
 #include "vs_nav_perception/detector.h"
 
 using namespace vs_nav_perception;
@@ -26,16 +27,9 @@ namespace {
 }
 
 std::vector<double> numbers(const std::string& s, std::size_t n, const std::string& what) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    char* end;
-    const double d = std::strtod(item.c_str(), &end);
-    if (end == item.c_str() || *end) usage(what + ": '" + item + "' is not a number");
-    v.push_back(d);
-  }
-  if (v.size() != n) usage(what + " needs " + std::to_string(n) + " comma-separated numbers");
+  std::string error;
+  const std::vector<double> v = cli::numbers(s, n, what, error);
+  if (!error.empty()) usage(error);
   return v;
 }
 

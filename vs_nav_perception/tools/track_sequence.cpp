@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "cli.h"
 #include "vs_nav_perception/detector.h"
 #include "vs_nav_perception/tracker.h"
 
@@ -31,11 +32,9 @@ namespace {
 }
 
 std::vector<double> numbers(const std::string& s, std::size_t n, const std::string& what) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) v.push_back(std::atof(item.c_str()));
-  if (v.size() != n) usage(what + " needs " + std::to_string(n) + " comma-separated numbers");
+  std::string error;
+  const std::vector<double> v = cli::numbers(s, n, what, error);
+  if (!error.empty()) usage(error);
   return v;
 }
 

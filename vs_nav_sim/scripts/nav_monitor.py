@@ -172,7 +172,7 @@ class Monitor:
             if m.status == ESTIMATED:
                 self.estimates[m.header.stamp.to_nsec()] = list(m.corners)
                 if len(self.estimates) > 200:
-                    self.estimates.pop(min(self.estimates))
+                    self.estimates.pop(next(iter(self.estimates)))  # the oldest (insertion order)
             if self.done_at is not None or prev is None or prev == m.status:
                 return
             if prev == TRACKING:

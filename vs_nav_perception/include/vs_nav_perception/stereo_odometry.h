@@ -128,6 +128,9 @@ struct PlanarPrior {
   Eigen::Vector4d residuals(const Pose3& C) const;
 };
 
+/// The prior of the parameters' planar_* terms for the camera mounted at `T_base_cam`.
+PlanarPrior planarPriorOf(const StereoOdometryParams& p, const Pose3& T_base_cam);
+
 /// RANSAC on minimal sets of 3 matches, each fitted by Gauss–Newton from no motion; then
 /// Gauss–Newton on all inliers of the best set (twice, re-selecting the inliers; the second
 /// time with `prior` when given, weighed against the first fit's pixel residuals).

@@ -170,6 +170,24 @@ HomographyResult estimateHomography(const std::vector<Vec2>& m1, const std::vect
     x1[i] = K.normalize(m1[i]);
     x2[i] = K.normalize(m2[i]);
   }
+  // the model fitted on the matches of `mask` (the constrained one also refined, when asked)
+  auto fitOn = [&](const std::vector<char>& mask, bool refine, Mat3& G) {
+    std::vector<Vec2> a, b;
+    for (std::size_t i = 0; i < n; ++i)
+      if (mask[i]) {
+        a.push_back(two ? x1[i] : m1[i]);
+        b.push_back(two ? x2[i] : m2[i]);
+      }
+    if (two) {
+      Mat3 H_N;
+      if (!constrainedHomography(a, b, H_N)) return false;
+      if (refine) H_N = refineConstrained(H_N, a, b, std::vector<char>(a.size(), 1), K.fx, K.fy);
+      G = Kmat * H_N * Kinv;  // (1.29)
+    } else if (!generalHomography(a, b, G)) {
+      return false;
+    }
+    return G.allFinite();
+  };
   std::mt19937_64 rng(params.seed);
   std::uniform_int_distribution<std::size_t> pick(0, n - 1);
   int best = 0, limit = params.max_iterations;
@@ -203,22 +221,8 @@ HomographyResult estimateHomography(const std::vector<Vec2>& m1, const std::vect
       // refit if it explains at least as much; a minimal sample's model is only roughly right
       std::vector<char> mask(n, 0);
       score(G, &mask);
-      std::vector<Vec2> a, b;
-      for (std::size_t i = 0; i < n; ++i)
-        if (mask[i]) {
-          a.push_back(two ? x1[i] : m1[i]);
-          b.push_back(two ? x2[i] : m2[i]);
-        }
       Mat3 refit;
-      bool ok;
-      if (two) {
-        Mat3 H_N;
-        ok = constrainedHomography(a, b, H_N);
-        refit = Kmat * H_N * Kinv;
-      } else {
-        ok = generalHomography(a, b, refit);
-      }
-      if (ok && refit.allFinite()) {
+      if (fitOn(mask, false, refit)) {
         const int c2 = score(refit, nullptr);
         if (c2 >= c) G = refit, c = c2;
       }
@@ -234,23 +238,8 @@ HomographyResult estimateHomography(const std::vector<Vec2>& m1, const std::vect
   std::vector<char> mask(n, 0);
   score(G, &mask);
   for (int pass = 0; pass < 2; ++pass) {
-    std::vector<Vec2> a, b;
-    for (std::size_t i = 0; i < n; ++i)
-      if (mask[i]) {
-        a.push_back(two ? x1[i] : m1[i]);
-        b.push_back(two ? x2[i] : m2[i]);
-      }
     Mat3 refined;
-    bool ok;
-    if (two) {
-      Mat3 H_N;
-      ok = constrainedHomography(a, b, H_N);
-      if (ok) H_N = refineConstrained(H_N, a, b, std::vector<char>(a.size(), 1), K.fx, K.fy);
-      refined = Kmat * H_N * Kinv;
-    } else {
-      ok = generalHomography(a, b, refined);
-    }
-    if (!ok || !refined.allFinite()) break;
+    if (!fitOn(mask, true, refined)) break;
     // a better fit may lose a match or two that the rougher model tolerated at its edge
     std::vector<char> m(n, 0);
     const int before = score(G, nullptr), after = score(refined, &m);

@@ -109,6 +109,15 @@ Eigen::Vector4d PlanarPrior::residuals(const Pose3& C) const {
   return r;
 }
 
+PlanarPrior planarPriorOf(const StereoOdometryParams& p, const Pose3& T_base_cam) {
+  PlanarPrior prior;
+  prior.T_base_cam = T_base_cam;
+  prior.height_sigma = p.planar_height_sigma;
+  prior.tilt_sigma = p.planar_tilt_sigma;
+  prior.lateral_sigma = p.planar_lateral_sigma;
+  return prior;
+}
+
 bool refineMotion(const StereoCamera& c, const std::vector<Vec3>& X, const std::vector<Vec2>& left,
                   const std::vector<Vec2>& right, int iterations, Pose3& T, Mat6* JtJ_out, double* sse_out,
                   const PlanarPrior* prior, double pixel_sigma) {
@@ -318,13 +327,9 @@ StereoOdometry::StereoOdometry(const StereoCamera& camera, const StereoOdometryP
   std::string err = validate(camera_) + validate(p_);
   if (T_base_cam && !T_base_cam->matrix().allFinite()) err += "non-finite camera mounting; ";
   if (!err.empty()) throw std::invalid_argument("bad stereo odometry parameters: " + err);
-  PlanarPrior prior;
-  prior.height_sigma = p_.planar_height_sigma;
-  prior.tilt_sigma = p_.planar_tilt_sigma;
-  prior.lateral_sigma = p_.planar_lateral_sigma;
-  if (T_base_cam && prior.active()) {
-    prior.T_base_cam = *T_base_cam;
-    prior_ = prior;
+  if (T_base_cam) {
+    const PlanarPrior prior = planarPriorOf(p_, *T_base_cam);
+    if (prior.active()) prior_ = prior;
   }
 }
 
