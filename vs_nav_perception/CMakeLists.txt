@@ -14,6 +14,7 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d video)
 find_package(VISP REQUIRED COMPONENTS visp_core visp_tt)
+find_package(Ceres REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -32,10 +33,10 @@ add_library(vs_nav_perception_core
 target_include_directories(vs_nav_perception_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
 target_link_libraries(vs_nav_perception_core PUBLIC ${OpenCV_LIBS} ${VISP_LIBRARIES} gsl)
 
-# stereo visual odometry: its own core library (OpenCV and Eigen only)
-add_library(vs_nav_stereo_odometry_core src/core/stereo_odometry.cpp)
+# stereo visual odometry: its own core library (OpenCV, Eigen; Ceres for the windowed refinement)
+add_library(vs_nav_stereo_odometry_core src/core/stereo_odometry.cpp src/core/stereo_window.cpp)
 target_include_directories(vs_nav_stereo_odometry_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
-target_link_libraries(vs_nav_stereo_odometry_core PUBLIC ${OpenCV_LIBS})
+target_link_libraries(vs_nav_stereo_odometry_core PUBLIC ${OpenCV_LIBS} PRIVATE Ceres::ceres)
 
 # ---- nodelets and tools ----------------------------------------------------------------
 add_library(vs_nav_perception_nodelets

@@ -26,6 +26,7 @@
   <depend>cv_bridge</depend>
   <depend>rosbag</depend>
   <depend>tf2_msgs</depend>
+  <depend>libceres-dev</depend>
   <!-- tests and benchmarks render views and sequences with the simulator's core -->
   <build_depend>vs_nav_sim</build_depend>
   <exec_depend>vs_nav_sim</exec_depend>

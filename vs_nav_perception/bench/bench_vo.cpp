@@ -1,6 +1,6 @@
 // bench_vo OUT_DIR [--noise GREY] [--runs NAME,...] [--quality Q] [--key-ratio R] [--key-distance M]
 //          [--window PX] [--circle PX] [--per-bucket N] [--planar-height M] [--planar-tilt RAD]
-//          [--planar-lateral M]   (parameters other than the defaults, for tuning; 0 = that prior term off)
+//          [--planar-lateral M] [--window-keys N]   (parameters other than the defaults, for tuning; 0 = that prior term off)
 // Stereo visual odometry on simulated runs of 20 m and more in the shipped worlds: the
 // simulator's core drives the robot round waypoints (on the ground truth), renders the
 // stereo pair at 15 Hz, integrates its drifting wheel odometry; the VO runs on every pair
@@ -92,7 +92,8 @@ struct Sink : vs_nav_sim::SensorSink {
     untrusted += !f.trusted;
     keys += f.new_key;
     ms.push_back(f.ms);
-    timing << t << "," << f.ms << "," << f.trusted << "," << f.features << "," << f.circle_matches << "," << f.inliers << ",\"" << f.reason << "\"\n";
+    timing << t << "," << f.ms << "," << f.trusted << "," << f.features << "," << f.circle_matches << "," << f.inliers << "," << f.new_key
+           << "," << f.refined << "," << f.window_keys << "," << f.window_points << ",\"" << f.reason << "\"\n";
     writeTum(gt, t, planar(sim->truePose()));
     writeTum(wheel, t, planar(sim->odometry().pose()));
     writeTum(est, t, s.T_odom_base);
@@ -123,6 +124,7 @@ int main(int argc, char** argv) {
     else if (a == "--planar-height" && i + 1 < argc) vp.planar_height_sigma = std::atof(argv[++i]);
     else if (a == "--planar-tilt" && i + 1 < argc) vp.planar_tilt_sigma = std::atof(argv[++i]);
     else if (a == "--planar-lateral" && i + 1 < argc) vp.planar_lateral_sigma = std::atof(argv[++i]);
+    else if (a == "--window-keys" && i + 1 < argc) vp.window_keys = std::atoi(argv[++i]);
     else {
       std::fprintf(stderr, "bench_vo: unknown option %s\n", a.c_str());
       return 2;
@@ -161,7 +163,7 @@ int main(int argc, char** argv) {
     sink.est_bridged.open(out + "/" + run.name + "_vo_bridged.tum");
     sink.wheel.open(out + "/" + run.name + "_wheel.tum");
     sink.timing.open(out + "/" + run.name + "_timing.csv");
-    sink.timing << "t,ms,trusted,key_points,circle_matches,inliers,reason\n";
+    sink.timing << "t,ms,trusted,key_points,circle_matches,inliers,new_key,refined,window_keys,window_points,reason\n";
     // waypoints on the ground truth: turn in place towards the next one, then drive
     double distance = 0;
     vs_nav_sim::Pose2D last = sim.truePose();

@@ -36,6 +36,10 @@ motion:                     # RANSAC on 3 matches + Gauss-Newton on (B.39)
   max_speed: 2.0            # [m/s] faster: implausible, not trusted
   max_turn_rate: 3.0        # [rad/s]
   max_dt: 1.0               # [s] between pairs; longer: not trusted, the pair becomes the key pair
+window:                     # each new key pair refined against the points of the last key pairs (their poses held; Ceres)
+  keys: 2                   # [-] key pairs, the previous one included (1 = off: the fit's pose)
+  gate: 2.0                 # [px] an older key pair's circle match is used within this of the prediction (each image)
+  iterations: 10            # [-] Levenberg-Marquardt iterations
 key:                        # the key pair is renewed when, for the current pair, ...
   min_inlier_ratio: 0.8     # [-] ... the inliers fall below this share of the first fit's against the key pair
   max_distance: 0.4         # [m] ... or it is this far from the key pair

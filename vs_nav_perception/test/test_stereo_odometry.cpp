@@ -95,7 +95,7 @@ struct RunStats {
   double max_path_error = 0;                                         ///< the pose against the truth along the way, m
   Pose3 final_error = Pose3::Identity();
   double distance = 0;
-  int untrusted = 0, frames = 0, keys = 0;
+  int untrusted = 0, frames = 0, keys = 0, refined = 0;
   double mean_ms = 0;
 };
 
@@ -140,6 +140,7 @@ RunStats runPath(StereoRig& rig, const std::vector<Pose2>& path) {
                     f.inliers, f.rms, f.new_key ? " new key" : "");
     }
     if (f.new_key) key = k, ++s.keys;
+    s.refined += f.refined;
     if (k + 1 == path.size()) s.final_error = e;
   }
   s.mean_ms = ms / s.frames;
@@ -299,6 +300,66 @@ TEST(StereoGeometry, PlanarPriorSettlesTheYawSidewaysTradeOnAWall) {
   }
 }
 
+TEST(StereoWindow, RefinementFindsTheNewKeyPoseFromTheHeldKeysPoints) {
+  // two held key pairs 0.15 m apart and the new one 0.15 m further, turned; 120 points seen by
+  // the first and the new pair, 60 of them by the second too. Exact sightings: from a start 2 cm
+  // and 0.5 deg off the refinement lands on the truth. Five of the new pair's sightings 10 px
+  // off: flagged (past the 2 px gate even after their points moved), the pose moved little
+  // (Huber). Too few points: not ok, with the reason
+  const StereoCamera c = simCamera();
+  auto pose = [](double x, double yaw) {
+    Pose3 T = Pose3::Identity();  // a left camera moving along its z axis, turning about its y axis
+    T.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitY()).toRotationMatrix();
+    T.translation() = Vec3(0.0, 0.0, x);
+    return T;
+  };
+  const std::vector<Pose3> keys{pose(0.0, 0.0), pose(0.15, 0.02)};
+  const Pose3 truth = pose(0.30, 0.05);
+  std::mt19937 gen(4);
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::vector<WindowPoint> points;
+  auto sighting = [&](int key, const Pose3& T, const Vec3& X) {
+    const Vec3 Y = T.inverse() * X;
+    return WindowObservation{key, projectLeft(c, Y), projectRight(c, Y)};
+  };
+  for (int i = 0; i < 120; ++i) {
+    WindowPoint w;
+    w.X = Vec3(2 * U(gen), 0.8 * U(gen), 4 + 2 * U(gen));
+    w.seen.push_back(sighting(0, keys[0], w.X));
+    if (i % 2 == 0) w.seen.push_back(sighting(1, keys[1], w.X));
+    w.seen.push_back(sighting(-1, truth, w.X));
+    points.push_back(w);
+  }
+  Pose3 start = truth;
+  start.translation() += Vec3(0.02, 0.0, -0.01);
+  start.linear() = start.linear() * Eigen::AngleAxisd(0.5 * M_PI / 180, Vec3::UnitY()).toRotationMatrix();
+  const WindowRefinement r = refineInWindow(c, keys, points, start, 1.0, 2.0, 20);
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_EQ(r.points, 120);
+  EXPECT_EQ(r.observations, 300);
+  EXPECT_LT((r.T_window_new.translation() - truth.translation()).norm(), 1e-6);
+  EXPECT_LT(angleOf(r.T_window_new.linear().transpose() * truth.linear()), 1e-7);
+  for (std::size_t q = 0; q < points.size(); ++q) EXPECT_TRUE(r.inlier[q]) << q;
+  std::printf("window: %d points, %d sightings, rms %.2f -> %.6f px\n", r.points, r.observations, r.rms_before, r.rms_after);
+  std::vector<bool> wrong(points.size(), false);
+  for (std::size_t q = 1; q < points.size(); q += 24) {
+    points[q].seen.back().left += Vec2(10, 3);
+    points[q].seen.back().right += Vec2(10, 3);
+    wrong[q] = true;
+  }
+  const WindowRefinement o = refineInWindow(c, keys, points, start, 1.0, 2.0, 20);
+  ASSERT_TRUE(o.ok) << o.reason;
+  const double e = (o.T_window_new.translation() - truth.translation()).norm();
+  std::printf("window with 5 sightings 10 px off: pose off by %.3f mm, %.4f deg\n", 1e3 * e,
+              angleOf(o.T_window_new.linear().transpose() * truth.linear()) * 180 / M_PI);
+  EXPECT_LT(e, 2e-3);
+  EXPECT_LT(angleOf(o.T_window_new.linear().transpose() * truth.linear()), 0.05 * M_PI / 180);
+  for (std::size_t q = 0; q < points.size(); ++q) EXPECT_EQ(o.inlier[q], !wrong[q]) << q;
+  const WindowRefinement few = refineInWindow(c, keys, {points[0], points[2]}, start, 1.0, 2.0, 20);
+  EXPECT_FALSE(few.ok);
+  EXPECT_NE(few.reason.find("fewer than 3"), std::string::npos);
+}
+
 TEST(StereoGeometry, PlanarPriorYieldsToTheImagesWhenTheRobotSlips) {
   // a sideways slip of 3 cm the prior does not expect, seen by 100 well-spread points: the
   // images win, the fit stays within a few mm (the prior is soft)
@@ -370,7 +431,7 @@ TEST(StereoTrajectory, BridgesAreCorrectedByTheWheelOdometrysLearntErrors) {
         f.new_key = true;  // every pair a key pair: the fit is the step
         f.reason = leg.seen ? "" : "textureless";
         f.motion.ok = leg.seen;
-        f.motion.T_prev_cur = T_bc.inverse() * M * T_bc;
+        f.motion.T_prev_cur = f.T_key_cur = T_bc.inverse() * M * T_bc;
         f.motion.covariance = Mat6::Identity() * 1e-10;
         traj.add(f, t, wheelPose());
       }
@@ -466,6 +527,7 @@ TEST(StereoOdometryRendered, ForwardMotionFrameByFrame) {
   EXPECT_LT(s.max_fit_translation_error, 0.01);  // each fit, noise-free images, up to 0.4 m from its key pair
   EXPECT_LT(s.max_fit_rotation_error, 0.1 * M_PI / 180);
   EXPECT_LT(s.max_path_error, 0.01 * s.distance);  // under 1 % of the distance, all the way
+  EXPECT_EQ(s.refined, s.keys - 1);  // every key pair after the first refined against the window
   EXPECT_LT(angleOf(s.final_error.linear()), 0.2 * M_PI / 180);
 }
 

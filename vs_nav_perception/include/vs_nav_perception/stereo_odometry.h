@@ -6,7 +6,9 @@
 // the key pair fitted by RANSAC over minimal sets of 3 matches and Gauss–Newton (Appendix
 // B.4) on the sum of left and right reprojection errors (B.37)-(B.39). Matching against a
 // key pair (renewed when the overlap or the inliers shrink) instead of the previous pair
-// keeps per-pair tracking errors from adding up while the robot moves slowly. Then the
+// keeps per-pair tracking errors from adding up while the robot moves slowly. A renewed key
+// pair's pose is refined against the points of the last key pairs (a local bundle adjustment
+// with their poses held, Ceres; `refineInWindow`). Then the
 // chain for base_link with the fits' covariances, and a bounded hold of the last velocity
 // over pairs the fit cannot be trusted on. No ROS.
 #pragma once
@@ -88,6 +90,11 @@ struct StereoOdometryParams {
   double planar_height_sigma = 0.005;     ///< m: base_link's vertical motion (a flat floor)
   double planar_tilt_sigma = 0.005;       ///< rad: its roll and pitch
   double planar_lateral_sigma = 0.002;    ///< m: its sideways offset from the arc (a differential drive)
+  // the windowed refinement of each new key pair (ours): its pose fitted against the points
+  // of the last window_keys key pairs (their poses held), the points refined with it
+  int window_keys = 2;                    ///< key pairs (the previous one included) a new key pair is refined against; 1 = off
+  double window_gate = 2.0;               ///< px: an older key pair's circle match is used when within this of the prediction (each image)
+  int window_iterations = 10;             ///< Levenberg–Marquardt iterations of the refinement
   unsigned seed = 1;                      ///< RANSAC's generator
 };
 
@@ -131,6 +138,39 @@ struct PlanarPrior {
 /// The prior of the parameters' planar_* terms for the camera mounted at `T_base_cam`.
 PlanarPrior planarPriorOf(const StereoOdometryParams& p, const Pose3& T_base_cam);
 
+/// One sighting of a point in the window: `key` indexes the window's key poses, −1 is the
+/// new key pair; pixels in its left and right images.
+struct WindowObservation {
+  int key = -1;
+  Vec2 left = Vec2::Zero(), right = Vec2::Zero();
+};
+
+/// A point of the window: X (window frame, the initial guess) and where it was seen.
+struct WindowPoint {
+  Vec3 X = Vec3::Zero();
+  std::vector<WindowObservation> seen;
+};
+
+struct WindowRefinement {
+  bool ok = false;
+  Pose3 T_window_new = Pose3::Identity();  ///< the new key pair's left camera in the window frame
+  int points = 0, observations = 0;        ///< used (points seen by the new key pair)
+  double rms_before = 0.0, rms_after = 0.0;  ///< px over the observations' coordinates
+  std::vector<bool> inlier;                ///< per point: its sighting by the new pair within the gate after the fit
+  std::string reason;                      ///< why not ok
+};
+
+/// The windowed refinement of a new key pair (ours; a local bundle adjustment with the older
+/// key poses held): the new pose and the points seen by it, by Levenberg–Marquardt (Ceres) on
+/// the left and right reprojection errors of all their sightings (B.39) with a Huber loss of
+/// `huber` px, and the planar prior on the motion from key `prior_key` (its residuals times
+/// `pixel_sigma`). Key poses are left cameras in the window frame. Points not seen by the new
+/// pair are left out (they do not move it).
+WindowRefinement refineInWindow(const StereoCamera& c, const std::vector<Pose3>& T_window_keys,
+                                const std::vector<WindowPoint>& points, const Pose3& T_window_new, double huber,
+                                double gate, int iterations, const PlanarPrior* prior = nullptr, int prior_key = -1,
+                                double pixel_sigma = 1.0);
+
 /// RANSAC on minimal sets of 3 matches, each fitted by Gauss–Newton from no motion; then
 /// Gauss–Newton on all inliers of the best set (twice, re-selecting the inliers; the second
 /// time with `prior` when given, weighed against the first fit's pixel residuals).
@@ -169,7 +209,13 @@ struct StereoFrame {
   double dt = 0.0;         ///< s since the previous pair
   double ms = 0.0;         ///< wall time spent on this pair
   MotionFit motion;        ///< from the key pair (motion.ok when the fit converged)
+  /// trusted: the left camera in the key pair's (the fit's; when this pair became the key
+  /// pair, the windowed refinement's when it succeeded)
+  Pose3 T_key_cur = Pose3::Identity();
   Pose3 T_prev_cur = Pose3::Identity();  ///< trusted: the motion since the previous pair
+  bool refined = false;    ///< this new key pair's pose came from the windowed refinement
+  int window_points = 0;   ///< points of the window seen by it (refined)
+  int window_keys = 0;     ///< key pairs of the window it was refined against
 };
 
 /// The stateful front end: one rectified pair after the other (mono8, the camera's size).
@@ -195,17 +241,39 @@ class StereoOdometry {
     std::vector<cv::Mat> pyr_left, pyr_right, pyr_left_stereo, pyr_right_stereo;
     double stamp = 0.0;
   };
+  /// where a later key pair of the window saw a key pair's point
+  struct Sighting {
+    long key_id = 0;
+    Vec2 left, right;
+  };
+  struct KeyPair {
+    long id = 0;
+    Pair pair;
+    std::vector<cv::Point2f> left, right;  ///< the matched features
+    std::vector<Vec3> points;              ///< ... triangulated (B.36), its left camera
+    std::vector<std::vector<Sighting>> sightings;  ///< per point, by later key pairs of the window
+    Pose3 T_window_cam = Pose3::Identity();  ///< its left camera in the window frame
+  };
 
-  /// Makes `pair` the key pair: features, their right matches, their points.
-  void makeKey(const Pair& pair);
+  /// Makes `pair` the key pair (features, their right matches, their points) at
+  /// `T_window_cam`; `keep_window`: the older key pairs stay (a trusted renewal).
+  void makeKey(const Pair& pair, const Pose3& T_window_cam, bool keep_window);
+  /// The key pair's points round the circle (Fig. B.2) into `cur`, started where
+  /// `T_key_pred` puts them; ids: the key point of each match.
+  void circleMatch(const KeyPair& key, const Pair& cur, const Pose3& T_key_pred, std::vector<CircleMatch>& matches,
+                   std::vector<int>& ids) const;
+  /// `cur`, about to become the key pair, refined against the window (its pose from the fit:
+  /// `T_window_cur`, updated when the refinement succeeds); records the sightings.
+  void refineNewKey(const Pair& cur, const std::vector<CircleMatch>& matches, const std::vector<int>& ids,
+                    StereoFrame& f, Pose3& T_window_cur);
 
   StereoCamera camera_;
   StereoOdometryParams p_;
   std::optional<PlanarPrior> prior_;
   bool have_key_ = false;
-  Pair key_, prev_;
-  std::vector<cv::Point2f> key_left_, key_right_;  ///< the key pair's matched features
-  std::vector<Vec3> key_points_;                   ///< ... triangulated (B.36), key left camera
+  std::vector<KeyPair> keys_;                      ///< the window, the key pair last
+  long next_key_id_ = 0;
+  Pair prev_;
   Pose3 T_key_prev_ = Pose3::Identity();           ///< the previous pair in the key pair's camera
   Pose3 last_motion_ = Pose3::Identity();          ///< the previous pair's motion (the prediction)
   int key_inliers_ = 0;                            ///< inliers of the first fit against the key pair

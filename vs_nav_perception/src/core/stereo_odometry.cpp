@@ -6,6 +6,7 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include <Eigen/Cholesky>
 #include <opencv2/imgproc.hpp>
@@ -64,6 +65,9 @@ std::string validate(const StereoOdometryParams& p) {
   if (!(p.planar_height_sigma >= 0 && p.planar_tilt_sigma >= 0 && p.planar_lateral_sigma >= 0) ||
       !std::isfinite(p.planar_height_sigma + p.planar_tilt_sigma + p.planar_lateral_sigma))
     os << "planar_height_sigma, planar_tilt_sigma and planar_lateral_sigma must be >= 0 (0 = off); ";
+  if (p.window_keys < 1 || p.window_keys > 20) os << "window_keys must be in [1, 20] (1 = no windowed refinement); ";
+  if (!(p.window_gate > 0)) os << "window_gate must be > 0 px; ";
+  if (p.window_iterations < 1) os << "window_iterations must be >= 1; ";
   return os.str();
 }
 
@@ -335,22 +339,28 @@ StereoOdometry::StereoOdometry(const StereoCamera& camera, const StereoOdometryP
 
 void StereoOdometry::reset() {
   have_key_ = false;
-  key_ = prev_ = Pair{};
-  key_left_.clear();
-  key_right_.clear();
-  key_points_.clear();
+  keys_.clear();
+  prev_ = Pair{};
   T_key_prev_ = last_motion_ = Pose3::Identity();
   rng_.seed(p_.seed);
 }
 
-void StereoOdometry::makeKey(const Pair& pair) {
-  key_ = pair;
+void StereoOdometry::makeKey(const Pair& pair, const Pose3& T_window_cam, bool keep_window) {
+  if (!keep_window) keys_.clear();
+  const std::size_t window = static_cast<std::size_t>(std::max(1, p_.window_keys));
+  if (keys_.size() >= window) keys_.erase(keys_.begin(), keys_.begin() + static_cast<long>(keys_.size() - window + 1));
+  // older key pairs need only their temporal pyramids (for their circles into new pairs)
+  if (!keys_.empty()) {
+    keys_.back().pair.pyr_left_stereo.clear();
+    keys_.back().pair.pyr_right_stereo.clear();
+  }
+  KeyPair k;
+  k.id = next_key_id_++;
+  k.pair = pair;
+  k.T_window_cam = T_window_cam;
   have_key_ = true;
   key_inliers_ = 0;
   T_key_prev_ = Pose3::Identity();
-  key_left_.clear();
-  key_right_.clear();
-  key_points_.clear();
   const std::vector<cv::Point2f> pts = detectBucketed(pair.left, p_);
   std::vector<cv::Point2f> right;
   const std::vector<int> kept = stereoLeg(pair.pyr_left_stereo, pair.pyr_right_stereo, pair.right, pts, p_, disparity_guess_, right);
@@ -358,14 +368,124 @@ void StereoOdometry::makeKey(const Pair& pair) {
   for (int i : kept) {
     const auto& l = pts[static_cast<std::size_t>(i)];
     const auto& r = right[static_cast<std::size_t>(i)];
-    key_left_.push_back(l);
-    key_right_.push_back(r);
-    key_points_.push_back(triangulate(camera_, toVec(l), toVec(r)));  // (B.36)
+    k.left.push_back(l);
+    k.right.push_back(r);
+    k.points.push_back(triangulate(camera_, toVec(l), toVec(r)));  // (B.36)
     disparities.push_back(l.x - r.x);
   }
+  k.sightings.resize(k.points.size());
   if (!disparities.empty()) {
     std::nth_element(disparities.begin(), disparities.begin() + disparities.size() / 2, disparities.end());
     disparity_guess_ = disparities[disparities.size() / 2];
+  }
+  keys_.push_back(std::move(k));
+}
+
+void StereoOdometry::circleMatch(const KeyPair& key, const Pair& cur, const Pose3& T_key_pred,
+                                 std::vector<CircleMatch>& matches, std::vector<int>& ids) const {
+  matches.clear();
+  ids.clear();
+  const cv::Size win(p_.klt_window, p_.klt_window);
+  const Pose3 T_pred_key = T_key_pred.inverse();
+  std::vector<cv::Point2f> kl, kr, rc;
+  std::vector<int> idx;
+  for (std::size_t i = 0; i < key.points.size(); ++i) {
+    const Vec3 Y = T_pred_key * key.points[i];
+    if (!(Y.z() > 0.1)) continue;
+    const Vec2 r = projectRight(camera_, Y);
+    idx.push_back(static_cast<int>(i));
+    kl.push_back(key.left[i]);
+    kr.push_back(key.right[i]);
+    rc.emplace_back(static_cast<float>(r.x()), static_cast<float>(r.y()));
+  }
+  if (kl.empty()) return;
+  // the circle (Fig. B.2): left_key -> right_key (the key pair's match) -> right_cur ->
+  // left_cur -> left_key
+  std::vector<uchar> st2, st3, st4;
+  std::vector<float> err;
+  cv::calcOpticalFlowPyrLK(key.pair.pyr_right, cur.pyr_right, kr, rc, st2, err, win, p_.klt_levels, kTerm,
+                           cv::OPTFLOW_USE_INITIAL_FLOW);
+  std::vector<cv::Point2f> lc(rc.size());
+  for (std::size_t i = 0; i < rc.size(); ++i) lc[i] = cv::Point2f(rc[i].x + (kl[i].x - kr[i].x), rc[i].y);
+  cv::calcOpticalFlowPyrLK(cur.pyr_right_stereo, cur.pyr_left_stereo, rc, lc, st3, err, win, p_.stereo_levels, kTerm,
+                           cv::OPTFLOW_USE_INITIAL_FLOW);
+  std::vector<cv::Point2f> back = kl;
+  cv::calcOpticalFlowPyrLK(cur.pyr_left, key.pair.pyr_left, lc, back, st4, err, win, p_.klt_levels, kTerm,
+                           cv::OPTFLOW_USE_INITIAL_FLOW);
+  const double tol2 = p_.circle_tolerance * p_.circle_tolerance;
+  for (std::size_t i = 0; i < kl.size(); ++i) {
+    if (!st2[i] || !st3[i] || !st4[i]) continue;
+    if (!inside(cur.left, rc[i]) || !inside(cur.left, lc[i]) || !stereoOk(p_, lc[i], rc[i])) continue;
+    const double dx = back[i].x - kl[i].x, dy = back[i].y - kl[i].y;
+    if (dx * dx + dy * dy > tol2) continue;
+    matches.push_back(CircleMatch{toVec(kl[i]), toVec(kr[i]), toVec(rc[i]), toVec(lc[i])});
+    ids.push_back(idx[i]);
+  }
+}
+
+void StereoOdometry::refineNewKey(const Pair& cur, const std::vector<CircleMatch>& matches, const std::vector<int>& ids,
+                                  StereoFrame& f, Pose3& T_window_cur) {
+  const int n_keys = static_cast<int>(keys_.size());
+  std::vector<Pose3> poses;
+  std::unordered_map<long, int> index_of;  // key id -> index in poses
+  for (int j = 0; j < n_keys; ++j) {
+    poses.push_back(keys_[static_cast<std::size_t>(j)].T_window_cam);
+    index_of[keys_[static_cast<std::size_t>(j)].id] = j;
+  }
+  // the new pair's sightings of each key pair's points: the key pair's from the fit's
+  // inliers, the older ones' by their own circles, gated at the fit's pose
+  std::vector<WindowPoint> points;
+  std::vector<std::pair<int, int>> origin;  // (key index, point) of each window point
+  auto addPoint = [&](int j, int i, const CircleMatch& m) {
+    const KeyPair& k = keys_[static_cast<std::size_t>(j)];
+    WindowPoint w;
+    w.X = k.T_window_cam * k.points[static_cast<std::size_t>(i)];
+    w.seen.push_back({j, toVec(k.left[static_cast<std::size_t>(i)]), toVec(k.right[static_cast<std::size_t>(i)])});
+    for (const Sighting& s : k.sightings[static_cast<std::size_t>(i)]) {
+      const auto it = index_of.find(s.key_id);
+      if (it != index_of.end()) w.seen.push_back({it->second, s.left, s.right});
+    }
+    w.seen.push_back({-1, m.left_cur, m.right_cur});
+    points.push_back(std::move(w));
+    origin.emplace_back(j, i);
+  };
+  for (int k : f.motion.inliers) addPoint(n_keys - 1, ids[static_cast<std::size_t>(k)], matches[static_cast<std::size_t>(k)]);
+  const double gate2 = p_.window_gate * p_.window_gate;
+  int older = 0;
+  std::vector<CircleMatch> m;
+  std::vector<int> mid;
+  for (int j = 0; j + 1 < n_keys; ++j) {
+    const KeyPair& k = keys_[static_cast<std::size_t>(j)];
+    const Pose3 T_key_cur = k.T_window_cam.inverse() * T_window_cur;
+    circleMatch(k, cur, T_key_cur, m, mid);
+    const Pose3 T_cur_key = T_key_cur.inverse();
+    int used = 0;
+    for (std::size_t q = 0; q < m.size(); ++q) {
+      const Vec3 Y = T_cur_key * k.points[static_cast<std::size_t>(mid[q])];
+      if (!(Y.z() > 1e-3)) continue;
+      if ((projectLeft(camera_, Y) - m[q].left_cur).squaredNorm() > gate2 ||
+          (projectRight(camera_, Y) - m[q].right_cur).squaredNorm() > gate2)
+        continue;
+      addPoint(j, mid[q], m[q]);
+      ++used;
+    }
+    older += used > 0;
+  }
+  const double pixel_sigma = std::max(f.motion.rms, 0.05);
+  const WindowRefinement r = refineInWindow(camera_, poses, points, T_window_cur, p_.inlier_threshold, p_.window_gate,
+                                            p_.window_iterations, prior_ ? &*prior_ : nullptr, n_keys - 1, pixel_sigma);
+  f.window_keys = 1 + older;
+  f.window_points = r.points;
+  if (!r.ok) return;
+  f.refined = true;
+  T_window_cur = r.T_window_new;
+  // the new key pair's sightings of the window's points, for the next refinements
+  const long new_id = next_key_id_;
+  for (std::size_t q = 0; q < points.size(); ++q) {
+    if (!r.inlier[q]) continue;
+    const auto [j, i] = origin[q];
+    const WindowObservation& o = points[q].seen.back();
+    keys_[static_cast<std::size_t>(j)].sightings[static_cast<std::size_t>(i)].push_back({new_id, o.left, o.right});
   }
 }
 
@@ -400,22 +520,23 @@ StereoFrame StereoOdometry::process(const cv::Mat& left, const cv::Mat& right, d
     return f;
   };
   if (!have_key_) {
-    makeKey(cur);
+    makeKey(cur, Pose3::Identity(), false);
     prev_ = std::move(cur);
     f.first = f.trusted = f.new_key = true;
-    f.features = static_cast<int>(key_points_.size());
+    f.features = static_cast<int>(keys_.back().points.size());
     f.reason = "first pair";
     return finish();
   }
+  const KeyPair& key = keys_.back();
   f.dt = stamp - prev_.stamp;
-  f.features = static_cast<int>(key_points_.size());
+  f.features = static_cast<int>(key.points.size());
   // not trusted: the key pair cannot be matched any more, this pair is the next one (the
-  // trajectory anchors it where the held velocity puts it)
+  // trajectory anchors it where the held velocity puts it; the window starts again)
   auto untrusted = [&](const std::string& why, bool renew_key) {
     f.reason = why;
     last_motion_ = Pose3::Identity();
     if (renew_key) {
-      makeKey(cur);
+      makeKey(cur, Pose3::Identity(), false);
       f.new_key = true;
     }
     prev_ = std::move(cur);
@@ -423,49 +544,14 @@ StereoFrame StereoOdometry::process(const cv::Mat& left, const cv::Mat& right, d
   };
   if (cv::norm(cur.left, prev_.left, cv::NORM_INF) == 0 && cv::norm(cur.right, prev_.right, cv::NORM_INF) == 0)
     return untrusted("frozen camera: the pair is identical to the previous one", false);
-  if (key_points_.size() < 3)
-    return untrusted("too few features in the key pair (" + std::to_string(key_points_.size()) + "): textureless view", true);
+  if (key.points.size() < 3)
+    return untrusted("too few features in the key pair (" + std::to_string(key.points.size()) + "): textureless view", true);
   if (f.dt > p_.max_dt) return untrusted("pairs " + std::to_string(f.dt) + " s apart (max_dt)", true);
 
   // where the key points should be now: constant velocity from the previous pair
-  const Pose3 T_key_pred = T_key_prev_ * last_motion_;
-  const Pose3 T_pred_key = T_key_pred.inverse();
-  std::vector<cv::Point2f> kl, kr, rc;
-  std::vector<int> ids;
-  for (std::size_t i = 0; i < key_points_.size(); ++i) {
-    const Vec3 Y = T_pred_key * key_points_[i];
-    if (!(Y.z() > 0.1)) continue;
-    const Vec2 r = projectRight(camera_, Y);
-    ids.push_back(static_cast<int>(i));
-    kl.push_back(key_left_[i]);
-    kr.push_back(key_right_[i]);
-    rc.emplace_back(static_cast<float>(r.x()), static_cast<float>(r.y()));
-  }
-  // the circle (Fig. B.2): left_key -> right_key (the key pair's match) -> right_cur ->
-  // left_cur -> left_key
-  std::vector<uchar> st2, st3, st4;
-  std::vector<float> err;
-  if (!kr.empty())
-    cv::calcOpticalFlowPyrLK(key_.pyr_right, cur.pyr_right, kr, rc, st2, err, win, p_.klt_levels, kTerm,
-                             cv::OPTFLOW_USE_INITIAL_FLOW);
-  std::vector<cv::Point2f> lc(rc.size());
-  for (std::size_t i = 0; i < rc.size(); ++i) lc[i] = cv::Point2f(rc[i].x + (kl[i].x - kr[i].x), rc[i].y);
-  if (!rc.empty())
-    cv::calcOpticalFlowPyrLK(cur.pyr_right_stereo, cur.pyr_left_stereo, rc, lc, st3, err, win, p_.stereo_levels, kTerm,
-                             cv::OPTFLOW_USE_INITIAL_FLOW);
-  std::vector<cv::Point2f> back = kl;
-  if (!lc.empty())
-    cv::calcOpticalFlowPyrLK(cur.pyr_left, key_.pyr_left, lc, back, st4, err, win, p_.klt_levels, kTerm,
-                             cv::OPTFLOW_USE_INITIAL_FLOW);
   std::vector<CircleMatch> matches;
-  const double tol2 = p_.circle_tolerance * p_.circle_tolerance;
-  for (std::size_t i = 0; i < kl.size(); ++i) {
-    if (!st2[i] || !st3[i] || !st4[i]) continue;
-    if (!inside(cur.left, rc[i]) || !inside(cur.left, lc[i]) || !stereoOk(p_, lc[i], rc[i])) continue;
-    const double dx = back[i].x - kl[i].x, dy = back[i].y - kl[i].y;
-    if (dx * dx + dy * dy > tol2) continue;
-    matches.push_back(CircleMatch{toVec(kl[i]), toVec(kr[i]), toVec(rc[i]), toVec(lc[i])});
-  }
+  std::vector<int> ids;
+  circleMatch(key, cur, T_key_prev_ * last_motion_, matches, ids);
   f.circle_matches = static_cast<int>(matches.size());
   if (matches.size() < 3) return untrusted("too few circle matches (" + std::to_string(matches.size()) + ")", true);
 
@@ -480,21 +566,31 @@ StereoFrame StereoOdometry::process(const cv::Mat& left, const cv::Mat& right, d
     return untrusted("inlier ratio " + std::to_string(f.inliers) + "/" + std::to_string(f.circle_matches) +
                          " below min_inlier_ratio",
                      true);
-  const Pose3 step = T_key_prev_.inverse() * f.motion.T_prev_cur;
-  if (step.translation().norm() > p_.max_speed * f.dt || Eigen::AngleAxisd(step.linear()).angle() > p_.max_turn_rate * f.dt)
+  const Pose3 fit_step = T_key_prev_.inverse() * f.motion.T_prev_cur;
+  if (fit_step.translation().norm() > p_.max_speed * f.dt ||
+      Eigen::AngleAxisd(fit_step.linear()).angle() > p_.max_turn_rate * f.dt)
     return untrusted("implausible motion (faster than max_speed / max_turn_rate)", true);
   f.trusted = true;
-  f.T_prev_cur = step;
-  last_motion_ = step;
-  T_key_prev_ = f.motion.T_prev_cur;
-  // renew the key pair when the overlap shrinks
+  f.T_key_cur = f.motion.T_prev_cur;
+  // renew the key pair when the overlap shrinks; the new one refined against the window
   if (key_inliers_ == 0) key_inliers_ = f.inliers;
-  if (f.inliers < p_.key_min_inlier_ratio * key_inliers_ ||
-      f.motion.T_prev_cur.translation().norm() > p_.key_max_distance ||
-      Eigen::AngleAxisd(f.motion.T_prev_cur.linear()).angle() > p_.key_max_angle) {
-    makeKey(cur);
+  const bool renew = f.inliers < p_.key_min_inlier_ratio * key_inliers_ ||
+                     f.motion.T_prev_cur.translation().norm() > p_.key_max_distance ||
+                     Eigen::AngleAxisd(f.motion.T_prev_cur.linear()).angle() > p_.key_max_angle;
+  if (renew) {
+    Pose3 T_window_cur = key.T_window_cam * f.motion.T_prev_cur;
+    if (p_.window_keys > 1) {
+      refineNewKey(cur, matches, ids, f, T_window_cur);
+      if (f.refined) f.T_key_cur = keys_.back().T_window_cam.inverse() * T_window_cur;
+    }
+    f.T_prev_cur = T_key_prev_.inverse() * f.T_key_cur;
+    makeKey(cur, T_window_cur, true);
     f.new_key = true;
+  } else {
+    f.T_prev_cur = fit_step;
+    T_key_prev_ = f.motion.T_prev_cur;
   }
+  last_motion_ = f.T_prev_cur;
   prev_ = std::move(cur);
   return finish();
 }
@@ -682,7 +778,7 @@ const StereoTrajectory::State& StereoTrajectory::add(const StereoFrame& f, doubl
   if (f.trusted) {
     // from the key pair: its pose and covariance, composed with the fit's
     Mat6 A;
-    const Pose3 M = baseMotion(T_base_cam_, f.motion.T_prev_cur, &A);
+    const Pose3 M = baseMotion(T_base_cam_, f.T_key_cur, &A);
     const Mat6 cov_M = A * f.motion.covariance * A.transpose();
     s_.T_odom_base = orthonormal(key_pose_ * M);
     s_.pose_covariance = composeCovariance(key_pose_, key_covariance_, M, cov_M);

@@ -57,6 +57,9 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     p.max_speed = r.num("motion/max_speed", p.max_speed);
     p.max_turn_rate = r.num("motion/max_turn_rate", p.max_turn_rate);
     p.max_dt = r.num("motion/max_dt", p.max_dt);
+    p.window_keys = r.integer("window/keys", p.window_keys);
+    p.window_gate = r.num("window/gate", p.window_gate);
+    p.window_iterations = r.integer("window/iterations", p.window_iterations);
     p.key_min_inlier_ratio = r.num("key/min_inlier_ratio", p.key_min_inlier_ratio);
     p.key_max_distance = r.num("key/max_distance", p.key_max_distance);
     p.key_max_angle = r.num("key/max_angle", p.key_max_angle);
