@@ -56,6 +56,9 @@ Vec3 triangulate(const StereoCamera& c, const Vec2& left, const Vec2& right);
 /// left (d = 0) and right (d = b) images.
 Vec2 projectLeft(const StereoCamera& c, const Vec3& X);
 Vec2 projectRight(const StereoCamera& c, const Vec3& X);
+/// Y (current left camera frame) in front of the camera and projecting within `threshold` px
+/// of `left` and of `right`, each.
+bool reprojectsWithin(const StereoCamera& c, const Vec3& Y, const Vec2& left, const Vec2& right, double threshold);
 
 struct StereoOdometryParams {
   // features (bucketing spreads them over the image)
@@ -270,7 +273,6 @@ class StereoOdometry {
   StereoCamera camera_;
   StereoOdometryParams p_;
   std::optional<PlanarPrior> prior_;
-  bool have_key_ = false;
   std::vector<KeyPair> keys_;                      ///< the window, the key pair last
   long next_key_id_ = 0;
   Pair prev_;

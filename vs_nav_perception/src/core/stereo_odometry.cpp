@@ -99,6 +99,11 @@ Vec2 projectRight(const StereoCamera& c, const Vec3& X) {
   return Vec2(c.fx * (X.x() - c.baseline) / X.z() + c.cx, c.fy * X.y() / X.z() + c.cy);  // (B.37)-(B.38), d = b
 }
 
+bool reprojectsWithin(const StereoCamera& c, const Vec3& Y, const Vec2& left, const Vec2& right, double threshold) {
+  const double t2 = threshold * threshold;
+  return Y.z() > 1e-3 && (projectLeft(c, Y) - left).squaredNorm() < t2 && (projectRight(c, Y) - right).squaredNorm() < t2;
+}
+
 Eigen::Vector4d PlanarPrior::residuals(const Pose3& C) const {
   const Pose3 M = T_base_cam * C * T_base_cam.inverse();  // base_link's motion
   const double half = 0.5 * std::atan2(M(1, 0), M(0, 0));
@@ -205,16 +210,11 @@ MotionFit estimateMotion(const StereoCamera& c, const std::vector<CircleMatch>& 
     L[i] = m[i].left_cur;
     R[i] = m[i].right_cur;
   }
-  const double thr2 = p.inlier_threshold * p.inlier_threshold;
   auto inliersOf = [&](const Pose3& T) {
     std::vector<int> in;
     const Mat3 Rt = T.linear().transpose();
-    for (int i = 0; i < n; ++i) {
-      const Vec3 Y = Rt * (X[i] - T.translation());
-      if (!(Y.z() > 1e-3)) continue;
-      if ((projectLeft(c, Y) - L[i]).squaredNorm() < thr2 && (projectRight(c, Y) - R[i]).squaredNorm() < thr2)
-        in.push_back(i);
-    }
+    for (int i = 0; i < n; ++i)
+      if (reprojectsWithin(c, Rt * (X[i] - T.translation()), L[i], R[i], p.inlier_threshold)) in.push_back(i);
     return in;
   };
   // RANSAC: minimal sets of 3, each fitted from no motion
@@ -338,7 +338,6 @@ StereoOdometry::StereoOdometry(const StereoCamera& camera, const StereoOdometryP
 }
 
 void StereoOdometry::reset() {
-  have_key_ = false;
   keys_.clear();
   prev_ = Pair{};
   T_key_prev_ = last_motion_ = Pose3::Identity();
@@ -358,7 +357,6 @@ void StereoOdometry::makeKey(const Pair& pair, const Pose3& T_window_cam, bool k
   k.id = next_key_id_++;
   k.pair = pair;
   k.T_window_cam = T_window_cam;
-  have_key_ = true;
   key_inliers_ = 0;
   T_key_prev_ = Pose3::Identity();
   const std::vector<cv::Point2f> pts = detectBucketed(pair.left, p_);
@@ -450,7 +448,6 @@ void StereoOdometry::refineNewKey(const Pair& cur, const std::vector<CircleMatch
     origin.emplace_back(j, i);
   };
   for (int k : f.motion.inliers) addPoint(n_keys - 1, ids[static_cast<std::size_t>(k)], matches[static_cast<std::size_t>(k)]);
-  const double gate2 = p_.window_gate * p_.window_gate;
   int older = 0;
   std::vector<CircleMatch> m;
   std::vector<int> mid;
@@ -462,10 +459,7 @@ void StereoOdometry::refineNewKey(const Pair& cur, const std::vector<CircleMatch
     int used = 0;
     for (std::size_t q = 0; q < m.size(); ++q) {
       const Vec3 Y = T_cur_key * k.points[static_cast<std::size_t>(mid[q])];
-      if (!(Y.z() > 1e-3)) continue;
-      if ((projectLeft(camera_, Y) - m[q].left_cur).squaredNorm() > gate2 ||
-          (projectRight(camera_, Y) - m[q].right_cur).squaredNorm() > gate2)
-        continue;
+      if (!reprojectsWithin(camera_, Y, m[q].left_cur, m[q].right_cur, p_.window_gate)) continue;
       addPoint(j, mid[q], m[q]);
       ++used;
     }
@@ -504,7 +498,7 @@ StereoFrame StereoOdometry::process(const cv::Mat& left, const cv::Mat& right, d
     return refuse("image size " + std::to_string(left.cols) + "x" + std::to_string(left.rows) + " is not the calibration's " +
                   std::to_string(camera_.width) + "x" + std::to_string(camera_.height));
   if (!std::isfinite(stamp)) return refuse("non-finite stamp");
-  if (have_key_ && !(stamp > prev_.stamp)) return refuse("stamp not after the previous pair's");
+  if (!keys_.empty() && !(stamp > prev_.stamp)) return refuse("stamp not after the previous pair's");
 
   Pair cur;
   cur.left = left.clone();
@@ -519,7 +513,7 @@ StereoFrame StereoOdometry::process(const cv::Mat& left, const cv::Mat& right, d
     f.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return f;
   };
-  if (!have_key_) {
+  if (keys_.empty()) {
     makeKey(cur, Pose3::Identity(), false);
     prev_ = std::move(cur);
     f.first = f.trusted = f.new_key = true;

@@ -92,11 +92,13 @@ double rmsOf(const StereoCamera& c, const std::vector<Pose3>& keys, const Pose3&
              const std::vector<WindowPoint>& points, const std::vector<int>& used) {
   double sse = 0;
   int n = 0;
+  std::vector<Pose3> to_camera;  // window -> each key pair's camera
+  for (const Pose3& T : keys) to_camera.push_back(T.inverse());
+  const Pose3 new_from_window = T_new.inverse();
   for (std::size_t q = 0; q < used.size(); ++q) {
     const WindowPoint& p = points[static_cast<std::size_t>(used[q])];
     for (const WindowObservation& o : p.seen) {
-      const Pose3& T = o.key < 0 ? T_new : keys[static_cast<std::size_t>(o.key)];
-      const Vec3 Y = T.inverse() * X[q];
+      const Vec3 Y = (o.key < 0 ? new_from_window : to_camera[static_cast<std::size_t>(o.key)]) * X[q];
       if (!(Y.z() > 1e-3)) continue;
       sse += (projectLeft(c, Y) - o.left).squaredNorm() + (projectRight(c, Y) - o.right).squaredNorm();
       n += 4;
@@ -175,12 +177,9 @@ WindowRefinement refineInWindow(const StereoCamera& c, const std::vector<Pose3>&
   out.T_window_new = T;
   out.rms_after = rmsOf(c, keys, T, X, points, used);
   const Pose3 T_new_window = T.inverse();
-  const double gate2 = gate * gate;
   for (std::size_t q = 0; q < used.size(); ++q) {
     const WindowObservation& o = points[static_cast<std::size_t>(used[q])].seen.back();
-    const Vec3 Y = T_new_window * X[q];
-    out.inlier[static_cast<std::size_t>(used[q])] =
-        Y.z() > 1e-3 && (projectLeft(c, Y) - o.left).squaredNorm() < gate2 && (projectRight(c, Y) - o.right).squaredNorm() < gate2;
+    out.inlier[static_cast<std::size_t>(used[q])] = reprojectsWithin(c, T_new_window * X[q], o.left, o.right, gate);
   }
   out.ok = true;
   return out;
