@@ -96,6 +96,7 @@ struct RunStats {
   Pose3 final_error = Pose3::Identity();
   double distance = 0;
   int untrusted = 0, frames = 0, keys = 0, refined = 0;
+  int refined_after_key = 0;  ///< refinements made at the pair right after a key pair's renewal
   double mean_ms = 0;
 };
 
@@ -114,6 +115,7 @@ RunStats runPath(StereoRig& rig, const std::vector<Pose2>& path) {
   cv::Mat l, r;
   double ms = 0;
   std::size_t key = 0;
+  bool last_new_key = false;
   for (std::size_t k = 0; k < path.size(); ++k) {
     rig.render(path[k].x, path[k].y, path[k].yaw, l, r);
     const double t = k / 15.0;
@@ -139,6 +141,8 @@ RunStats runPath(StereoRig& rig, const std::vector<Pose2>& path) {
                     1e3 * fe.translation().norm(), angleOf(fe.linear()) * 180 / M_PI, key, f.features, f.circle_matches,
                     f.inliers, f.rms, f.new_key ? " new key" : "");
     }
+    s.refined_after_key += f.refined && last_new_key;
+    last_new_key = f.new_key;
     if (f.new_key) key = k, ++s.keys;
     s.refined += f.refined;
     if (k + 1 == path.size()) s.final_error = e;
@@ -528,6 +532,7 @@ TEST(StereoOdometryRendered, ForwardMotionFrameByFrame) {
   EXPECT_LT(s.max_fit_rotation_error, 0.1 * M_PI / 180);
   EXPECT_LT(s.max_path_error, 0.01 * s.distance);  // under 1 % of the distance, all the way
   EXPECT_EQ(s.refined, s.keys - 1);  // every key pair after the first refined against the window
+  EXPECT_EQ(s.refined_after_key, s.refined);  // ... at the pair after its renewal (the renewal's pair stays cheap)
   EXPECT_LT(angleOf(s.final_error.linear()), 0.2 * M_PI / 180);
 }
 

@@ -212,11 +212,15 @@ struct StereoFrame {
   double dt = 0.0;         ///< s since the previous pair
   double ms = 0.0;         ///< wall time spent on this pair
   MotionFit motion;        ///< from the key pair (motion.ok when the fit converged)
-  /// trusted: the left camera in the key pair's (the fit's; when this pair became the key
-  /// pair, the windowed refinement's when it succeeded)
+  /// trusted: the left camera in the key pair's camera as it was when the key pair was made
+  /// (the fit's pose then); the key pair's windowed refinement, made at the pair after, enters
+  /// as a correction from that pair on
   Pose3 T_key_cur = Pose3::Identity();
   Pose3 T_prev_cur = Pose3::Identity();  ///< trusted: the motion since the previous pair
-  bool refined = false;    ///< this new key pair's pose came from the windowed refinement
+  /// the key pair made at the previous pair was refined against the window at this one (the
+  /// work deferred by a pair: the renewal's own pair then costs the fit and the new key pair
+  /// alone; in T_key_cur from this pair on)
+  bool refined = false;
   int window_points = 0;   ///< points of the window seen by it (refined)
   int window_keys = 0;     ///< key pairs of the window it was refined against
 };
@@ -241,7 +245,9 @@ class StereoOdometry {
  private:
   struct Pair {
     cv::Mat left, right;
-    std::vector<cv::Mat> pyr_left, pyr_right, pyr_left_stereo, pyr_right_stereo;
+    /// one pyramid per image, max(klt_levels, stereo_levels) deep: the temporal legs use its
+    /// first klt_levels (the same levels a shallower pyramid would have)
+    std::vector<cv::Mat> pyr_left, pyr_right;
     double stamp = 0.0;
   };
   /// where a later key pair of the window saw a key pair's point
@@ -265,10 +271,17 @@ class StereoOdometry {
   /// `T_key_pred` puts them; ids: the key point of each match.
   void circleMatch(const KeyPair& key, const Pair& cur, const Pose3& T_key_pred, std::vector<CircleMatch>& matches,
                    std::vector<int>& ids) const;
-  /// `cur`, about to become the key pair, refined against the window (its pose from the fit:
-  /// `T_window_cur`, updated when the refinement succeeds); records the sightings.
-  void refineNewKey(const Pair& cur, const std::vector<CircleMatch>& matches, const std::vector<int>& ids,
-                    StereoFrame& f, Pose3& T_window_cur);
+  /// What the fit that renewed the key pair left for its refinement, at the next pair.
+  struct PendingRefinement {
+    std::vector<CircleMatch> matches;  ///< the previous key pair's circles into the new one
+    std::vector<int> ids;
+    std::vector<int> inliers;          ///< of the fit
+    double rms = 0.0;                  ///< px, of the fit
+  };
+  /// The key pair (the last of keys_, its pose the fit's) refined against the older key pairs
+  /// of the window; on success its pose is the refinement's, key_correction_ the change, and
+  /// the sightings are recorded. The window is trimmed to window_keys after it.
+  void refineNewKey(const PendingRefinement& pending, StereoFrame& f);
 
   StereoCamera camera_;
   StereoOdometryParams p_;
@@ -276,7 +289,10 @@ class StereoOdometry {
   std::vector<KeyPair> keys_;                      ///< the window, the key pair last
   long next_key_id_ = 0;
   Pair prev_;
-  Pose3 T_key_prev_ = Pose3::Identity();           ///< the previous pair in the key pair's camera
+  std::optional<PendingRefinement> pending_;       ///< the key pair's refinement, due at the next pair
+  Pose3 key_correction_ = Pose3::Identity();       ///< the key pair's refined pose in its pose when made
+  Pose3 T_key_prev_pub_ = Pose3::Identity();       ///< the previous pair's T_key_cur (as published)
+  Pose3 T_key_prev_ = Pose3::Identity();           ///< the previous pair in the key pair's camera (the fit's)
   Pose3 last_motion_ = Pose3::Identity();          ///< the previous pair's motion (the prediction)
   int key_inliers_ = 0;                            ///< inliers of the first fit against the key pair
   float disparity_guess_ = 20.0f;  ///< px: the key pair's median disparity (the stereo legs' start)

@@ -339,29 +339,30 @@ StereoOdometry::StereoOdometry(const StereoCamera& camera, const StereoOdometryP
 
 void StereoOdometry::reset() {
   keys_.clear();
+  pending_.reset();
   prev_ = Pair{};
-  T_key_prev_ = last_motion_ = Pose3::Identity();
+  T_key_prev_ = last_motion_ = key_correction_ = T_key_prev_pub_ = Pose3::Identity();
   rng_.seed(p_.seed);
 }
 
 void StereoOdometry::makeKey(const Pair& pair, const Pose3& T_window_cam, bool keep_window) {
-  if (!keep_window) keys_.clear();
-  const std::size_t window = static_cast<std::size_t>(std::max(1, p_.window_keys));
-  if (keys_.size() >= window) keys_.erase(keys_.begin(), keys_.begin() + static_cast<long>(keys_.size() - window + 1));
-  // older key pairs need only their temporal pyramids (for their circles into new pairs)
-  if (!keys_.empty()) {
-    keys_.back().pair.pyr_left_stereo.clear();
-    keys_.back().pair.pyr_right_stereo.clear();
+  if (!keep_window) {
+    keys_.clear();
+    pending_.reset();
   }
+  // the older key pairs the new one is refined against (at the next pair): window_keys of
+  // them; none when the refinement is off
+  const std::size_t older = p_.window_keys > 1 ? static_cast<std::size_t>(p_.window_keys) : 0;
+  if (keys_.size() > older) keys_.erase(keys_.begin(), keys_.begin() + static_cast<long>(keys_.size() - older));
   KeyPair k;
   k.id = next_key_id_++;
   k.pair = pair;
   k.T_window_cam = T_window_cam;
   key_inliers_ = 0;
-  T_key_prev_ = Pose3::Identity();
+  T_key_prev_ = key_correction_ = T_key_prev_pub_ = Pose3::Identity();
   const std::vector<cv::Point2f> pts = detectBucketed(pair.left, p_);
   std::vector<cv::Point2f> right;
-  const std::vector<int> kept = stereoLeg(pair.pyr_left_stereo, pair.pyr_right_stereo, pair.right, pts, p_, disparity_guess_, right);
+  const std::vector<int> kept = stereoLeg(pair.pyr_left, pair.pyr_right, pair.right, pts, p_, disparity_guess_, right);
   std::vector<float> disparities;
   for (int i : kept) {
     const auto& l = pts[static_cast<std::size_t>(i)];
@@ -405,7 +406,7 @@ void StereoOdometry::circleMatch(const KeyPair& key, const Pair& cur, const Pose
                            cv::OPTFLOW_USE_INITIAL_FLOW);
   std::vector<cv::Point2f> lc(rc.size());
   for (std::size_t i = 0; i < rc.size(); ++i) lc[i] = cv::Point2f(rc[i].x + (kl[i].x - kr[i].x), rc[i].y);
-  cv::calcOpticalFlowPyrLK(cur.pyr_right_stereo, cur.pyr_left_stereo, rc, lc, st3, err, win, p_.stereo_levels, kTerm,
+  cv::calcOpticalFlowPyrLK(cur.pyr_right, cur.pyr_left, rc, lc, st3, err, win, p_.stereo_levels, kTerm,
                            cv::OPTFLOW_USE_INITIAL_FLOW);
   std::vector<cv::Point2f> back = kl;
   cv::calcOpticalFlowPyrLK(cur.pyr_left, key.pair.pyr_left, lc, back, st4, err, win, p_.klt_levels, kTerm,
@@ -421,9 +422,10 @@ void StereoOdometry::circleMatch(const KeyPair& key, const Pair& cur, const Pose
   }
 }
 
-void StereoOdometry::refineNewKey(const Pair& cur, const std::vector<CircleMatch>& matches, const std::vector<int>& ids,
-                                  StereoFrame& f, Pose3& T_window_cur) {
-  const int n_keys = static_cast<int>(keys_.size());
+void StereoOdometry::refineNewKey(const PendingRefinement& pending, StereoFrame& f) {
+  const Pair& cur = keys_.back().pair;
+  const Pose3 T_window_cur = keys_.back().T_window_cam;  // the fit's
+  const int n_keys = static_cast<int>(keys_.size()) - 1;  // the window without the new key pair
   std::vector<Pose3> poses;
   std::unordered_map<long, int> index_of;  // key id -> index in poses
   for (int j = 0; j < n_keys; ++j) {
@@ -447,7 +449,8 @@ void StereoOdometry::refineNewKey(const Pair& cur, const std::vector<CircleMatch
     points.push_back(std::move(w));
     origin.emplace_back(j, i);
   };
-  for (int k : f.motion.inliers) addPoint(n_keys - 1, ids[static_cast<std::size_t>(k)], matches[static_cast<std::size_t>(k)]);
+  for (int k : pending.inliers)
+    addPoint(n_keys - 1, pending.ids[static_cast<std::size_t>(k)], pending.matches[static_cast<std::size_t>(k)]);
   int older = 0;
   std::vector<CircleMatch> m;
   std::vector<int> mid;
@@ -465,22 +468,28 @@ void StereoOdometry::refineNewKey(const Pair& cur, const std::vector<CircleMatch
     }
     older += used > 0;
   }
-  const double pixel_sigma = std::max(f.motion.rms, 0.05);
+  const double pixel_sigma = std::max(pending.rms, 0.05);
   const WindowRefinement r = refineInWindow(camera_, poses, points, T_window_cur, p_.inlier_threshold, p_.window_gate,
                                             p_.window_iterations, prior_ ? &*prior_ : nullptr, n_keys - 1, pixel_sigma);
   f.window_keys = 1 + older;
   f.window_points = r.points;
-  if (!r.ok) return;
-  f.refined = true;
-  T_window_cur = r.T_window_new;
-  // the new key pair's sightings of the window's points, for the next refinements
-  const long new_id = next_key_id_;
-  for (std::size_t q = 0; q < points.size(); ++q) {
-    if (!r.inlier[q]) continue;
-    const auto [j, i] = origin[q];
-    const WindowObservation& o = points[q].seen.back();
-    keys_[static_cast<std::size_t>(j)].sightings[static_cast<std::size_t>(i)].push_back({new_id, o.left, o.right});
+  if (r.ok) {
+    f.refined = true;
+    key_correction_ = T_window_cur.inverse() * r.T_window_new;
+    // the prediction from the renewal's pair (the previous one) as if refined then
+    last_motion_ = last_motion_ * key_correction_;
+    keys_.back().T_window_cam = r.T_window_new;
+    // the new key pair's sightings of the window's points, for the next refinements
+    const long new_id = keys_.back().id;
+    for (std::size_t q = 0; q < points.size(); ++q) {
+      if (!r.inlier[q]) continue;
+      const auto [j, i] = origin[q];
+      const WindowObservation& o = points[q].seen.back();
+      keys_[static_cast<std::size_t>(j)].sightings[static_cast<std::size_t>(i)].push_back({new_id, o.left, o.right});
+    }
   }
+  const std::size_t window = static_cast<std::size_t>(std::max(1, p_.window_keys));
+  if (keys_.size() > window) keys_.erase(keys_.begin(), keys_.begin() + static_cast<long>(keys_.size() - window));
 }
 
 StereoFrame StereoOdometry::process(const cv::Mat& left, const cv::Mat& right, double stamp) {
@@ -505,10 +514,9 @@ StereoFrame StereoOdometry::process(const cv::Mat& left, const cv::Mat& right, d
   cur.right = right.clone();
   cur.stamp = stamp;
   const cv::Size win(p_.klt_window, p_.klt_window);
-  cv::buildOpticalFlowPyramid(cur.left, cur.pyr_left, win, p_.klt_levels);
-  cv::buildOpticalFlowPyramid(cur.right, cur.pyr_right, win, p_.klt_levels);
-  cv::buildOpticalFlowPyramid(cur.left, cur.pyr_left_stereo, win, p_.stereo_levels);
-  cv::buildOpticalFlowPyramid(cur.right, cur.pyr_right_stereo, win, p_.stereo_levels);
+  const int levels = std::max(p_.klt_levels, p_.stereo_levels);
+  cv::buildOpticalFlowPyramid(cur.left, cur.pyr_left, win, levels);
+  cv::buildOpticalFlowPyramid(cur.right, cur.pyr_right, win, levels);
   auto finish = [&]() {
     f.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return f;
@@ -520,6 +528,12 @@ StereoFrame StereoOdometry::process(const cv::Mat& left, const cv::Mat& right, d
     f.features = static_cast<int>(keys_.back().points.size());
     f.reason = "first pair";
     return finish();
+  }
+  // the key pair made at the previous pair, refined now (its renewal's pair stayed cheap)
+  if (pending_) {
+    const PendingRefinement pending = std::move(*pending_);
+    pending_.reset();
+    refineNewKey(pending, f);
   }
   const KeyPair& key = keys_.back();
   f.dt = stamp - prev_.stamp;
@@ -565,26 +579,24 @@ StereoFrame StereoOdometry::process(const cv::Mat& left, const cv::Mat& right, d
       Eigen::AngleAxisd(fit_step.linear()).angle() > p_.max_turn_rate * f.dt)
     return untrusted("implausible motion (faster than max_speed / max_turn_rate)", true);
   f.trusted = true;
-  f.T_key_cur = f.motion.T_prev_cur;
+  f.T_key_cur = key_correction_ * f.motion.T_prev_cur;
+  f.T_prev_cur = T_key_prev_pub_.inverse() * f.T_key_cur;
+  last_motion_ = fit_step;
   // renew the key pair when the overlap shrinks; the new one refined against the window
   if (key_inliers_ == 0) key_inliers_ = f.inliers;
   const bool renew = f.inliers < p_.key_min_inlier_ratio * key_inliers_ ||
                      f.motion.T_prev_cur.translation().norm() > p_.key_max_distance ||
                      Eigen::AngleAxisd(f.motion.T_prev_cur.linear()).angle() > p_.key_max_angle;
   if (renew) {
-    Pose3 T_window_cur = key.T_window_cam * f.motion.T_prev_cur;
-    if (p_.window_keys > 1) {
-      refineNewKey(cur, matches, ids, f, T_window_cur);
-      if (f.refined) f.T_key_cur = keys_.back().T_window_cam.inverse() * T_window_cur;
-    }
-    f.T_prev_cur = T_key_prev_.inverse() * f.T_key_cur;
+    const Pose3 T_window_cur = key.T_window_cam * f.motion.T_prev_cur;  // (key is gone after makeKey)
+    PendingRefinement pending{std::move(matches), std::move(ids), f.motion.inliers, f.motion.rms};
     makeKey(cur, T_window_cur, true);
+    if (p_.window_keys > 1 && keys_.size() > 1) pending_ = std::move(pending);
     f.new_key = true;
   } else {
-    f.T_prev_cur = fit_step;
     T_key_prev_ = f.motion.T_prev_cur;
+    T_key_prev_pub_ = f.T_key_cur;
   }
-  last_motion_ = f.T_prev_cur;
   prev_ = std::move(cur);
   return finish();
 }
