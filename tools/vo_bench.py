@@ -124,9 +124,11 @@ def main():
         ms_med, ms_p95, ms_max = float(f[12]), float(f[14]), float(f[16])
         base = os.path.join(args.out, name)
         res = json.loads(subprocess.check_output(
-            [py, "-c", SCORE, base + "_gt.tum", base + "_vo.tum", base + "_vo_bridged.tum", base + "_wheel.tum"],
+            [py, "-c", SCORE, base + "_gt.tum", base + "_vo.tum", base + "_vo_bridged.tum", base + "_wheel.tum",
+             base + "_vo_laser.tum", base + "_laser.tum"],
             text=True))
         vo, vb, wh = res[base + "_vo.tum"], res[base + "_vo_bridged.tum"], res[base + "_wheel.tum"]
+        vl, lo = res[base + "_vo_laser.tum"], res[base + "_laser.tum"]
         rows.append(dict(name=name, world=world, dist=dist, pairs=pairs, keys=keys, untrusted=untrusted,
                          vo_t=100 * vo["t"], vo_r=vo["r"], vo_end=100 * vo["end"] / vo["length"],
                          vb_t=100 * vb["t"], vb_r=vb["r"], vb_end=100 * vb["end"] / vb["length"],
@@ -135,7 +137,11 @@ def main():
                          wh_st=100 * wh["seg_t"], wh_sr=wh["seg_r"], vo_er=vo["end_r"] / vo["length"],
                          vb_er=vb["end_r"] / vb["length"], wh_er=wh["end_r"] / wh["length"],
                          ms_med=ms_med, ms_p95=ms_p95, ms_max=ms_max,
-                         vb_len=vb["by_length"], wh_len=wh["by_length"],
+                         vb_len=vb["by_length"], wh_len=wh["by_length"], vl=vl, lo=lo,
+                         scans=int(f[20]), scans_matched=int(f[22]),
+                         budget_laser=json.loads(subprocess.check_output(
+                             [py, "-c", BUDGET, base + "_gt.tum", base + "_vo_laser.tum", base + "_timing.csv"],
+                             text=True)),
                          budget=json.loads(subprocess.check_output(
                              [py, "-c", BUDGET, base + "_gt.tum", base + "_vo_bridged.tum", base + "_timing.csv"],
                              text=True))))
@@ -199,6 +205,20 @@ def main():
                   "| %.4f |" % (r["name"], b["turns"]["error"], b["turns"]["turned"], b["turns"]["pairs"], b["straight"]["error"],
                                 b["straight"]["driven"], b["straight"]["pairs"], b["bridged"]["error"], b["bridged"]["turned"],
                                 b["bridged"]["driven"], b["bridged"]["pairs"], abs(own)))
+    md += ["", "VO+laser: the laser odometry bridges the untrusted pairs instead of the wheels (vs_nav_obstacles' "
+           "LaserOdometry: each scan matched point-to-line against a key scan, the match's heading and the wheels' "
+           "distance; the laser_odometry nodelet's /laser_odom as the VO nodelet's ~bridge_odom_topic, without the "
+           "bridge calibration). The laser odometry alone beside it, at its scans (10 Hz).", "",
+           "| run | scans matched | VO+laser drift % / deg/m (1 m) | segments 2-20 m % / deg/m | by length: "
+           + " / ".join("%g m" % L for L in lengths) + " | end % | end heading deg/m | bridged error | laser odometry "
+           "alone, segments % / deg/m |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        vl, lo, b = r["vl"], r["lo"], r["budget_laser"]["bridged"]
+        md.append("| %s | %d / %d | %.2f / %.3f | %.2f / %.4f | %s | %.2f | %.4f | %+.2f° over %.0f° (%d pairs) | %.2f / %.4f |" % (
+            r["name"], r["scans_matched"], r["scans"], 100 * vl["t"], vl["r"], 100 * vl["seg_t"], vl["seg_r"],
+            " / ".join("%.4f" % vl["by_length"]["%g" % L][1] if "%g" % L in vl["by_length"] else "-" for L in lengths),
+            100 * vl["end"] / vl["length"], vl["end_r"] / vl["length"], b["error"], b["turned"], b["pairs"],
+            100 * lo["seg_t"], lo["seg_r"]))
     md += ["", "Aim (issue 6): ≤ 1 % translation drift, ≤ 0.01 deg/m, ≤ 30 ms per pair. For scale: libviso2 2.44 % "
            "on KITTI at 50 ms, ORB-SLAM2 stereo 1.15 %.", "", "Wall time %.0f s." % (time.time() - t0)]
     open(os.path.join(args.out, "summary.md"), "w").write("\n".join(md) + "\n")

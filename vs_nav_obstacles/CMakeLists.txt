@@ -9,14 +9,14 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp nodelet pluginlib sensor_msgs geometry_msgs visualization_msgs tf2 tf2_ros rosbag vs_nav_msgs vs_nav_sim)
+  roscpp nodelet pluginlib sensor_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros rosbag vs_nav_msgs vs_nav_sim)
 find_package(Eigen3 REQUIRED)
 find_package(mrpt-obs REQUIRED)  # rawlog_to_scans only: real scans from Debian's mrpt-common
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES vs_nav_obstacles_core
-  CATKIN_DEPENDS roscpp nodelet sensor_msgs geometry_msgs visualization_msgs vs_nav_msgs
+  CATKIN_DEPENDS roscpp nodelet sensor_msgs nav_msgs geometry_msgs visualization_msgs vs_nav_msgs
 )
 
 # ---- ROS-free core -------------------------------------------------------------------
@@ -26,12 +26,13 @@ set(CORE_SOURCES
   src/core/chains.cpp
   src/core/bspline.cpp
   src/core/collision.cpp
-  src/core/pipeline.cpp)
+  src/core/pipeline.cpp
+  src/core/laser_odometry.cpp)
 add_library(vs_nav_obstacles_core ${CORE_SOURCES})
 target_include_directories(vs_nav_obstacles_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
 
 # ---- nodelet and offline tool ----------------------------------------------------------
-add_library(vs_nav_obstacles_nodelets src/ros/laser_obstacles_nodelet.cpp src/ros/conversions.cpp)
+add_library(vs_nav_obstacles_nodelets src/ros/laser_obstacles_nodelet.cpp src/ros/laser_odometry_nodelet.cpp src/ros/conversions.cpp)
 target_include_directories(vs_nav_obstacles_nodelets PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(vs_nav_obstacles_nodelets vs_nav_obstacles_core ${catkin_LIBRARIES})
 add_dependencies(vs_nav_obstacles_nodelets ${catkin_EXPORTED_TARGETS})
@@ -66,7 +67,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_chains.cpp
     test/test_bspline.cpp
     test/test_collision.cpp
-    test/test_pipeline.cpp)
+    test/test_pipeline.cpp
+    test/test_laser_odometry.cpp)
   target_link_libraries(test_obstacles_core vs_nav_obstacles_core)
 
   catkin_add_gtest(test_obstacles_ros test/main.cpp test/test_conversions.cpp test/test_offline.cpp src/ros/conversions.cpp)
@@ -77,6 +79,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_obstacles_ros ${catkin_EXPORTED_TARGETS})
 
   add_rostest(test/obstacles_sim.test)
+  add_rostest(test/laser_odometry_sim.test)
 
   # libFuzzer over the whole core pipeline, built with clang outside this (gcc) build
   # and run for a bounded time; writes its own JUnit result

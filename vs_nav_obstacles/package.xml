@@ -5,7 +5,8 @@
   <description>
     Laser obstacle modelling after W. Fu's thesis, chapter 2: scan -> clusters -> convex
     polygonal chains -> cubic B-splines, envelopes and collision prediction; the
-    LaserObstacles nodelet and an offline tool.
+    LaserObstacles nodelet and an offline tool; the LaserOdometry nodelet (the scans'
+    heading, the wheels' distance).
   </description>
   <maintainer email="dev@vs-nav.invalid">vs_nav developers</maintainer>
   <license>BSD-3-Clause</license>
@@ -15,6 +16,7 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>tf2</depend>

@@ -29,6 +29,8 @@
   <depend>libceres-dev</depend>
   <!-- tests and benchmarks render views and sequences with the simulator's core -->
   <build_depend>vs_nav_sim</build_depend>
+  <!-- bench_vo: the laser odometry as the bridge over untrusted pairs -->
+  <build_depend>vs_nav_obstacles</build_depend>
   <exec_depend>vs_nav_sim</exec_depend>
   <test_depend>rostest</test_depend>
 

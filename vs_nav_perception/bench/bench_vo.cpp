@@ -1,12 +1,14 @@
 // bench_vo OUT_DIR [--noise GREY] [--runs NAME,...] [--quality Q] [--key-ratio R] [--key-distance M]
 //          [--window PX] [--circle PX] [--per-bucket N] [--planar-height M] [--planar-tilt RAD]
-//          [--planar-lateral M] [--window-keys N]   (parameters other than the defaults, for tuning; 0 = that prior term off)
+//          [--planar-lateral M] [--window-keys N] [--window-iterations N]   (parameters other than the defaults, for tuning; 0 = that prior term off)
 // Stereo visual odometry on simulated runs of 20 m and more in the shipped worlds: the
 // simulator's core drives the robot round waypoints (on the ground truth), renders the
 // stereo pair at 15 Hz, integrates its drifting wheel odometry; the VO runs on every pair
 // on one core. Writes, per run, OUT_DIR/<run>_{gt,vo,vo_bridged,wheel}.tum (TUM: t tx ty tz
 // qx qy qz qw; vo: the last velocity held over untrusted pairs, then standstill; vo_bridged:
-// the wheel odometry's increments over them) and OUT_DIR/<run>_timing.csv (ms per pair,
+// the wheel odometry's increments over them; vo_laser: the laser odometry's (the scans'
+// heading, the wheels' distance; vs_nav_obstacles::LaserOdometry); laser: the laser odometry
+// alone, at its scans) and OUT_DIR/<run>_timing.csv (ms per pair,
 // reasons), and prints a line per run. The drift
 // figures (evo's RPE per metre) come from tools/vo_bench.py, which runs this.
 #include <algorithm>
@@ -14,11 +16,13 @@
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "vs_nav_obstacles/laser_odometry.h"
 #include "vs_nav_perception/stereo_odometry.h"
 #include "vs_nav_sim/camera.h"
 #include "vs_nav_sim/simulation.h"
@@ -79,8 +83,19 @@ Pose3 planar(const vs_nav_sim::Pose2D& p) {
 struct Sink : vs_nav_sim::SensorSink {
   vs_nav_sim::Simulation* sim = nullptr;
   StereoOdometry* vo = nullptr;
-  StereoTrajectory *traj = nullptr, *bridged = nullptr;  ///< held velocity, or the wheel odometry, over untrusted pairs
-  std::ofstream gt, est, est_bridged, wheel, timing;
+  StereoTrajectory *traj = nullptr, *bridged = nullptr, *bridged_laser = nullptr;  ///< held velocity, the wheel odometry, the laser odometry over untrusted pairs
+  vs_nav_obstacles::LaserOdometry* laser = nullptr;
+  vs_nav_obstacles::ScanInput scan;  ///< the laser's geometry; ranges filled per scan
+  std::ofstream gt, est, est_bridged, est_laser, wheel, laser_tum, timing;
+  int scans = 0, scans_matched = 0;
+  void onScan(std::int64_t t_ns, const std::vector<float>& ranges) override {
+    const auto& w = sim->odometry().pose();
+    scan.ranges = ranges;
+    const auto u = laser->addScan(scan, vs_nav_obstacles::Pose2D{w.x, w.y, w.theta});
+    ++scans;
+    scans_matched += u.matched;
+    writeTum(laser_tum, 1e-9 * static_cast<double>(t_ns), planar(vs_nav_sim::Pose2D{u.pose.x, u.pose.y, u.pose.theta}));
+  }
   std::vector<double> ms;
   int untrusted = 0, pairs = 0, keys = 0;
   void onStereo(std::int64_t t_ns, const cv::Mat& left, const cv::Mat& right) override {
@@ -88,6 +103,11 @@ struct Sink : vs_nav_sim::SensorSink {
     const StereoFrame f = vo->process(left, right, t);
     const auto& s = traj->add(f, t);
     writeTum(est_bridged, t, bridged->add(f, t, planar(sim->odometry().pose())).T_odom_base);
+    const auto& w = sim->odometry().pose();
+    const auto lp = laser->poseAt(vs_nav_obstacles::Pose2D{w.x, w.y, w.theta});
+    const std::optional<Pose3> laser_pose =
+        lp ? std::optional<Pose3>(planar(vs_nav_sim::Pose2D{lp->x, lp->y, lp->theta})) : std::nullopt;
+    writeTum(est_laser, t, bridged_laser->add(f, t, laser_pose).T_odom_base);
     ++pairs;
     untrusted += !f.trusted;
     keys += f.new_key;
@@ -125,6 +145,7 @@ int main(int argc, char** argv) {
     else if (a == "--planar-tilt" && i + 1 < argc) vp.planar_tilt_sigma = std::atof(argv[++i]);
     else if (a == "--planar-lateral" && i + 1 < argc) vp.planar_lateral_sigma = std::atof(argv[++i]);
     else if (a == "--window-keys" && i + 1 < argc) vp.window_keys = std::atoi(argv[++i]);
+    else if (a == "--window-iterations" && i + 1 < argc) vp.window_iterations = std::atoi(argv[++i]);
     else {
       std::fprintf(stderr, "bench_vo: unknown option %s\n", a.c_str());
       return 2;
@@ -138,7 +159,7 @@ int main(int argc, char** argv) {
     world.robot.start = run.start;
     vs_nav_sim::SimConfig config;
     config.camera.enabled = false;
-    config.laser.enabled = false;
+    config.laser.enabled = true;  // the laser odometry's scans
     config.stereo.noise_stddev = noise;
     vs_nav_sim::Simulation sim(world, config);
     StereoCamera cam;
@@ -153,7 +174,22 @@ int main(int argc, char** argv) {
     StereoOdometry vo(cam, vp, T_base_cam);
     StereoTrajectory traj(T_base_cam, StereoTrajectory::Params{});
     StereoTrajectory bridged(T_base_cam, StereoTrajectory::Params{});
+    // no bridge calibration: the laser odometry's turns have no scale error to learn, and its
+    // increments between scans (the wheels', corrected at each scan) would bias the fit
+    StereoTrajectory::Params laser_bridge;
+    laser_bridge.calibrate_wheel = false;
+    StereoTrajectory bridged_laser(T_base_cam, laser_bridge);
+    const auto& lm = config.laser.model;
+    vs_nav_obstacles::LaserOdometry laser(vs_nav_obstacles::LaserOdometryParams{},
+                                          vs_nav_obstacles::Pose2D{lm.mount.x, lm.mount.y, lm.mount.yaw});
     Sink sink;
+    sink.laser = &laser;
+    sink.bridged_laser = &bridged_laser;
+    sink.scan.angle_min = lm.angle_min;
+    sink.scan.angle_increment = lm.angle_increment;
+    sink.scan.angle_max = lm.angleMax();
+    sink.scan.range_min = lm.range_min;
+    sink.scan.range_max = lm.range_max;
     sink.sim = &sim;
     sink.vo = &vo;
     sink.traj = &traj;
@@ -161,8 +197,15 @@ int main(int argc, char** argv) {
     sink.gt.open(out + "/" + run.name + "_gt.tum");
     sink.est.open(out + "/" + run.name + "_vo.tum");
     sink.est_bridged.open(out + "/" + run.name + "_vo_bridged.tum");
+    sink.est_laser.open(out + "/" + run.name + "_vo_laser.tum");
+    sink.laser_tum.open(out + "/" + run.name + "_laser.tum");
     sink.wheel.open(out + "/" + run.name + "_wheel.tum");
     sink.timing.open(out + "/" + run.name + "_timing.csv");
+    if (!sink.gt || !sink.est || !sink.est_bridged || !sink.est_laser || !sink.laser_tum || !sink.wheel || !sink.timing) {
+      std::fprintf(stderr, "bench_vo: cannot write the files of %s in %s (does the directory exist?)\n", run.name.c_str(),
+                   out.c_str());
+      return 1;
+    }
     sink.timing << "t,ms,trusted,key_points,circle_matches,inliers,new_key,refined,window_keys,window_points,reason\n";
     // waypoints on the ground truth: turn in place towards the next one, then drive
     double distance = 0;
@@ -193,8 +236,9 @@ int main(int argc, char** argv) {
     std::vector<double> ms = sink.ms;
     std::sort(ms.begin(), ms.end());
     const auto pct = [&](double f) { return ms.empty() ? 0.0 : ms[static_cast<std::size_t>(f * (ms.size() - 1))]; };
-    std::printf("%s %s %.2f m %d pairs %d keys %d untrusted ms median %.2f p95 %.2f max %.2f noise %.1f\n", run.name.c_str(),
-                run.world.c_str(), distance, sink.pairs, sink.keys, sink.untrusted, pct(0.5), pct(0.95), pct(1.0), noise);
+    std::printf("%s %s %.2f m %d pairs %d keys %d untrusted ms median %.2f p95 %.2f max %.2f noise %.1f scans %d matched %d\n",
+                run.name.c_str(), run.world.c_str(), distance, sink.pairs, sink.keys, sink.untrusted, pct(0.5), pct(0.95),
+                pct(1.0), noise, sink.scans, sink.scans_matched);
     std::fflush(stdout);
   }
   return 0;

@@ -12,6 +12,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "conversions.h"
+#include "ros_helpers.h"
 
 namespace vs_nav_obstacles {
 
@@ -21,15 +22,8 @@ class LaserObstaclesNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     ExtractorParams p;
-    std::ostringstream err;
-    auto num = [&](const char* name, double& v) {
-      if (!pnh.hasParam(name)) return;
-      double d;
-      int i;
-      if (pnh.getParam(name, d)) v = d;
-      else if (pnh.getParam(name, i)) v = i;
-      else err << "~" << name << " must be a number; ";
-    };
+    ParamReader r(pnh);
+    auto num = [&](const char* name, double& v) { r.num(name, v); };
     num("isolated_jump", p.isolated_jump);
     num("sef_threshold", p.sef_threshold);
     double min_points = p.min_cluster_points;
@@ -50,7 +44,7 @@ class LaserObstaclesNodelet : public nodelet::Nodelet {
     style_.curve_samples = static_cast<int>(samples);
     pnh.param<std::string>("base_frame", base_frame_, "base_link");
     num("transform_timeout", tf_timeout_);
-    std::string errors = err.str() + validate(p);
+    std::string errors = r.errors() + validate(p);
     if (!(style_.d0 > 0) || !(style_.d_plus > style_.d0)) errors += "need 0 < envelope/d0 < envelope/d_plus; ";
     if (style_.curve_samples < 1 || style_.curve_samples > 100) errors += "curve_samples must be in 1..100; ";
     if (!(tf_timeout_ >= 0)) errors += "transform_timeout must be >= 0 s; ";
@@ -86,25 +80,8 @@ class LaserObstaclesNodelet : public nodelet::Nodelet {
     if (markers_pub_.getNumSubscribers() > 0) markers_pub_.publish(toMarkers(ex, header, style_));
   }
 
-  /// The laser's pose in the base frame (static: looked up once and cached).
   bool laserPose(const sensor_msgs::LaserScan& scan, Pose2D& out) {
-    if (scan.header.frame_id == base_frame_) {
-      out = Pose2D{};
-      return true;
-    }
-    if (scan.header.frame_id == cached_frame_) {
-      out = cached_pose_;
-      return true;
-    }
-    try {
-      const auto T = tf_->lookupTransform(base_frame_, scan.header.frame_id, ros::Time(0), ros::Duration(tf_timeout_));
-      cached_pose_ = Pose2D{T.transform.translation.x, T.transform.translation.y, tf2::getYaw(T.transform.rotation)};
-      cached_frame_ = scan.header.frame_id;
-      out = cached_pose_;
-      return true;
-    } catch (const tf2::TransformException& e) {
-      return false;
-    }
+    return mount_.lookup(*tf_, base_frame_, scan, tf_timeout_, out);
   }
 
   void publishEmpty(const std_msgs::Header& header, const std::string& why) {
@@ -125,8 +102,7 @@ class LaserObstaclesNodelet : public nodelet::Nodelet {
   MarkerStyle style_;
   std::string base_frame_ = "base_link";
   double tf_timeout_ = 0.1;
-  std::string cached_frame_;
-  Pose2D cached_pose_;
+  LaserMount mount_;
 };
 
 }  // namespace vs_nav_obstacles

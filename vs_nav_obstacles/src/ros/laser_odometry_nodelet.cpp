@@ -1,0 +1,169 @@
+// vs_nav_obstacles/LaserOdometry: /scan + /odom (the wheels) -> /laser_odom: the scans'
+// heading, the wheels' distance (core: vs_nav_obstacles/laser_odometry.h). The stereo
+// odometry's bridge over pairs it cannot trust (its ~bridge_odom_topic). Each scan is
+// processed once the wheel odometry has passed its stamp (its pose there interpolated); every
+// wheel odometry message is republished moved onto the laser odometry. No tf (the odom ->
+// base_link tree stays the wheels'). Parameters, conversions and publishing only.
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <tf2/utils.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "conversions.h"
+#include "ros_helpers.h"
+#include "vs_nav_obstacles/laser_odometry.h"
+
+namespace vs_nav_obstacles {
+
+class LaserOdometryNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    LaserOdometryParams p;
+    ParamReader r(pnh);
+    auto num = [&](const char* name, double& v) { r.num(name, v); };
+    auto integer = [&](const char* name, int& v) { r.integer(name, v); };
+    num("match/max_correspondence", p.match.max_correspondence);
+    integer("match/max_iterations", p.match.max_iterations);
+    integer("match/search_beams", p.match.search_beams);
+    num("match/min_paired_fraction", p.match.min_paired_fraction);
+    integer("match/min_pairs", p.match.min_pairs);
+    num("match/max_rms", p.match.max_rms);
+    num("match/huber", p.match.huber);
+    num("key_max_angle", p.key_max_angle);
+    num("key_max_distance", p.key_max_distance);
+    num("max_heading_gap", p.max_heading_gap);
+    num("transform_timeout", tf_timeout_);
+    pnh.param<std::string>("base_frame", base_frame_, "base_link");
+    pnh.param<std::string>("odom_frame", odom_frame_, "laser_odom");
+    std::string errors = r.errors() + validate(p);
+    if (!(tf_timeout_ >= 0)) errors += "transform_timeout must be >= 0 s; ";
+    if (base_frame_.empty() || odom_frame_.empty()) errors += "base_frame and odom_frame must not be empty; ";
+    if (!errors.empty()) {
+      NODELET_FATAL("LaserOdometry: bad parameters, not started: %s", errors.c_str());
+      return;  // nothing subscribed: nothing published
+    }
+    params_ = p;
+    tf_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh);
+    pub_ = nh.advertise<nav_msgs::Odometry>("laser_odom", 20);
+    scan_sub_ = nh.subscribe("scan", 5, &LaserOdometryNodelet::onScan, this);
+    odom_sub_ = nh.subscribe("odom", 50, &LaserOdometryNodelet::onOdom, this);
+    NODELET_INFO("LaserOdometry: /scan + /odom -> /laser_odom (frame %s), keys every %.2f rad / %.2f m", odom_frame_.c_str(),
+                 p.key_max_angle, p.key_max_distance);
+  }
+
+  static Pose2D poseOf(const nav_msgs::Odometry& o) {
+    return Pose2D{o.pose.pose.position.x, o.pose.pose.position.y, tf2::getYaw(o.pose.pose.orientation)};
+  }
+
+  void onScan(const sensor_msgs::LaserScan::ConstPtr& scan) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string why;
+    const ScanInput in = toScanInput(*scan);
+    if (validateScan(in, &why) != ScanStatus::kOk) {
+      NODELET_WARN_THROTTLE(2.0, "LaserOdometry: scan refused: %s", why.c_str());
+      return;
+    }
+    if (pending_) NODELET_WARN_THROTTLE(2.0, "LaserOdometry: a scan dropped: no wheel odometry past its stamp yet");
+    pending_ = scan;
+    tryPending();
+  }
+
+  void onOdom(const nav_msgs::Odometry::ConstPtr& odom) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Pose2D w = poseOf(*odom);
+    if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.theta)) {
+      NODELET_WARN_THROTTLE(2.0, "LaserOdometry: non-finite wheel odometry ignored");
+      return;
+    }
+    if (!wheel_.empty() && odom->header.stamp < wheel_.back().first) {
+      NODELET_WARN("LaserOdometry: the wheel odometry went back in time (a reset, a bag looping): starting again");
+      wheel_.clear();
+      pending_.reset();
+      odometry_.reset();
+    }
+    wheel_.emplace_back(odom->header.stamp, w);
+    // (a Duration, not stamp - 2 s: a ros::Time before 0 throws)
+    while (wheel_.size() > 2 && (odom->header.stamp - wheel_[1].first).toSec() > 2.0) wheel_.pop_front();
+    tryPending();
+    if (!odometry_ || !odometry_->started()) return;
+    nav_msgs::Odometry out = *odom;
+    out.header.frame_id = odom_frame_;
+    out.child_frame_id = base_frame_;
+    const Pose2D f = *odometry_->poseAt(w);
+    out.pose.pose.position.x = f.x;
+    out.pose.pose.position.y = f.y;
+    out.pose.pose.orientation.z = std::sin(f.theta / 2);
+    out.pose.pose.orientation.w = std::cos(f.theta / 2);
+    out.pose.pose.orientation.x = out.pose.pose.orientation.y = 0;
+    pub_.publish(out);  // the twist (base_link) is the wheels'
+  }
+
+  /// The pending scan, once the wheel odometry has passed its stamp (a newer scan replaces
+  /// it); dropped when it is older than the wheel poses held.
+  void tryPending() {
+    if (!pending_ || wheel_.empty()) return;
+    const ros::Time t = pending_->header.stamp;
+    if (wheel_.back().first < t) return;  // not yet
+    std::optional<Pose2D> at;
+    for (std::size_t i = 1; i < wheel_.size() && !at; ++i) {
+      if (wheel_[i].first < t) continue;
+      const double span = (wheel_[i].first - wheel_[i - 1].first).toSec();
+      const double s = span > 0 ? (t - wheel_[i - 1].first).toSec() / span : 1.0;
+      if (s >= 0 && s <= 1) at = interpolate(wheel_[i - 1].second, wheel_[i].second, s);
+    }
+    if (!at && wheel_.front().first == t) at = wheel_.front().second;
+    const auto scan = pending_;
+    pending_.reset();
+    if (!at) {
+      NODELET_WARN_THROTTLE(2.0, "LaserOdometry: a scan older than the wheel odometry held: dropped");
+      return;
+    }
+    Pose2D laser;
+    if (!mount_.lookup(*tf_, base_frame_, *scan, tf_timeout_, laser)) {
+      NODELET_WARN_THROTTLE(2.0, "LaserOdometry: no transform from '%s' to '%s': scan dropped", scan->header.frame_id.c_str(),
+                            base_frame_.c_str());
+      return;
+    }
+    if (!odometry_) {
+      try {
+        odometry_.emplace(params_, laser);
+      } catch (const std::invalid_argument& e) {
+        NODELET_ERROR_THROTTLE(2.0, "LaserOdometry: %s: scan dropped", e.what());
+        return;
+      }
+    }
+    const LaserOdometry::Update u = odometry_->addScan(toScanInput(*scan), *at);
+    if (!u.matched && odometry_->started() && !u.reason.empty() && u.reason.find("first scan") == std::string::npos)
+      NODELET_WARN_THROTTLE(2.0, "LaserOdometry: %s", u.reason.c_str());
+  }
+
+  std::mutex mutex_;
+  LaserOdometryParams params_;
+  std::optional<LaserOdometry> odometry_;  ///< made at the first scan (the laser's mount from tf)
+  std::deque<std::pair<ros::Time, Pose2D>> wheel_;  ///< the wheel odometry's last 2 s
+  sensor_msgs::LaserScan::ConstPtr pending_;
+  std::unique_ptr<tf2_ros::Buffer> tf_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  LaserMount mount_;
+  ros::Publisher pub_;
+  ros::Subscriber scan_sub_, odom_sub_;
+  std::string base_frame_ = "base_link", odom_frame_ = "laser_odom";
+  double tf_timeout_ = 0.1;
+};
+
+}  // namespace vs_nav_obstacles
+
+PLUGINLIB_EXPORT_CLASS(vs_nav_obstacles::LaserOdometryNodelet, nodelet::Nodelet)
