@@ -107,8 +107,9 @@ if common:
             "`./vsnav bench nav --runs 3 --launch-arg stereo:=false --out results/nav_wheel_est` and `./vsnav bench nav "
             "--runs 3 --out results/nav_stereo` (stereo:=true, the default; same seeds). While the poster is out of view the tracker "
             "estimates it from the motion since its last tracked frame, (3.31); the estimate's corners are compared "
-            "with the re-detection's on the same frame (px, mean over the 4 corners). Latency: both ran while the "
-            "host was about 1.6× slower than for the 80 runs above (bench_vo, same code: 7.6 → 12.1 ms per pair).", "",
+            "with the re-detection's on the same frame (px, mean over the 4 corners). The wheel-odometry runs "
+            "are from an earlier build (before the VO's windowed refinement, which their path does not use), "
+            "run while the host was about 1.6× slower (their latency).", "",
             "| motion source | runs | success | collisions | losses / recovered | estimates scored | estimate vs "
             "re-detection median (px) | p90 (px) | final error median (cm / deg) | latency median (ms) |",
             "|---|---|---|---|---|---|---|---|---|---|"]
@@ -128,8 +129,7 @@ if common:
     st = os.path.join(ROOT, "results", "nav_stereo", "summary.md")
     if os.path.exists(st):
         out += ["### The stereo default over all its runs in results/nav_stereo", "",
-                "(runs 3-4 of each scenario added with `./vsnav bench nav --runs 5 --out results/nav_stereo --only "
-                "SCENARIO:3 --only SCENARIO:4 ...`)", open(st).read().split("\n", 1)[1]]
+                open(st).read().split("\n", 1)[1]]
 vo = os.path.join(ROOT, "results", "vo", "summary.md")
 if os.path.exists(vo):
     text = open(vo).read().split("\n", 1)[1]

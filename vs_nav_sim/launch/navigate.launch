@@ -20,9 +20,9 @@
   <arg name="target_height" default="0.735"/>  <!-- m -->
   <!-- stereo:=true (the default) renders the stereo pair (two renders at 15 Hz) and runs
        StereoOdometry in the manager; the tracker estimates the lost poster from vo/odom (the
-       thesis's motion source, §3.5.5.2: wheel-bridged VO 0.32 % / 0.078 deg/m against the
+       thesis's motion source, §3.5.5.2: wheel-bridged VO 0.36 % / 0.078 deg/m against the
        wheel odometry's 1.22 % / 0.64 deg/m, vs_nav_perception/README.md; in the scenario
-       benchmark the estimate met the re-detection within 4.2 px median against 5.6 px from
+       benchmark the estimate met the re-detection within 2.9 px median against 5.6 px from
        the wheel odometry, 24/24 runs either way, docs/results.md). stereo:=false: the wheel
        odometry (odom_topic) and no stereo rendering, for a lighter machine -->
   <arg name="stereo" default="true"/>
