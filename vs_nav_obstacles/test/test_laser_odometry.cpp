@@ -202,3 +202,16 @@ TEST(LaserOdometry, RejectsBadParameters) {
   EXPECT_THROW(LaserOdometry(LaserOdometryParams{}, Pose2D{NAN, 0, 0}), std::invalid_argument);
   EXPECT_FALSE(LaserOdometry(LaserOdometryParams{}, kMount).poseAt(Pose2D{}).has_value());
 }
+
+TEST(LaserOdometry, WheelPoseAtAScanStamp) {
+  const std::deque<StampedPose> poses{{1.0, {0, 0, 3.1}}, {1.02, {0.02, 0, -3.1}}, {1.04, {0.04, 0.01, -3.0}}};
+  const auto mid = poseAtStamp(poses, 1.01);
+  ASSERT_TRUE(mid.has_value());
+  EXPECT_NEAR(mid->x, 0.01, 1e-12);
+  EXPECT_NEAR(std::abs(mid->theta), M_PI, 1e-9);  // across ±pi the short way
+  EXPECT_NEAR(poseAtStamp(poses, 1.04)->y, 0.01, 1e-12);
+  EXPECT_NEAR(poseAtStamp(poses, 1.0)->theta, 3.1, 1e-12);
+  EXPECT_FALSE(poseAtStamp(poses, 0.99).has_value());
+  EXPECT_FALSE(poseAtStamp(poses, 1.05).has_value());
+  EXPECT_FALSE(poseAtStamp({}, 1.0).has_value());
+}

@@ -10,6 +10,7 @@
 // the bridge the stereo odometry uses over pairs it cannot trust (a blank wall, §B.6).
 #pragma once
 
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,7 +44,9 @@ struct MatchScan {
   int beams = 0;
 };
 
-/// The valid readings of `s` (validated: kOk or an empty result).
+/// The valid readings of `s` (validated: kOk or an empty result), by `converter` (its beam
+/// directions cached while the geometry stays).
+MatchScan matchScanOf(const ScanInput& s, ScanConverter& converter);
 MatchScan matchScanOf(const ScanInput& s);
 
 struct ScanMatch {
@@ -93,6 +96,7 @@ class LaserOdometry {
  private:
   LaserOdometryParams p_;
   Pose2D laser_in_base_;
+  ScanConverter converter_;
   bool started_ = false;
   MatchScan key_;
   Pose2D key_pose_;      ///< fused pose at the key scan
@@ -108,5 +112,13 @@ Pose2D inverse(const Pose2D& a);
 Pose2D between(const Pose2D& a, const Pose2D& b);
 /// The pose a fraction s in [0, 1] of the way from a to b (positions linearly, the heading on the short way).
 Pose2D interpolate(const Pose2D& a, const Pose2D& b, double s);
+
+struct StampedPose {
+  double t = 0.0;  ///< s
+  Pose2D pose;
+};
+/// The pose at `t` from poses in time order: interpolated between the two around it, or one
+/// stamped exactly t; std::nullopt outside them.
+std::optional<Pose2D> poseAtStamp(const std::deque<StampedPose>& poses, double t);
 
 }  // namespace vs_nav_obstacles

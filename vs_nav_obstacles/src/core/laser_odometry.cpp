@@ -26,6 +26,17 @@ Pose2D interpolate(const Pose2D& a, const Pose2D& b, double s) {
   return Pose2D{a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), wrapAngle(a.theta + s * wrapAngle(b.theta - a.theta))};
 }
 
+std::optional<Pose2D> poseAtStamp(const std::deque<StampedPose>& poses, double t) {
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (poses[i].t < t) continue;
+    if (poses[i].t == t) return poses[i].pose;
+    if (i == 0) return std::nullopt;  // before the first
+    const StampedPose &a = poses[i - 1], &b = poses[i];
+    return interpolate(a.pose, b.pose, (t - a.t) / (b.t - a.t));
+  }
+  return std::nullopt;  // after the last
+}
+
 std::string validate(const ScanMatchParams& p) {
   std::ostringstream e;
   if (!(p.max_correspondence > 0)) e << "match/max_correspondence must be > 0 m; ";
@@ -46,20 +57,24 @@ std::string validate(const LaserOdometryParams& p) {
   return e;
 }
 
-MatchScan matchScanOf(const ScanInput& s) {
+MatchScan matchScanOf(const ScanInput& s, ScanConverter& converter) {
   MatchScan m;
   if (validateScan(s, nullptr) != ScanStatus::kOk) return m;
   m.angle_min = s.angle_min;
   m.angle_increment = s.angle_increment;
   m.beams = static_cast<int>(s.ranges.size());
-  for (std::size_t i = 0; i < s.ranges.size(); ++i) {
-    const float r = s.ranges[i];
-    if (!(std::isfinite(r) && r >= s.range_min && r <= s.range_max)) continue;
-    const double a = s.angle_min + static_cast<double>(i) * s.angle_increment;
-    m.points.emplace_back(r * std::cos(a), r * std::sin(a));  // (2.1)
-    m.beam.push_back(static_cast<int>(i));
+  std::vector<ScanPoint> points;
+  converter.convert(s, Pose2D{}, points);  // (2.1), in the laser frame
+  for (const ScanPoint& q : points) {
+    m.points.push_back(q.laser.cast<double>());
+    m.beam.push_back(q.beam);
   }
   return m;
+}
+
+MatchScan matchScanOf(const ScanInput& s) {
+  ScanConverter converter;
+  return matchScanOf(s, converter);
 }
 
 namespace {
@@ -224,7 +239,7 @@ void LaserOdometry::reset() {
 
 LaserOdometry::Update LaserOdometry::addScan(const ScanInput& scan, const Pose2D& wheel) {
   Update u;
-  MatchScan cur = matchScanOf(scan);
+  MatchScan cur = matchScanOf(scan, converter_);
   if (!started_) {
     started_ = true;
     key_ = std::move(cur);
@@ -248,9 +263,8 @@ LaserOdometry::Update LaserOdometry::addScan(const ScanInput& scan, const Pose2D
   if (u.match.ok) {
     // the match's rotation, the wheels' translation
     u.matched = true;
-    const double c = std::cos(last_pose_.theta), s = std::sin(last_pose_.theta);
-    u.pose = Pose2D{last_pose_.x + c * step.x - s * step.y, last_pose_.y + s * step.x + c * step.y,
-                    wrapAngle(key_pose_.theta + u.match.T_key_cur.theta)};
+    u.pose = compose(last_pose_, step);
+    u.pose.theta = wrapAngle(key_pose_.theta + u.match.T_key_cur.theta);
     T_key_last_ = u.match.T_key_cur;
   } else {
     u.pose = compose(last_pose_, step);

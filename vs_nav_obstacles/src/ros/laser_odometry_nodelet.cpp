@@ -70,12 +70,6 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
 
   void onScan(const sensor_msgs::LaserScan::ConstPtr& scan) {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::string why;
-    const ScanInput in = toScanInput(*scan);
-    if (validateScan(in, &why) != ScanStatus::kOk) {
-      NODELET_WARN_THROTTLE(2.0, "LaserOdometry: scan refused: %s", why.c_str());
-      return;
-    }
     if (pending_) NODELET_WARN_THROTTLE(2.0, "LaserOdometry: a scan dropped: no wheel odometry past its stamp yet");
     pending_ = scan;
     tryPending();
@@ -88,15 +82,15 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
       NODELET_WARN_THROTTLE(2.0, "LaserOdometry: non-finite wheel odometry ignored");
       return;
     }
-    if (!wheel_.empty() && odom->header.stamp < wheel_.back().first) {
+    const double stamp = odom->header.stamp.toSec();
+    if (!wheel_.empty() && stamp < wheel_.back().t) {
       NODELET_WARN("LaserOdometry: the wheel odometry went back in time (a reset, a bag looping): starting again");
       wheel_.clear();
       pending_.reset();
       odometry_.reset();
     }
-    wheel_.emplace_back(odom->header.stamp, w);
-    // (a Duration, not stamp - 2 s: a ros::Time before 0 throws)
-    while (wheel_.size() > 2 && (odom->header.stamp - wheel_[1].first).toSec() > 2.0) wheel_.pop_front();
+    wheel_.push_back(StampedPose{stamp, w});
+    while (wheel_.size() > 2 && stamp - wheel_[1].t > 2.0) wheel_.pop_front();
     tryPending();
     if (!odometry_ || !odometry_->started()) return;
     nav_msgs::Odometry out = *odom;
@@ -115,18 +109,17 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
   /// it); dropped when it is older than the wheel poses held.
   void tryPending() {
     if (!pending_ || wheel_.empty()) return;
-    const ros::Time t = pending_->header.stamp;
-    if (wheel_.back().first < t) return;  // not yet
-    std::optional<Pose2D> at;
-    for (std::size_t i = 1; i < wheel_.size() && !at; ++i) {
-      if (wheel_[i].first < t) continue;
-      const double span = (wheel_[i].first - wheel_[i - 1].first).toSec();
-      const double s = span > 0 ? (t - wheel_[i - 1].first).toSec() / span : 1.0;
-      if (s >= 0 && s <= 1) at = interpolate(wheel_[i - 1].second, wheel_[i].second, s);
-    }
-    if (!at && wheel_.front().first == t) at = wheel_.front().second;
+    const double t = pending_->header.stamp.toSec();
+    if (wheel_.back().t < t) return;  // not yet
+    const std::optional<Pose2D> at = poseAtStamp(wheel_, t);
     const auto scan = pending_;
     pending_.reset();
+    std::string why;
+    const ScanInput in = toScanInput(*scan);
+    if (validateScan(in, &why) != ScanStatus::kOk) {
+      NODELET_WARN_THROTTLE(2.0, "LaserOdometry: scan refused: %s", why.c_str());
+      return;
+    }
     if (!at) {
       NODELET_WARN_THROTTLE(2.0, "LaserOdometry: a scan older than the wheel odometry held: dropped");
       return;
@@ -145,15 +138,15 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
         return;
       }
     }
-    const LaserOdometry::Update u = odometry_->addScan(toScanInput(*scan), *at);
-    if (!u.matched && odometry_->started() && !u.reason.empty() && u.reason.find("first scan") == std::string::npos)
+    const LaserOdometry::Update u = odometry_->addScan(in, *at);
+    if (!u.matched && !u.match.reason.empty())  // (the first scan tries no match)
       NODELET_WARN_THROTTLE(2.0, "LaserOdometry: %s", u.reason.c_str());
   }
 
   std::mutex mutex_;
   LaserOdometryParams params_;
   std::optional<LaserOdometry> odometry_;  ///< made at the first scan (the laser's mount from tf)
-  std::deque<std::pair<ros::Time, Pose2D>> wheel_;  ///< the wheel odometry's last 2 s
+  std::deque<StampedPose> wheel_;  ///< the wheel odometry's last 2 s
   sensor_msgs::LaserScan::ConstPtr pending_;
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
