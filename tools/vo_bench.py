@@ -6,7 +6,7 @@ every stereo pair, one core) and scores its trajectory and the wheel odometry's 
 runs with evo (PyPI; installed into .build/venv on first use): translational drift = evo's
 RPE of the translation over 1 m steps, in % of the metre; rotational drift = RPE of the
 rotation angle over 1 m steps, deg/m; both the mean over all steps; and KITTI-style over
-every segment of 2, 5, 10 and 20 m (its error over its length; by length, up to 50 m on the
+every segment of 2, 5, 10 and 20 m (its error over its length; by length, up to 80 m on the
 long run). Also the end-point
 error in % of the distance and the ms per stereo pair. Writes DIR/summary.md (default
 results/vo/) beside the TUM files, which evo's command-line tools read as they are
@@ -60,7 +60,7 @@ for name in sys.argv[2:]:
     # KITTI-style: every segment of 2, 5, 10 and 20 m that fits the run, its error over its length
     seg_t, seg_r = [], []
     r["by_length"] = {}
-    for L in (2.0, 5.0, 10.0, 20.0, 50.0):
+    for L in (2.0, 5.0, 10.0, 20.0, 50.0, 80.0, 100.0, 150.0):
         if L > 0.8 * ref.path_length:
             continue
         e = []
@@ -107,7 +107,10 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "vo"))
     ap.add_argument("--noise", type=float, default=1.0, help="stereo pixel noise, grey levels (default 1)")
     ap.add_argument("--runs", default="room_loop,corridor_return,room_long",
-                    help="comma-separated run names (default: all three; room_long is the room six times round, 101 m)")
+                    help="comma-separated run names (default: all three; room_long is the room six times round, 101 m; "
+                         "room_200, twelve times round for 100 and 150 m segments, only when named)")
+    ap.add_argument("--score-only", action="store_true",
+                    help="score the files of the last run in --out again (its bench_vo output, DIR/bench_vo.out)")
     ap.add_argument("extra", nargs="*", help="bench_vo options after --, e.g. -- --quality 0.01")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
@@ -115,7 +118,12 @@ def main():
     exe = os.path.join(ROOT, ".build", "devel", "lib", "vs_nav_perception", "bench_vo")
     cmd = [exe, args.out, "--noise", str(args.noise), "--runs", args.runs] + args.extra
     t0 = time.time()
-    lines = subprocess.check_output(cmd, text=True).strip().splitlines()
+    saved = os.path.join(args.out, "bench_vo.out")
+    if args.score_only:
+        lines = open(saved).read().strip().splitlines()
+    else:
+        lines = subprocess.check_output(cmd, text=True).strip().splitlines()
+        open(saved, "w").write("\n".join(lines) + "\n")
     rows = []
     import json
     for line in lines:
@@ -125,10 +133,10 @@ def main():
         base = os.path.join(args.out, name)
         res = json.loads(subprocess.check_output(
             [py, "-c", SCORE, base + "_gt.tum", base + "_vo.tum", base + "_vo_bridged.tum", base + "_wheel.tum",
-             base + "_vo_laser.tum", base + "_laser.tum"],
+             base + "_vo_laser.tum", base + "_laser.tum", base + "_vo_heading.tum"],
             text=True))
         vo, vb, wh = res[base + "_vo.tum"], res[base + "_vo_bridged.tum"], res[base + "_wheel.tum"]
-        vl, lo = res[base + "_vo_laser.tum"], res[base + "_laser.tum"]
+        vl, lo, vh = res[base + "_vo_laser.tum"], res[base + "_laser.tum"], res[base + "_vo_heading.tum"]
         rows.append(dict(name=name, world=world, dist=dist, pairs=pairs, keys=keys, untrusted=untrusted,
                          vo_t=100 * vo["t"], vo_r=vo["r"], vo_end=100 * vo["end"] / vo["length"],
                          vb_t=100 * vb["t"], vb_r=vb["r"], vb_end=100 * vb["end"] / vb["length"],
@@ -137,7 +145,8 @@ def main():
                          wh_st=100 * wh["seg_t"], wh_sr=wh["seg_r"], vo_er=vo["end_r"] / vo["length"],
                          vb_er=vb["end_r"] / vb["length"], wh_er=wh["end_r"] / wh["length"],
                          ms_med=ms_med, ms_p95=ms_p95, ms_max=ms_max,
-                         vb_len=vb["by_length"], wh_len=wh["by_length"], vl=vl, lo=lo,
+                         vb_len=vb["by_length"], wh_len=wh["by_length"], vl=vl, lo=lo, vh=vh,
+                         heading_aided=int(f[24]),
                          scans=int(f[20]), scans_matched=int(f[22]),
                          budget_laser=json.loads(subprocess.check_output(
                              [py, "-c", BUDGET, base + "_gt.tum", base + "_vo_laser.tum", base + "_timing.csv"],
@@ -150,7 +159,8 @@ def main():
           "levels) on runs in the shipped worlds; drift is evo's RPE over 1 m steps (mean), end = end-point error in %% "
           "of the distance (distance-weighted over the runs in the last row). VO: the last velocity held over untrusted "
           "pairs for hold_time, then standstill; VO+wheel: the wheel odometry's increments bridge them (the nodelet's "
-          "~bridge_odom_topic). ms per pair on one core (cv::setNumThreads(1))." % (time.strftime("%Y-%m-%d"), args.noise),
+          "~bridge_odom_topic). Both in 2-D mode (two_d_mode, the default: each step taken as its motion along the floor). "
+          "ms per pair on one core (cv::setNumThreads(1))." % (time.strftime("%Y-%m-%d"), args.noise),
           "",
           "| run | world | m | pairs | keys | untrusted | VO drift % | VO deg/m | VO end % | VO+wheel drift % "
           "| VO+wheel deg/m | VO+wheel end % | wheel drift % | wheel deg/m | wheel end % | ms median | ms p95 |",
@@ -160,7 +170,7 @@ def main():
                   "%(vo_end).2f | %(vb_t).2f | %(vb_r).3f | %(vb_end).2f | %(wh_t).2f | %(wh_r).3f | %(wh_end).2f | "
                   "%(ms_med).1f | %(ms_p95).1f |" % r)
     # the "all" rows: the two runs of 20-34 m (room_long repeats the room; it has its own row)
-    short = [r for r in rows if r["name"] != "room_long"]
+    short = [r for r in rows if r["name"] not in ("room_long", "room_200")]
     if short:
         md.append("| **all** (room_loop, corridor_return) | | %.1f | %d | %d | %d | %.2f | %.3f | %.2f | %.2f | %.3f | %.2f | %.2f | %.3f | %.2f | %.1f "
                   "| %.1f |" % (
@@ -219,6 +229,24 @@ def main():
             " / ".join("%.4f" % vl["by_length"]["%g" % L][1] if "%g" % L in vl["by_length"] else "-" for L in lengths),
             100 * vl["end"] / vl["length"], vl["end_r"] / vl["length"], b["error"], b["turned"], b["pairs"],
             100 * lo["seg_t"], lo["seg_r"]))
+    md += ["", "VO+wheel with the laser odometry's heading (the nodelet's ~heading_odom_topic: laser_odom): the pose "
+           "takes the laser odometry's heading (anchored at the start; plus the VO's turn since its fix; per pair "
+           "heading_gain of the way from the VO's turn to it) and the VO's translation steps, re-chained along it; the "
+           "wheels bridge the untrusted pairs as in VO+wheel. The navigate.launch configuration.", "",
+           "| run | pairs aided | drift % / deg/m (1 m) | segments 2-20 m % / deg/m | by length, deg/m: "
+           + " / ".join("%g m" % L for L in lengths) + " | end % | end heading deg/m |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        vh = r["vh"]
+        md.append("| %s | %d / %d | %.2f / %.3f | %.2f / %.4f | %s | %.2f | %.4f |" % (
+            r["name"], r["heading_aided"], r["pairs"], 100 * vh["t"], vh["r"], 100 * vh["seg_t"], vh["seg_r"],
+            " / ".join("%.4f" % vh["by_length"]["%g" % L][1] if "%g" % L in vh["by_length"] else "-" for L in lengths),
+            100 * vh["end"] / vh["length"], vh["end_r"] / vh["length"]))
+    if short:
+        getters = (lambda r: 100 * r["vh"]["t"], lambda r: r["vh"]["r"], lambda r: 100 * r["vh"]["seg_t"],
+                   lambda r: r["vh"]["seg_r"], lambda r: 100 * r["vh"]["end"] / r["vh"]["length"],
+                   lambda r: r["vh"]["end_r"] / r["vh"]["length"])
+        md.append("| **all** (room_loop, corridor_return) | | %.2f / %.3f | %.2f / %.4f | | %.2f | %.4f |" % tuple(
+            sum(g(r) * r["dist"] for r in short) / sum(r["dist"] for r in short) for g in getters))
     md += ["", "Aim (issue 6): ≤ 1 % translation drift, ≤ 0.01 deg/m, ≤ 30 ms per pair. For scale: libviso2 2.44 % "
            "on KITTI at 50 ms, ORB-SLAM2 stereo 1.15 %.", "", "Wall time %.0f s." % (time.time() - t0)]
     open(os.path.join(args.out, "summary.md"), "w").write("\n".join(md) + "\n")

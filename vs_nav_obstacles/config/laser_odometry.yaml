@@ -13,3 +13,5 @@ max_heading_gap: 0.1        # [rad] a match turning this much more or less than 
 base_frame: base_link
 odom_frame: laser_odom      # header.frame_id of /laser_odom (no tf is published)
 transform_timeout: 0.1      # [s] waiting for the laser's mount (tf base_frame <- scan frame)
+max_scan_age: 0.5           # [s] /laser_odom stops when the last scan processed is older (the laser stopped)
+publish_unmatched: false    # true: /laser_odom also over refused or missing scans (the wheels' heading carrying it; as a bridge)

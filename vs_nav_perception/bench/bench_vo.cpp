@@ -1,6 +1,9 @@
 // bench_vo OUT_DIR [--noise GREY] [--runs NAME,...] [--quality Q] [--key-ratio R] [--key-distance M]
 //          [--window PX] [--circle PX] [--per-bucket N] [--planar-height M] [--planar-tilt RAD]
 //          [--planar-lateral M] [--window-keys N] [--window-iterations N]   (parameters other than the defaults, for tuning; 0 = that prior term off)
+//          [--two-d-mode 0|1] [--heading-gain G]   (the trajectories' two_d_mode, default 1; heading_gain)
+//          [--laser-key-distance M] [--laser-key-angle RAD] [--laser-only]   (the laser odometry's key scans;
+//          --laser-only: no stereo pairs, the ground truth at the scans, for tuning the laser odometry)
 // Stereo visual odometry on simulated runs of 20 m and more in the shipped worlds: the
 // simulator's core drives the robot round waypoints (on the ground truth), renders the
 // stereo pair at 15 Hz, integrates its drifting wheel odometry; the VO runs on every pair
@@ -8,7 +11,8 @@
 // qx qy qz qw; vo: the last velocity held over untrusted pairs, then standstill; vo_bridged:
 // the wheel odometry's increments over them; vo_laser: the laser odometry's (the scans'
 // heading, the wheels' distance; vs_nav_obstacles::LaserOdometry); laser: the laser odometry
-// alone, at its scans) and OUT_DIR/<run>_timing.csv (ms per pair,
+// alone, at its scans; vo_heading: VO+wheel with the laser odometry's heading, the VO's
+// translation steps re-chained along it, as the nodelet's ~heading_odom_topic) and OUT_DIR/<run>_timing.csv (ms per pair,
 // reasons), and prints a line per run. The drift
 // figures (evo's RPE per metre) come from tools/vo_bench.py, which runs this.
 #include <algorithm>
@@ -64,6 +68,12 @@ std::vector<Run> runs() {
     for (const Waypoint w : {Waypoint{5.0, -2.0}, Waypoint{5.0, 1.6}, Waypoint{0.0, 1.6}, Waypoint{0.0, -2.0}})
       room_long.waypoints.push_back(w);
   r.push_back(room_long);
+  // twelve times round (202 m; only with --runs room_200): segments of 100 and 150 m, the
+  // shortest of KITTI's protocol
+  Run room_200 = room_long;
+  room_200.name = "room_200";
+  room_200.waypoints.insert(room_200.waypoints.end(), room_long.waypoints.begin(), room_long.waypoints.end());
+  r.push_back(room_200);
   return r;
 }
 
@@ -84,10 +94,12 @@ struct Sink : vs_nav_sim::SensorSink {
   vs_nav_sim::Simulation* sim = nullptr;
   StereoOdometry* vo = nullptr;
   StereoTrajectory *traj = nullptr, *bridged = nullptr, *bridged_laser = nullptr;  ///< held velocity, the wheel odometry, the laser odometry over untrusted pairs
+  StereoTrajectory* aided = nullptr;  ///< the wheel odometry over untrusted pairs, the laser odometry's heading
   vs_nav_obstacles::LaserOdometry* laser = nullptr;
   vs_nav_obstacles::ScanInput scan;  ///< the laser's geometry; ranges filled per scan
-  std::ofstream gt, est, est_bridged, est_laser, wheel, laser_tum, timing;
+  std::ofstream gt, est, est_bridged, est_laser, est_aided, wheel, laser_tum, timing;
   int scans = 0, scans_matched = 0;
+  bool laser_only = false;  ///< the ground truth at the scans (no stereo pairs)
   void onScan(std::int64_t t_ns, const std::vector<float>& ranges) override {
     const auto& w = sim->odometry().pose();
     scan.ranges = ranges;
@@ -95,9 +107,10 @@ struct Sink : vs_nav_sim::SensorSink {
     ++scans;
     scans_matched += u.matched;
     writeTum(laser_tum, 1e-9 * static_cast<double>(t_ns), planar(vs_nav_sim::Pose2D{u.pose.x, u.pose.y, u.pose.theta}));
+    if (laser_only) writeTum(gt, 1e-9 * static_cast<double>(t_ns), planar(sim->truePose()));
   }
   std::vector<double> ms;
-  int untrusted = 0, pairs = 0, keys = 0;
+  int untrusted = 0, pairs = 0, keys = 0, heading_aided = 0;
   void onStereo(std::int64_t t_ns, const cv::Mat& left, const cv::Mat& right) override {
     const double t = 1e-9 * static_cast<double>(t_ns);
     const StereoFrame f = vo->process(left, right, t);
@@ -108,6 +121,9 @@ struct Sink : vs_nav_sim::SensorSink {
     const std::optional<Pose3> laser_pose =
         lp ? std::optional<Pose3>(planar(vs_nav_sim::Pose2D{lp->x, lp->y, lp->theta})) : std::nullopt;
     writeTum(est_laser, t, bridged_laser->add(f, t, laser_pose).T_odom_base);
+    const auto& a = aided->add(f, t, planar(w), laser_pose ? std::optional<HeadingFix>(HeadingFix{t, *laser_pose}) : std::nullopt);
+    writeTum(est_aided, t, a.T_odom_base);
+    heading_aided += a.heading_aided;
     ++pairs;
     untrusted += !f.trusted;
     keys += f.new_key;
@@ -131,6 +147,9 @@ int main(int argc, char** argv) {
   double noise = 0.0;
   std::string only;
   StereoOdometryParams vp;
+  StereoTrajectory::Params tp;
+  vs_nav_obstacles::LaserOdometryParams lp;
+  bool laser_only = false;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--noise" && i + 1 < argc) noise = std::atof(argv[++i]);
@@ -146,6 +165,11 @@ int main(int argc, char** argv) {
     else if (a == "--planar-lateral" && i + 1 < argc) vp.planar_lateral_sigma = std::atof(argv[++i]);
     else if (a == "--window-keys" && i + 1 < argc) vp.window_keys = std::atoi(argv[++i]);
     else if (a == "--window-iterations" && i + 1 < argc) vp.window_iterations = std::atoi(argv[++i]);
+    else if (a == "--two-d-mode" && i + 1 < argc) tp.two_d_mode = std::atoi(argv[++i]) != 0;
+    else if (a == "--heading-gain" && i + 1 < argc) tp.heading_gain = std::atof(argv[++i]);
+    else if (a == "--laser-key-distance" && i + 1 < argc) lp.key_max_distance = std::atof(argv[++i]);
+    else if (a == "--laser-key-angle" && i + 1 < argc) lp.key_max_angle = std::atof(argv[++i]);
+    else if (a == "--laser-only") laser_only = true;
     else {
       std::fprintf(stderr, "bench_vo: unknown option %s\n", a.c_str());
       return 2;
@@ -154,13 +178,14 @@ int main(int argc, char** argv) {
   cv::setNumThreads(1);  // the figures are for one core
   for (const Run& run : runs()) {
     const bool listed = ("," + only + ",").find("," + run.name + ",") != std::string::npos;
-    if (only.empty() ? run.name == "room_long" : !listed) continue;
+    if (only.empty() ? (run.name == "room_long" || run.name == "room_200") : !listed) continue;
     vs_nav_sim::World world = vs_nav_sim::loadWorld(std::string(VS_NAV_SIM_WORLDS) + "/" + run.world);
     world.robot.start = run.start;
     vs_nav_sim::SimConfig config;
     config.camera.enabled = false;
     config.laser.enabled = true;  // the laser odometry's scans
     config.stereo.noise_stddev = noise;
+    config.stereo.enabled = !laser_only;
     vs_nav_sim::Simulation sim(world, config);
     StereoCamera cam;
     cam.fx = config.stereo.K.fx;
@@ -172,25 +197,28 @@ int main(int argc, char** argv) {
     cam.baseline = config.stereo.baseline;
     const Pose3 T_base_cam = vs_nav_sim::opticalInWorld({0, 0, 0}, config.stereo.mount);
     StereoOdometry vo(cam, vp, T_base_cam);
-    StereoTrajectory traj(T_base_cam, StereoTrajectory::Params{});
-    StereoTrajectory bridged(T_base_cam, StereoTrajectory::Params{});
+    StereoTrajectory traj(T_base_cam, tp);
+    StereoTrajectory bridged(T_base_cam, tp);
     // no bridge calibration: the laser odometry's turns have no scale error to learn, and its
     // increments between scans (the wheels', corrected at each scan) would bias the fit
-    StereoTrajectory::Params laser_bridge;
+    StereoTrajectory::Params laser_bridge = tp;
     laser_bridge.calibrate_wheel = false;
     StereoTrajectory bridged_laser(T_base_cam, laser_bridge);
     const auto& lm = config.laser.model;
-    vs_nav_obstacles::LaserOdometry laser(vs_nav_obstacles::LaserOdometryParams{},
+    vs_nav_obstacles::LaserOdometry laser(lp,
                                           vs_nav_obstacles::Pose2D{lm.mount.x, lm.mount.y, lm.mount.yaw});
     Sink sink;
     sink.laser = &laser;
     sink.bridged_laser = &bridged_laser;
+    StereoTrajectory aided(T_base_cam, tp);
+    sink.aided = &aided;
     sink.scan.angle_min = lm.angle_min;
     sink.scan.angle_increment = lm.angle_increment;
     sink.scan.angle_max = lm.angleMax();
     sink.scan.range_min = lm.range_min;
     sink.scan.range_max = lm.range_max;
     sink.sim = &sim;
+    sink.laser_only = laser_only;
     sink.vo = &vo;
     sink.traj = &traj;
     sink.bridged = &bridged;
@@ -199,9 +227,10 @@ int main(int argc, char** argv) {
     sink.est_bridged.open(out + "/" + run.name + "_vo_bridged.tum");
     sink.est_laser.open(out + "/" + run.name + "_vo_laser.tum");
     sink.laser_tum.open(out + "/" + run.name + "_laser.tum");
+    sink.est_aided.open(out + "/" + run.name + "_vo_heading.tum");
     sink.wheel.open(out + "/" + run.name + "_wheel.tum");
     sink.timing.open(out + "/" + run.name + "_timing.csv");
-    if (!sink.gt || !sink.est || !sink.est_bridged || !sink.est_laser || !sink.laser_tum || !sink.wheel || !sink.timing) {
+    if (!sink.gt || !sink.est || !sink.est_bridged || !sink.est_laser || !sink.est_aided || !sink.laser_tum || !sink.wheel || !sink.timing) {
       std::fprintf(stderr, "bench_vo: cannot write the files of %s in %s (does the directory exist?)\n", run.name.c_str(),
                    out.c_str());
       return 1;
@@ -212,7 +241,7 @@ int main(int argc, char** argv) {
     vs_nav_sim::Pose2D last = sim.truePose();
     std::size_t k = 0;
     std::int64_t t = 0;
-    while (k < run.waypoints.size() && t < static_cast<std::int64_t>(600e9)) {
+    while (k < run.waypoints.size() && t < static_cast<std::int64_t>(1800e9)) {  // 30 min of simulated time at most
       const auto p = sim.truePose();
       const double dx = run.waypoints[k].x - p.x, dy = run.waypoints[k].y - p.y;
       if (std::hypot(dx, dy) < 0.1) {
@@ -236,9 +265,9 @@ int main(int argc, char** argv) {
     std::vector<double> ms = sink.ms;
     std::sort(ms.begin(), ms.end());
     const auto pct = [&](double f) { return ms.empty() ? 0.0 : ms[static_cast<std::size_t>(f * (ms.size() - 1))]; };
-    std::printf("%s %s %.2f m %d pairs %d keys %d untrusted ms median %.2f p95 %.2f max %.2f noise %.1f scans %d matched %d\n",
+    std::printf("%s %s %.2f m %d pairs %d keys %d untrusted ms median %.2f p95 %.2f max %.2f noise %.1f scans %d matched %d heading_aided %d\n",
                 run.name.c_str(), run.world.c_str(), distance, sink.pairs, sink.keys, sink.untrusted, pct(0.5), pct(0.95),
-                pct(1.0), noise, sink.scans, sink.scans_matched);
+                pct(1.0), noise, sink.scans, sink.scans_matched, sink.heading_aided);
     std::fflush(stdout);
   }
   return 0;

@@ -12,6 +12,10 @@ bridge_calibration:         # the wheel odometry's systematic errors learnt from
   max_correction: 0.1       # [-, rad/m] |scale - 1| and |heading drift| at most
 hold_time: 0.5              # [s] without bridging, untrusted pairs carry the last velocity this long, then standstill is assumed
 velocity_noise: 0.1         # [m/s, rad/s per sqrt(s)] velocity uncertainty added while not trusted
+two_d_mode: true            # the robot on a flat floor: each VO step taken as its motion along the floor (z, roll, pitch stay 0)
+heading_odom_topic: ""      # a heading source's odometry (laser_odom: the laser odometry's scan-matched heading); "" = the VO's own
+heading_max_gap: 0.02       # [rad] a heading source's turn between two pairs this far from the VO's is not believed (re-anchored)
+heading_gain: 0.2           # [-] (0, 1] per pair the heading moves this share of the way to the source's (complementary filter; 1 = the source's)
 features:
   bucket_cols: 10           # [-] buckets across the image ...
   bucket_rows: 8            # [-] ... and down

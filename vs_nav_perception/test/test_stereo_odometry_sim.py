@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""StereoOdometry in the simulator: vo/odom against the ground truth, the offline tool on a
-bag of the same drive, a muted stereo pair, bad input to a second instance."""
+"""StereoOdometry in the simulator (with the laser odometry's heading, as navigate.launch runs
+it): vo/odom against the ground truth, the offline tool on a bag of the same drive (with and
+without the heading), a muted laser, a muted stereo pair, bad input to a second instance."""
 import math
 import os
 import subprocess
@@ -61,7 +62,8 @@ class StereoOdometryInSim(unittest.TestCase):
         self.lock = threading.Lock()  # rospy calls back from a thread per topic; rosbag is not thread-safe
         for topic, typ in (("/stereo/left/image_raw", Image), ("/stereo/right/image_raw", Image),
                            ("/stereo/left/camera_info", CameraInfo), ("/stereo/right/camera_info", CameraInfo),
-                           ("/odom", Odometry), ("/ground_truth/odom", Odometry), ("/tf_static", TFMessage)):
+                           ("/odom", Odometry), ("/ground_truth/odom", Odometry), ("/laser_odom", Odometry),
+                           ("/tf_static", TFMessage)):
             rospy.Subscriber(topic, typ, self.recorder(topic), queue_size=50)
 
     def recorder(self, topic):
@@ -122,6 +124,8 @@ class StereoOdometryInSim(unittest.TestCase):
         self.assertTrue(all(i.processing_ms > 0 for i in trusted))
         cov = end.pose.covariance
         self.assertTrue(cov[0] > 0 and cov[35] > 0, "covariance from the fits")
+        self.assertGreater(sum(i.heading_aided for i in trusted) / float(len(trusted)), 0.9, "the laser odometry's heading")
+        self.assertLess(abs(end.pose.pose.position.z), 1e-6, "two_d_mode: on the floor")
 
         # the offline tool on the same pairs: the same trajectory (the node may have dropped a pair)
         out = self.bag_path + ".tum"
@@ -140,10 +144,41 @@ class StereoOdometryInSim(unittest.TestCase):
         d_off = math.hypot(t_off[0], t_off[1])
         self.assertGreater(d_off, 1.5)
         self.assertLess(math.hypot(e_off[0] - t_off[0], e_off[1] - t_off[1]), 0.02 * d_off + 0.01, res.stdout)
+        # ... and with the laser odometry's heading from the bag, as the node had it
+        res = subprocess.run(["rosrun", "vs_nav_perception", "stereo_odometry_offline", "--bag", self.bag_path,
+                              "--out", out, "--heading-topic", "/laser_odom"], capture_output=True, text=True, timeout=240)
+        self.assertEqual(res.returncode, 0, res.stdout + res.stderr)
+        aided = [l for l in res.stdout.splitlines() if "pairs with the heading of /laser_odom" in l]
+        self.assertEqual(len(aided), 1, res.stdout)
+        n_aided, n_pairs = int(aided[0].split()[1]), int(aided[0].split()[3])
+        self.assertGreater(n_aided, 0.9 * n_pairs, res.stdout)
+        traj = read_tum(out)
+        e_off = relative(traj[0][1:], traj[-1][1:])
+        self.assertLess(math.hypot(e_off[0] - t_off[0], e_off[1] - t_off[1]), 0.02 * d_off + 0.01, res.stdout)
+        self.assertLess(abs(math.degrees(math.atan2(math.sin(e_off[2] - t_off[2]), math.cos(e_off[2] - t_off[2])))), 1.0)
 
-        # the stereo pair falls silent: nothing published
+        # the laser falls silent while driving: /laser_odom stops, the VO's own heading carries
+        # the pose without a jump; the laser back: its heading again
         rospy.wait_for_service("/simulator/set_sensor_enabled", 10)
         mute = rospy.ServiceProxy("/simulator/set_sensor_enabled", SetSensorEnabled)
+        self.assertTrue(mute("laser", False).success)
+        rospy.sleep(1.0)  # the laser odometry's max_scan_age
+        k0, n0 = len(self.vo), len(self.info)
+        self.drive(0.2, 0.3, 2.0)
+        muted = self.info[n0:]
+        self.assertGreater(len(muted), 15)
+        self.assertFalse(any(i.heading_aided for i in muted), "the heading source while the laser is muted")
+        self.assertTrue(mute("laser", True).success)
+        rospy.sleep(1.0)
+        n1 = len(self.info)
+        self.drive(0.2, -0.3, 2.0)
+        back = self.info[n1:]
+        self.assertGreater(sum(i.heading_aided for i in back), 0.8 * len(back), "the heading source back")
+        steps = [relative(planar(a), planar(b)) for a, b in zip(self.vo[k0:], self.vo[k0 + 1:])]
+        worst = max(max(math.hypot(s[0], s[1]) for s in steps), max(abs(s[2]) for s in steps))
+        self.assertLess(worst, 0.05, "a jump in vo/odom (m or rad per pair)")
+
+        # the stereo pair falls silent: nothing published
         self.assertTrue(mute("stereo", False).success)
         rospy.sleep(0.5)
         n = len(self.vo)

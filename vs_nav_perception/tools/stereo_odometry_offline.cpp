@@ -10,6 +10,8 @@
 //   --wheel FILE        also write /odom (--wheel-topic) in TUM
 //   --bridge-topic T    default /odom: untrusted pairs are bridged by this wheel odometry (as the
 //                       nodelet's ~bridge_odom_topic); "" = none (hold, then standstill)
+//   --heading-topic T   default "": the heading of this odometry (the laser odometry's /laser_odom) is
+//                       the trajectory's, as the nodelet's ~heading_odom_topic
 //   --info FILE         a CSV line per pair: stamp, trusted, key points, circles, inliers, rms, ms, reason
 #include <cstdio>
 #include <fstream>
@@ -40,7 +42,8 @@ int usage(const char* why) {
   std::fprintf(stderr,
                "stereo_odometry_offline: %s\n"
                "usage: stereo_odometry_offline --bag IN.bag --out TRAJ.tum [--left TOPIC] [--right TOPIC]\n"
-               "       [--base-frame F] [--ground-truth FILE [--gt-topic T]] [--wheel FILE [--wheel-topic T]] [--info FILE]\n",
+               "       [--base-frame F] [--ground-truth FILE [--gt-topic T]] [--wheel FILE [--wheel-topic T]] [--info FILE]\n"
+               "       [--bridge-topic T] [--heading-topic T]\n",
                why);
   return 2;
 }
@@ -63,6 +66,7 @@ int main(int argc, char** argv) {
   std::string bag_file, out_file, gt_file, wheel_file, info_file;
   std::string left_topic = "/stereo/left/image_raw", right_topic = "/stereo/right/image_raw";
   std::string gt_topic = "/ground_truth/odom", wheel_topic = "/odom", base_frame = "base_link", bridge_topic = "/odom";
+  std::string heading_topic;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (i + 1 >= argc) return usage(("'" + a + "' needs a value").c_str());
@@ -78,6 +82,7 @@ int main(int argc, char** argv) {
     else if (a == "--wheel-topic") wheel_topic = v;
     else if (a == "--info") info_file = v;
     else if (a == "--bridge-topic") bridge_topic = v;
+    else if (a == "--heading-topic") heading_topic = v;
     else return usage(("unknown option '" + a + "'").c_str());
   }
   if (bag_file.empty() || out_file.empty()) return usage("--bag and --out are required");
@@ -135,8 +140,8 @@ int main(int argc, char** argv) {
     info << "stamp,trusted,key_points,circle_matches,inliers,rms,ms,reason\n";
   }
   std::map<ros::Time, sensor_msgs::Image::ConstPtr> lefts, rights;
-  PoseHistory wheel_poses;
-  int pairs = 0, untrusted = 0, refused = 0;
+  PoseHistory wheel_poses, heading_poses;
+  int pairs = 0, untrusted = 0, refused = 0, heading_aided = 0;
   auto process = [&](const sensor_msgs::Image::ConstPtr& l, const sensor_msgs::Image::ConstPtr& r) {
     cv_bridge::CvImageConstPtr a, b;
     try {
@@ -153,7 +158,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "stereo_odometry_offline: pair at %.3f refused: %s\n", t, f.reason.c_str());
       return;
     }
-    const auto& s = traj.add(f, t, bridge_topic.empty() ? std::nullopt : wheel_poses.at(t));
+    std::optional<HeadingFix> fix;
+    if (!heading_topic.empty())
+      if (const auto h = heading_poses.stampedAt(t)) fix = HeadingFix{h->first, h->second};
+    const auto& s = traj.add(f, t, bridge_topic.empty() ? std::nullopt : wheel_poses.at(t), fix);
+    heading_aided += s.heading_aided;
     ++pairs;
     untrusted += !f.trusted;
     writeTum(out, t, s.T_odom_base);
@@ -168,7 +177,15 @@ int main(int argc, char** argv) {
   };
   std::vector<std::string> topics{left_topic, right_topic, gt_topic, wheel_topic};
   if (!bridge_topic.empty()) topics.push_back(bridge_topic);
+  if (!heading_topic.empty()) topics.push_back(heading_topic);
   for (const auto& m : rosbag::View(bag, rosbag::TopicQuery(topics))) {
+    if (!heading_topic.empty() && m.getTopic() == heading_topic) {
+      if (const auto o = m.instantiate<nav_msgs::Odometry>()) {
+        Eigen::Isometry3d T;
+        tf2::fromMsg(o->pose.pose, T);
+        heading_poses.add(o->header.stamp.toSec(), T);
+      }
+    }
     if (m.getTopic() == bridge_topic)
       if (const auto o = m.instantiate<nav_msgs::Odometry>()) {
         Eigen::Isometry3d T;
@@ -203,5 +220,8 @@ int main(int argc, char** argv) {
   }
   std::printf("stereo_odometry_offline: %d pairs (%d not trusted, %d refused, %zu unpaired images) -> %s\n", pairs,
               untrusted, refused, lefts.size() + rights.size(), out_file.c_str());
+  if (!heading_topic.empty())
+    std::printf("stereo_odometry_offline: %d of %d pairs with the heading of %s\n", heading_aided, pairs,
+                heading_topic.c_str());
   return pairs > 0 ? 0 : 1;
 }

@@ -20,12 +20,18 @@
   <arg name="target_height" default="0.735"/>  <!-- m -->
   <!-- stereo:=true (the default) renders the stereo pair (two renders at 15 Hz) and runs
        StereoOdometry in the manager; the tracker estimates the lost poster from vo/odom (the
-       thesis's motion source, §3.5.5.2: wheel-bridged VO 0.36 % / 0.078 deg/m against the
-       wheel odometry's 1.22 % / 0.64 deg/m, vs_nav_perception/README.md; in the scenario
-       benchmark the estimate met the re-detection within 2.9 px median against 5.6 px from
-       the wheel odometry, 24/24 runs either way, docs/results.md). stereo:=false: the wheel
+       thesis's motion source, §3.5.5.2: with the laser odometry's heading 0.17 % / 0.012 deg/m
+       over 2-20 m segments against the wheel odometry's 2.62 % / 0.62 deg/m,
+       vs_nav_perception/README.md; in the scenario benchmark the estimate met the
+       re-detection within 2.9 px median against 5.6 px from the wheel odometry, 24/24 runs
+       either way, docs/results.md). stereo:=false: the wheel
        odometry (odom_topic) and no stereo rendering, for a lighter machine -->
   <arg name="stereo" default="true"/>
+  <!-- laser_heading:=true (the default, with stereo) runs the laser odometry (vs_nav_obstacles'
+       LaserOdometry: /scan + /odom -> /laser_odom) and gives vo/odom its scan-matched heading
+       with the VO's translation (vs_nav_perception/README.md, "StereoOdometry"); false: the
+       VO's own heading -->
+  <arg name="laser_heading" default="true"/>
   <arg name="estimation_odom" default="$(eval 'vo/odom' if arg('stereo') else arg('odom_topic'))"/>
   <arg name="manager" default="vs_nav_manager"/>
   <arg name="bag" default="$(find vs_nav_sim)/../results/nav/navigate.bag"/>
@@ -48,6 +54,11 @@
     <arg name="odom_topic" value="$(arg estimation_odom)"/>
   </include>
   <include if="$(arg stereo)" file="$(find vs_nav_perception)/launch/stereo_odometry.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="start_manager" value="false"/>
+    <arg name="heading_odom_topic" value="$(eval 'laser_odom' if arg('laser_heading') else '')"/>
+  </include>
+  <include if="$(eval arg('stereo') and arg('laser_heading'))" file="$(find vs_nav_obstacles)/launch/laser_odometry.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="start_manager" value="false"/>
   </include>

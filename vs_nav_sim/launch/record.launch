@@ -12,7 +12,7 @@
   <node pkg="topic_tools" type="throttle" name="overlay_throttle"
         args="messages /target/overlay $(arg camera_rate) /target/overlay/throttled"/>
   <arg name="stereo_topics" value="/stereo/left/image_raw /stereo/right/image_raw /stereo/left/camera_info
-        /stereo/right/camera_info /vo/odom /vo/info" if="$(arg stereo)"/>
+        /stereo/right/camera_info /vo/odom /vo/info /laser_odom" if="$(arg stereo)"/>
   <arg name="stereo_topics" value="" unless="$(arg stereo)"/>
   <node pkg="vs_nav_sim" type="record_bag.sh" name="record" output="screen"
         args="$(arg bag) $(arg stereo_topics) /tf /tf_static /scan /odom /ground_truth/odom /ground_truth/path

@@ -2,8 +2,11 @@
 // heading, the wheels' distance (core: vs_nav_obstacles/laser_odometry.h). The stereo
 // odometry's bridge over pairs it cannot trust (its ~bridge_odom_topic). Each scan is
 // processed once the wheel odometry has passed its stamp (its pose there interpolated); every
-// wheel odometry message is republished moved onto the laser odometry. No tf (the odom ->
-// base_link tree stays the wheels'). Parameters, conversions and publishing only.
+// wheel odometry message is republished moved onto the laser odometry, while its heading is
+// the scans' (the last scan matched, at most ~max_scan_age old; with ~publish_unmatched also
+// over refused or missing scans, the wheels' heading carrying it). The stereo odometry's
+// heading source (its ~heading_odom_topic). No tf (the odom -> base_link tree stays the
+// wheels'). Parameters, conversions and publishing only.
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -45,10 +48,13 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
     num("key_max_distance", p.key_max_distance);
     num("max_heading_gap", p.max_heading_gap);
     num("transform_timeout", tf_timeout_);
+    num("max_scan_age", max_scan_age_);
+    pnh.param<bool>("publish_unmatched", publish_unmatched_, false);
     pnh.param<std::string>("base_frame", base_frame_, "base_link");
     pnh.param<std::string>("odom_frame", odom_frame_, "laser_odom");
     std::string errors = r.errors() + validate(p);
     if (!(tf_timeout_ >= 0)) errors += "transform_timeout must be >= 0 s; ";
+    if (!(max_scan_age_ > 0)) errors += "max_scan_age must be > 0 s; ";
     if (base_frame_.empty() || odom_frame_.empty()) errors += "base_frame and odom_frame must not be empty; ";
     if (!errors.empty()) {
       NODELET_FATAL("LaserOdometry: bad parameters, not started: %s", errors.c_str());
@@ -88,11 +94,22 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
       wheel_.clear();
       pending_.reset();
       odometry_.reset();
+      scan_matched_ = false;
+      last_scan_stamp_ = -1e9;
     }
     wheel_.push_back(StampedPose{stamp, w});
     while (wheel_.size() > 2 && stamp - wheel_[1].t > 2.0) wheel_.pop_front();
     tryPending();
     if (!odometry_ || !odometry_->started()) return;
+    if (!publish_unmatched_) {
+      // the scans' heading only: not over a refused scan, nor once the scans stop
+      const bool fresh = stamp - last_scan_stamp_ <= max_scan_age_;
+      if (!scan_matched_ || !fresh) {
+        NODELET_WARN_THROTTLE(5.0, "LaserOdometry: /laser_odom not published: %s",
+                              !scan_matched_ ? "the last scan was not matched" : "no scan for max_scan_age");
+        return;
+      }
+    }
     nav_msgs::Odometry out = *odom;
     out.header.frame_id = odom_frame_;
     out.child_frame_id = base_frame_;
@@ -138,7 +155,10 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
         return;
       }
     }
+    const bool first = !odometry_->started();
     const LaserOdometry::Update u = odometry_->addScan(in, *at);
+    scan_matched_ = u.matched || first;
+    last_scan_stamp_ = t;
     if (!u.matched && !u.match.reason.empty())  // (the first scan tries no match)
       NODELET_WARN_THROTTLE(2.0, "LaserOdometry: %s", u.reason.c_str());
   }
@@ -155,6 +175,10 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
   ros::Subscriber scan_sub_, odom_sub_;
   std::string base_frame_ = "base_link", odom_frame_ = "laser_odom";
   double tf_timeout_ = 0.1;
+  double max_scan_age_ = 0.5;     ///< s: /laser_odom stops when the last scan is older
+  bool publish_unmatched_ = false;
+  bool scan_matched_ = false;     ///< the last scan's heading came from its match (or it was the first)
+  double last_scan_stamp_ = -1e9;
 };
 
 }  // namespace vs_nav_obstacles

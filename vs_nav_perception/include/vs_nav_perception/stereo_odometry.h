@@ -13,6 +13,7 @@
 // over pairs the fit cannot be trusted on. No ROS.
 #pragma once
 
+#include <deque>
 #include <optional>
 #include <random>
 #include <string>
@@ -310,6 +311,9 @@ class PoseHistory {
   /// Interpolated between the poses around `t` (at most max_gap s apart), or the newest
   /// before `t` when it is at most max_extrapolation s older; else nothing.
   std::optional<Pose3> at(double t) const;
+  /// The same with the stamp the pose is for: `t` when interpolated, the newest pose's
+  /// stamp when that is held.
+  std::optional<std::pair<double, Pose3>> stampedAt(double t) const;
 
  private:
   double max_gap_, max_extrapolation_;
@@ -366,6 +370,12 @@ std::string validate(const WheelCalibrationParams& p);
 /// change `yaw` rad, the chord at half the heading change.
 Pose3 arcMotion(double distance, double yaw);
 
+/// base_link by a heading source (its own frame) at `stamp`, at or before a pair's.
+struct HeadingFix {
+  double stamp = 0.0;
+  Pose3 pose = Pose3::Identity();
+};
+
 /// The chain of camera motions as base_link poses in the VO's own odometry frame (the
 /// first pair's base_link), with velocities and covariances.
 class StereoTrajectory {
@@ -376,6 +386,19 @@ class StereoTrajectory {
     double bridge_noise = 0.05;    ///< 1σ error of a wheel-odometry increment bridging an untrusted pair, fraction of it
     bool calibrate_wheel = true;   ///< learn the wheel odometry's systematic errors from the trusted VO, correct bridges by them
     WheelCalibration::Params calibration;
+    /// rad: a heading source's turn between two pairs that differs from the VO's (or the
+    /// bridge's) by more is not believed: the heading goes on by the VO's turn and the
+    /// source is re-anchored (a reset, a jump, a source that fell back to a bad heading)
+    double heading_max_gap = 0.02;
+    /// (0, 1]: per pair, the heading moves this share of the way to the heading source's (a
+    /// complementary filter: the VO's turns over a few pairs, the source's beyond; 1 = the
+    /// source's as it is)
+    double heading_gain = 0.2;
+    /// the robot drives on a flat floor: each of the VO's steps is taken as the floor motion
+    /// it describes (its translation along the floor, its turn about the vertical), so the
+    /// pose keeps z, roll and pitch at 0 and their errors do not enter the heading (as
+    /// robot_localization's two_d_mode)
+    bool two_d_mode = true;
   };
   struct State {
     double stamp = 0.0;
@@ -386,6 +409,7 @@ class StereoTrajectory {
     bool trusted = false;                 ///< this update came from a trusted fit
     bool holding = false;                 ///< ... or from the held velocity
     bool bridged = false;                 ///< ... or from the wheel odometry's increment
+    bool heading_aided = false;           ///< the heading is the heading source's (else the VO's own turns since the last aided pair)
     std::string reason;
   };
 
@@ -396,7 +420,16 @@ class StereoTrajectory {
   /// known: an untrusted pair is bridged with the wheel odometry's motion since the previous
   /// pair's (both known), else the last velocity is held for hold_time, then standstill is
   /// assumed.
-  const State& add(const StereoFrame& f, double stamp, const std::optional<Pose3>& wheel_pose = std::nullopt);
+  /// `heading`: base_link by a heading source whose heading drifts less than the VO's (the
+  /// laser odometry's scan matching: vs_nav_obstacles' LaserOdometry), at `stamp` or shortly
+  /// before, when known. The pose then takes the source's heading (its turns since it was
+  /// anchored to the VO's frame), plus the VO's turn since the fix's stamp, and the VO's
+  /// translation steps re-chained along it; roll and pitch stay the VO's. Without a fix (or
+  /// where the source's turn since the last one disagrees with the VO's by more than
+  /// heading_max_gap) the VO's own turns carry the heading, and the source is anchored again
+  /// when it is back: the pose never jumps.
+  const State& add(const StereoFrame& f, double stamp, const std::optional<Pose3>& wheel_pose = std::nullopt,
+                   const std::optional<HeadingFix>& heading = std::nullopt);
   const State& state() const { return s_; }
   bool started() const { return started_; }
   const WheelCalibration& calibration() const { return calibration_; }
@@ -411,6 +444,15 @@ class StereoTrajectory {
   double last_trusted_ = -1e9;
   std::optional<Pose3> last_wheel_;     ///< the wheel odometry's pose at the previous pair
   WheelCalibration calibration_;
+  /// s_ from the VO's chain (vo_): its steps (on the floor in 2-D mode) after the last pose,
+  /// with the heading source's heading when there is one
+  void output(const Pose3& vo_before, const std::optional<HeadingFix>& heading, bool first);
+  /// The VO's heading (unwrapped) at `t`, interpolated over the last pairs
+  double voYawAt(double t) const;
+  State vo_;                            ///< the VO's own chain (s_ in 3-D and without the heading source)
+  std::deque<std::pair<double, double>> vo_yaws_;  ///< (stamp, the VO's unwrapped heading) of the last pairs
+  double heading_offset_ = 0.0;         ///< rad: the source's heading + this = the pose's heading at the fix
+  std::optional<std::pair<double, double>> last_fix_;  ///< (the VO's heading, the source's) at the last fix, while anchored
 };
 
 }  // namespace vs_nav_perception

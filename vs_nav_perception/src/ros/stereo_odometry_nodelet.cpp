@@ -5,7 +5,9 @@
 // ~odom_frame -> ~base_frame (off by default: base_frame usually has the wheel odometry's
 // parent already). Pairs the fit cannot be trusted on are bridged by the wheel odometry on
 // ~bridge_odom_topic when it is there, else the last velocity is held for ~hold_time, then
-// standstill is assumed. The maths is in the core (vs_nav_perception/stereo_odometry.h).
+// standstill is assumed. With ~heading_odom_topic (the laser odometry's laser_odom), the
+// pose takes that source's heading and the VO's translation steps along it. The maths is in
+// the core (vs_nav_perception/stereo_odometry.h).
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -76,6 +78,10 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     cal.min_distance = r.num("bridge_calibration/min_distance", cal.min_distance);
     cal.max_correction = r.num("bridge_calibration/max_correction", cal.max_correction);
     bridge_topic_ = r.str("bridge_odom_topic", "odom");
+    heading_topic_ = r.str("heading_odom_topic", "");
+    traj_params_.heading_max_gap = r.num("heading_max_gap", traj_params_.heading_max_gap);
+    traj_params_.heading_gain = r.num("heading_gain", traj_params_.heading_gain);
+    traj_params_.two_d_mode = r.flag("two_d_mode", traj_params_.two_d_mode);
     odom_frame_ = r.str("odom_frame", "vo_odom");
     base_frame_ = r.str("base_frame", "base_link");
     publish_tf_ = r.flag("publish_tf", false);
@@ -83,6 +89,10 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     if (!(traj_params_.hold_time >= 0)) errors += "~hold_time must be >= 0 s; ";
     if (!(traj_params_.velocity_noise >= 0)) errors += "~velocity_noise must be >= 0 m/s; ";
     if (!(traj_params_.bridge_noise >= 0)) errors += "~bridge_noise must be >= 0; ";
+    if (!(traj_params_.heading_max_gap > 0)) errors += "~heading_max_gap must be > 0 rad; ";
+    if (!(traj_params_.heading_gain > 0 && traj_params_.heading_gain <= 1)) errors += "~heading_gain must be in (0, 1]; ";
+    if (!heading_topic_.empty() && heading_topic_ == bridge_topic_)
+      errors += "~heading_odom_topic must differ from ~bridge_odom_topic (the wheel odometry's heading is what it corrects); ";
     if (odom_frame_.empty() || base_frame_.empty()) errors += "~odom_frame and ~base_frame must not be empty; ";
     if (!errors.empty()) {
       NODELET_FATAL("StereoOdometry: bad parameters, not started: %s", errors.c_str());
@@ -99,9 +109,14 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     left_sub_ = nh.subscribe("stereo/left/image_raw", 3, &StereoOdometryNodelet::onLeft, this);
     right_sub_ = nh.subscribe("stereo/right/image_raw", 3, &StereoOdometryNodelet::onRight, this);
     if (!bridge_topic_.empty()) odom_sub_ = nh.subscribe(bridge_topic_, 100, &StereoOdometryNodelet::onOdom, this);
+    if (!heading_topic_.empty())
+      heading_sub_ = nh.subscribe(heading_topic_, 100, &StereoOdometryNodelet::onHeadingOdom, this);
     NODELET_INFO("StereoOdometry: %s -> %s, key pair renewed below %.0f %% inliers or beyond %.2f m / %.2f rad",
                  odom_frame_.c_str(), base_frame_.c_str(), 100 * p.key_min_inlier_ratio, p.key_max_distance,
                  p.key_max_angle);
+    if (!heading_topic_.empty())
+      NODELET_INFO("StereoOdometry: the heading from %s (turns more than %.3f rad off the VO's per pair not believed)",
+                   heading_topic_.c_str(), traj_params_.heading_max_gap);
   }
 
   void onLeftInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
@@ -117,6 +132,12 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     Pose3 T;
     tf2::fromMsg(m->pose.pose, T);
     wheel_.add(m->header.stamp.toSec(), T);
+  }
+  void onHeadingOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Pose3 T;
+    tf2::fromMsg(m->pose.pose, T);
+    heading_.add(m->header.stamp.toSec(), T);
   }
 
   void onLeft(const sensor_msgs::Image::ConstPtr& m) {
@@ -194,8 +215,17 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
       return;
     }
     // the wheel odometry's pose, for bridging untrusted pairs
-    const auto& s = traj_->add(f, stamp, bridge_topic_.empty() ? std::nullopt : wheel_.at(stamp));
+    // ... and the heading source's, at the pair's stamp or its newest before
+    std::optional<HeadingFix> fix;
+    if (!heading_topic_.empty())
+      if (const auto h = heading_.stampedAt(stamp)) fix = HeadingFix{h->first, h->second};
+    const auto& s = traj_->add(f, stamp, bridge_topic_.empty() ? std::nullopt : wheel_.at(stamp), fix);
     if (!f.trusted) NODELET_WARN_THROTTLE(5.0, "StereoOdometry: not trusted: %s", s.reason.c_str());
+    if (!heading_topic_.empty() && !s.heading_aided)
+      NODELET_WARN_THROTTLE(5.0, "StereoOdometry: heading from the VO alone: %s",
+                            !fix ? ("no recent pose on " + heading_topic_).c_str()
+                            : s.reason.empty() ? "the heading source anchored to the VO's pose"
+                                               : s.reason.c_str());
     publish(left->header.stamp, f, s);
   }
 
@@ -223,6 +253,7 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     info.holding = s.holding;
     info.bridged = s.bridged;
     info.new_key = f.new_key;
+    info.heading_aided = s.heading_aided;
     info.reason = f.trusted ? "" : s.reason;
     info.key_points = f.features;
     info.circle_matches = f.circle_matches;
@@ -241,10 +272,10 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   StereoOdometryParams params_;
   StereoTrajectory::Params traj_params_;
-  std::string odom_frame_, base_frame_, bridge_topic_;
+  std::string odom_frame_, base_frame_, bridge_topic_, heading_topic_;
   std::string last_complaint_;
   ros::WallTime last_complaint_time_;
-  PoseHistory wheel_;
+  PoseHistory wheel_, heading_;
   bool publish_tf_ = false;
   std::unique_ptr<StereoOdometry> vo_;
   std::unique_ptr<StereoTrajectory> traj_;
@@ -252,7 +283,7 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
   ros::Publisher odom_pub_, info_pub_;
-  ros::Subscriber left_info_sub_, right_info_sub_, left_sub_, right_sub_, odom_sub_;
+  ros::Subscriber left_info_sub_, right_info_sub_, left_sub_, right_sub_, odom_sub_, heading_sub_;
   sensor_msgs::CameraInfo::ConstPtr left_info_, right_info_;
   sensor_msgs::Image::ConstPtr left_, right_;
 };
