@@ -1,6 +1,6 @@
 <launch>
   <!-- LaserOdometry in a nodelet manager (its own, or an existing one: manager:=...):
-       /scan + /odom -> /laser_odom, the stereo odometry's bridge (its ~bridge_odom_topic) -->
+       /scan + /odom -> /laser_odom, the stereo odometry's heading source (its ~heading_odom_topic) -->
   <arg name="manager" default="vs_nav_manager"/>
   <arg name="start_manager" default="true"/>
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>

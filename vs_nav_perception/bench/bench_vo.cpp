@@ -99,11 +99,16 @@ struct Sink : vs_nav_sim::SensorSink {
   vs_nav_obstacles::ScanInput scan;  ///< the laser's geometry; ranges filled per scan
   std::ofstream gt, est, est_bridged, est_laser, est_aided, wheel, laser_tum, timing;
   int scans = 0, scans_matched = 0;
+  bool laser_matched = false;
+  double last_scan = -1e9;
   bool laser_only = false;  ///< the ground truth at the scans (no stereo pairs)
   void onScan(std::int64_t t_ns, const std::vector<float>& ranges) override {
     const auto& w = sim->odometry().pose();
     scan.ranges = ranges;
+    const bool first = !laser->started();
     const auto u = laser->addScan(scan, vs_nav_obstacles::Pose2D{w.x, w.y, w.theta});
+    laser_matched = u.matched || first;  // the nodelet publishes /laser_odom only then
+    last_scan = 1e-9 * static_cast<double>(t_ns);
     ++scans;
     scans_matched += u.matched;
     writeTum(laser_tum, 1e-9 * static_cast<double>(t_ns), planar(vs_nav_sim::Pose2D{u.pose.x, u.pose.y, u.pose.theta}));
@@ -121,7 +126,11 @@ struct Sink : vs_nav_sim::SensorSink {
     const std::optional<Pose3> laser_pose =
         lp ? std::optional<Pose3>(planar(vs_nav_sim::Pose2D{lp->x, lp->y, lp->theta})) : std::nullopt;
     writeTum(est_laser, t, bridged_laser->add(f, t, laser_pose).T_odom_base);
-    const auto& a = aided->add(f, t, planar(w), laser_pose ? std::optional<HeadingFix>(HeadingFix{t, *laser_pose}) : std::nullopt);
+    // the heading source as the nodelets have it: /laser_odom at the pair's stamp while the
+    // last scan matched and is at most max_scan_age (0.5 s) old
+    std::optional<HeadingFix> fix;
+    if (laser_pose && laser_matched && t - last_scan <= 0.5) fix = HeadingFix{t, *laser_pose};
+    const auto& a = aided->add(f, t, planar(w), fix);
     writeTum(est_aided, t, a.T_odom_base);
     heading_aided += a.heading_aided;
     ++pairs;

@@ -5,7 +5,7 @@
   <arg name="start_manager" default="true"/>
   <arg name="publish_tf" default="false"/>
   <!-- a heading source's odometry (laser_odom: vs_nav_obstacles' LaserOdometry, its scan-matched
-       heading); "" = the VO's own heading -->
+       heading); "" = the VO's own heading. Set here, after the yaml: it replaces the yaml's value -->
   <arg name="heading_odom_topic" default=""/>
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
   <node pkg="nodelet" type="nodelet" name="stereo_odometry"

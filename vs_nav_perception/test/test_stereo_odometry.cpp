@@ -727,6 +727,28 @@ TEST(StereoTrajectory, HeadingSourceHoldsTheHeadingTheVoDrifts) {
   }
 }
 
+TEST(StereoTrajectory, HeadingSourceWhileTheVoHoldsIsCheckedForJumpsOnly) {
+  // the VO untrusted without a bridge (holding, then standstill: its turn a guess of 0) while
+  // the robot turns 0.04 rad per pair (more than heading_max_gap): the source's turns are
+  // taken as they are (no filtering against a guess); a jump of 0.3 rad is not
+  StereoTrajectory traj(Pose3::Identity(), StereoTrajectory::Params{});
+  StereoFrame first;
+  first.first = first.trusted = first.new_key = true;
+  traj.add(first, 0.0, std::nullopt, HeadingFix{0.0, Pose3::Identity()});
+  StereoFrame blank;
+  blank.reason = "textureless";
+  double yaw = 0.0;
+  for (int k = 1; k <= 20; ++k) {
+    yaw += 0.04;
+    const auto& s = traj.add(blank, k / 15.0, std::nullopt, HeadingFix{k / 15.0, basePose({0, 0, yaw})});
+    EXPECT_TRUE(s.heading_aided) << k;
+    EXPECT_FALSE(s.trusted);
+  }
+  EXPECT_NEAR(yawOfPose(traj.state().T_odom_base), yaw, 1e-9);
+  const auto& s = traj.add(blank, 21 / 15.0, std::nullopt, HeadingFix{21 / 15.0, basePose({0, 0, yaw + 0.04 + 0.3})});
+  EXPECT_FALSE(s.heading_aided);
+}
+
 TEST(StereoTrajectory, TwoDModeKeepsThePoseOnTheFloor) {
   // the VO's steps with errors off the floor (1 mm of height, 1 mrad of roll and pitch per
   // pair): in 2-D mode the pose stays on the floor and its heading and path are the steps'
@@ -789,6 +811,10 @@ TEST(StereoTrajectory, HeadingFixesOutsideTheVosRecentPairsAreNotUsed) {
   EXPECT_TRUE(traj.state().T_odom_base.matrix().allFinite());
   EXPECT_FALSE(traj.add(f, 10.5, std::nullopt, HeadingFix{10.5, Pose3::Identity()}).heading_aided);  // anchored again
   EXPECT_TRUE(traj.add(f, 10.6, std::nullopt, HeadingFix{10.6, Pose3::Identity()}).heading_aided);
+  // the VO's turns are kept for 30 pairs: a fix from before them is not placed
+  for (int k = 1; k <= 30; ++k) traj.add(f, 10.6 + 0.1 * k, std::nullopt, HeadingFix{10.6 + 0.1 * k, Pose3::Identity()});
+  EXPECT_TRUE(traj.add(f, 13.7, std::nullopt, HeadingFix{10.9, Pose3::Identity()}).heading_aided);   // 28 pairs back
+  EXPECT_FALSE(traj.add(f, 13.8, std::nullopt, HeadingFix{10.7, Pose3::Identity()}).heading_aided);  // 31 back
   StereoTrajectory::Params p;
   p.heading_max_gap = 0.0;
   EXPECT_THROW(StereoTrajectory(Pose3::Identity(), p), std::invalid_argument);

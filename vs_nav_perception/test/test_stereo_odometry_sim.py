@@ -174,9 +174,17 @@ class StereoOdometryInSim(unittest.TestCase):
         self.drive(0.2, -0.3, 2.0)
         back = self.info[n1:]
         self.assertGreater(sum(i.heading_aided for i in back), 0.8 * len(back), "the heading source back")
-        steps = [relative(planar(a), planar(b)) for a, b in zip(self.vo[k0:], self.vo[k0 + 1:])]
-        worst = max(max(math.hypot(s[0], s[1]) for s in steps), max(abs(s[2]) for s in steps))
-        self.assertLess(worst, 0.05, "a jump in vo/odom (m or rad per pair)")
+        # every step of vo/odom against the ground truth's over the same stamps (the nearest
+        # of its 50 Hz messages: up to 3 mrad apart at each end while turning): no jump
+        worst_t = worst_r = 0.0
+        for a, b in zip(self.vo[k0:], self.vo[k0 + 1:]):
+            s = relative(planar(a), planar(b))
+            g = relative(planar(self.nearest(self.gt, a.header.stamp)), planar(self.nearest(self.gt, b.header.stamp)))
+            worst_t = max(worst_t, math.hypot(s[0] - g[0], s[1] - g[1]))
+            worst_r = max(worst_r, abs(math.atan2(math.sin(s[2] - g[2]), math.cos(s[2] - g[2]))))
+        rospy.loginfo("laser muted and back: worst step error %.1f mm, %.4f rad", 1e3 * worst_t, worst_r)
+        self.assertLess(worst_t, 0.015, "a jump in vo/odom's position")
+        self.assertLess(worst_r, 0.015, "a jump in vo/odom's heading")
 
         # the stereo pair falls silent: nothing published
         self.assertTrue(mute("stereo", False).success)

@@ -135,16 +135,19 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
     const ScanInput in = toScanInput(*scan);
     if (validateScan(in, &why) != ScanStatus::kOk) {
       NODELET_WARN_THROTTLE(2.0, "LaserOdometry: scan refused: %s", why.c_str());
+      scan_matched_ = false;  // the heading is no longer the scans'
       return;
     }
     if (!at) {
       NODELET_WARN_THROTTLE(2.0, "LaserOdometry: a scan older than the wheel odometry held: dropped");
+      scan_matched_ = false;  // the heading is no longer the scans'
       return;
     }
     Pose2D laser;
     if (!mount_.lookup(*tf_, base_frame_, *scan, tf_timeout_, laser)) {
       NODELET_WARN_THROTTLE(2.0, "LaserOdometry: no transform from '%s' to '%s': scan dropped", scan->header.frame_id.c_str(),
                             base_frame_.c_str());
+      scan_matched_ = false;  // the heading is no longer the scans'
       return;
     }
     if (!odometry_) {
@@ -152,6 +155,7 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
         odometry_.emplace(params_, laser);
       } catch (const std::invalid_argument& e) {
         NODELET_ERROR_THROTTLE(2.0, "LaserOdometry: %s: scan dropped", e.what());
+        scan_matched_ = false;
         return;
       }
     }

@@ -388,11 +388,12 @@ class StereoTrajectory {
     WheelCalibration::Params calibration;
     /// rad: a heading source's turn between two pairs that differs from the VO's (or the
     /// bridge's) by more is not believed: the heading goes on by the VO's turn and the
-    /// source is re-anchored (a reset, a jump, a source that fell back to a bad heading)
+    /// source is re-anchored (a reset, a jump, a source that fell back to a bad heading); 5
+    /// times this while the VO only holds its last velocity or assumes standstill
     double heading_max_gap = 0.02;
     /// (0, 1]: per pair, the heading moves this share of the way to the heading source's (a
     /// complementary filter: the VO's turns over a few pairs, the source's beyond; 1 = the
-    /// source's as it is)
+    /// source's as it is; so it is taken while the VO holds or assumes standstill)
     double heading_gain = 0.2;
     /// the robot drives on a flat floor: each of the VO's steps is taken as the floor motion
     /// it describes (its translation along the floor, its turn about the vertical), so the

@@ -909,12 +909,16 @@ void StereoTrajectory::output(const Pose3& vo_before, const std::optional<Headin
     out.T_odom_base = before * step;
     const double disagreement =
         fix_ok && last_fix_ ? wrapAngle(source - last_fix_->second - (vo_at_fix - last_fix_->first)) : 0.0;
+    // the VO's turn is a guess while it holds the last velocity or assumes standstill: the
+    // source is then checked only for jumps (5 x heading_max_gap) and taken as it is
+    const bool vo_turned = vo_.trusted || vo_.bridged;
+    const double gap = vo_turned ? p_.heading_max_gap : 5 * p_.heading_max_gap;
     double heading = yawOf(out.T_odom_base.linear());  // the VO's turn
-    if (fix_ok && last_fix_ && std::abs(disagreement) <= p_.heading_max_gap) {
+    if (fix_ok && last_fix_ && std::abs(disagreement) <= gap) {
       // towards the source's heading (plus the VO's turn since its fix) by heading_gain: a
       // complementary filter, the VO's turns over a few pairs, the source's beyond
       const double target = source + heading_offset_ + vo_since_fix;
-      heading += p_.heading_gain * wrapAngle(target - heading);
+      heading += (vo_turned ? p_.heading_gain : 1.0) * wrapAngle(target - heading);
       out.heading_aided = true;
     } else if (fix_ok) {
       // the source (back, or jumped) anchored again where the pose is: no jump

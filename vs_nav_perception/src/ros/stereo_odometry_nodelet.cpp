@@ -89,7 +89,8 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     if (!(traj_params_.hold_time >= 0)) errors += "~hold_time must be >= 0 s; ";
     if (!(traj_params_.velocity_noise >= 0)) errors += "~velocity_noise must be >= 0 m/s; ";
     if (!(traj_params_.bridge_noise >= 0)) errors += "~bridge_noise must be >= 0; ";
-    if (!(traj_params_.heading_max_gap > 0)) errors += "~heading_max_gap must be > 0 rad; ";
+    if (!(traj_params_.heading_max_gap > 0) || !std::isfinite(traj_params_.heading_max_gap))
+      errors += "~heading_max_gap must be > 0 rad and finite; ";
     if (!(traj_params_.heading_gain > 0 && traj_params_.heading_gain <= 1)) errors += "~heading_gain must be in (0, 1]; ";
     if (!heading_topic_.empty() && heading_topic_ == bridge_topic_)
       errors += "~heading_odom_topic must differ from ~bridge_odom_topic (the wheel odometry's heading is what it corrects); ";
@@ -196,8 +197,15 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
         return;
       }
       const Pose3 T_base_cam = tf2::transformToEigen(T);
-      vo_ = std::make_unique<StereoOdometry>(c, params_, T_base_cam);
-      traj_ = std::make_unique<StereoTrajectory>(T_base_cam, traj_params_);
+      try {
+        vo_ = std::make_unique<StereoOdometry>(c, params_, T_base_cam);
+        traj_ = std::make_unique<StereoTrajectory>(T_base_cam, traj_params_);
+      } catch (const std::invalid_argument& e) {
+        vo_.reset();
+        traj_.reset();
+        complain(e.what());
+        return;
+      }
       NODELET_INFO("StereoOdometry: %dx%d, fx %.1f, baseline %.3f m", c.width, c.height, c.fx, c.baseline);
     }
     cv_bridge::CvImageConstPtr l, r;
