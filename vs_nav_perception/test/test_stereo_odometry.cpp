@@ -90,6 +90,20 @@ struct Pose2 {
 
 double angleOf(const Mat3& R) { return Eigen::AngleAxisd(R).angle(); }
 double yawOfPose(const Pose3& T) { return std::atan2(T(1, 0), T(0, 0)); }
+/// A trajectory's first pair: the origin
+StereoFrame firstPair() {
+  StereoFrame f;
+  f.first = f.trusted = f.new_key = true;
+  return f;
+}
+/// A trusted pair, its own key pair, moved by the camera motion C from the previous one
+StereoFrame trustedStep(const Pose3& C = Pose3::Identity()) {
+  StereoFrame f;
+  f.trusted = f.motion.ok = f.new_key = true;
+  f.motion.T_prev_cur = f.T_key_cur = C;
+  f.motion.covariance = Mat6::Identity() * 1e-10;
+  return f;
+}
 
 struct RunStats {
   double max_fit_translation_error = 0, max_fit_rotation_error = 0;  ///< each fit (from its key pair), m, rad
@@ -419,8 +433,7 @@ TEST(StereoTrajectory, BridgesAreCorrectedByTheWheelOdometrysLearntErrors) {
     const double dt = 1.0 / 15;
     double t = 0;
     auto wheelPose = [&]() { return basePose({wheel.pose().x, wheel.pose().y, wheel.pose().theta}); };
-    StereoFrame first;
-    first.first = first.trusted = first.new_key = true;
+    const StereoFrame first = firstPair();
     traj.add(first, t, wheelPose());
     for (const Leg& leg : legs) {
       for (int k = 0; k < static_cast<int>(std::round(leg.t / dt)); ++k) {
@@ -655,8 +668,7 @@ TEST(StereoTrajectory, HeadingSourceHoldsTheHeadingTheVoDrifts) {
     auto along = [](const Pose2& p, double v, double w, double s) {
       return Pose2{p.x + v * s * std::cos(p.yaw + w * s / 2), p.y + v * s * std::sin(p.yaw + w * s / 2), p.yaw + w * s};
     };
-    StereoFrame first;
-    first.first = first.trusted = first.new_key = true;
+    const StereoFrame first = firstPair();
     aided.add(first, t, std::nullopt, HeadingFix{t, source_frame * basePose(truth)});
     alone.add(first, t);
     EXPECT_TRUE(aided.state().heading_aided);
@@ -686,10 +698,7 @@ TEST(StereoTrajectory, HeadingSourceHoldsTheHeadingTheVoDrifts) {
         const Pose2 at_fix = along(truth, leg.v, leg.w, dt - lag);
         truth = next;
         t += dt;
-        StereoFrame f;
-        f.trusted = f.motion.ok = f.new_key = true;
-        f.motion.T_prev_cur = f.T_key_cur = T_bc.inverse() * M_vo * T_bc;
-        f.motion.covariance = Mat6::Identity() * 1e-10;
+        const StereoFrame f = trustedStep(T_bc.inverse() * M_vo * T_bc);
         std::optional<HeadingFix> fix;
         if (leg.source != kOff)
           fix = HeadingFix{t - lag, source_frame * basePose({at_fix.x, at_fix.y, at_fix.yaw + 3e-4 * n(rng)})};
@@ -732,8 +741,7 @@ TEST(StereoTrajectory, HeadingSourceWhileTheVoHoldsIsCheckedForJumpsOnly) {
   // the robot turns 0.04 rad per pair (more than heading_max_gap): the source's turns are
   // taken as they are (no filtering against a guess); a jump of 0.3 rad is not
   StereoTrajectory traj(Pose3::Identity(), StereoTrajectory::Params{});
-  StereoFrame first;
-  first.first = first.trusted = first.new_key = true;
+  const StereoFrame first = firstPair();
   traj.add(first, 0.0, std::nullopt, HeadingFix{0.0, Pose3::Identity()});
   StereoFrame blank;
   blank.reason = "textureless";
@@ -759,8 +767,7 @@ TEST(StereoTrajectory, TwoDModeKeepsThePoseOnTheFloor) {
   StereoTrajectory::Params three_d;
   three_d.two_d_mode = false;
   StereoTrajectory flat(T_bc, StereoTrajectory::Params{}), chain(T_bc, three_d);
-  StereoFrame first;
-  first.first = first.trusted = first.new_key = true;
+  const StereoFrame first = firstPair();
   flat.add(first, 0.0);
   chain.add(first, 0.0);
   Pose3 vo = Pose3::Identity(), floor = Pose3::Identity();
@@ -771,10 +778,7 @@ TEST(StereoTrajectory, TwoDModeKeepsThePoseOnTheFloor) {
     off.linear() = (Eigen::AngleAxisd(1e-3 * n(rng), Vec3::UnitX()) * Eigen::AngleAxisd(1e-3 * n(rng), Vec3::UnitY()))
                        .toRotationMatrix();
     M = M * off;
-    StereoFrame f;
-    f.trusted = f.motion.ok = f.new_key = true;
-    f.T_key_cur = T_bc.inverse() * M * T_bc;
-    f.motion.covariance = Mat6::Identity() * 1e-10;
+    const StereoFrame f = trustedStep(T_bc.inverse() * M * T_bc);
     const auto& s = flat.add(f, k / 15.0);
     chain.add(f, k / 15.0);
     vo = vo * M;
@@ -796,12 +800,9 @@ TEST(StereoTrajectory, TwoDModeKeepsThePoseOnTheFloor) {
 
 TEST(StereoTrajectory, HeadingFixesOutsideTheVosRecentPairsAreNotUsed) {
   StereoTrajectory traj(Pose3::Identity(), StereoTrajectory::Params{});
-  StereoFrame first;
-  first.first = first.trusted = first.new_key = true;
+  const StereoFrame first = firstPair();
   traj.add(first, 10.0, std::nullopt, HeadingFix{10.0, Pose3::Identity()});
-  StereoFrame f;
-  f.trusted = f.motion.ok = f.new_key = true;
-  f.motion.covariance = Mat6::Identity() * 1e-10;
+  const StereoFrame f = trustedStep();
   EXPECT_TRUE(traj.add(f, 10.1, std::nullopt, HeadingFix{10.05, Pose3::Identity()}).heading_aided);
   EXPECT_FALSE(traj.add(f, 10.2, std::nullopt, HeadingFix{5.0, Pose3::Identity()}).heading_aided);   // older than the pairs kept
   EXPECT_FALSE(traj.add(f, 10.3, std::nullopt, HeadingFix{10.5, Pose3::Identity()}).heading_aided);  // after the pair
