@@ -151,6 +151,7 @@ TEST(LaserOdometry, HoldsTheHeadingTheWheelsLose) {
     const LaserOdometry::Update u = lo.addScan(castScan(w, laserAt(truth, kMount), 0.01, rng), wheel);
     ++scans;
     matched += u.matched;
+    EXPECT_EQ(u.heading_from_scans, k == 0 || u.matched);  // the first scan: the origin
   }
   // both started at the truth's first pose
   const Pose2D fused = *lo.poseAt(wheel);
@@ -170,12 +171,13 @@ TEST(LaserOdometry, FallsBackToTheWheelsWhereTheScanSeesNothing) {
   const auto w = room();
   LaserOdometry lo(LaserOdometryParams{}, kMount);
   Pose2D wheel{0, 0, 0};
-  lo.addScan(castScan(w, laserAt(wheel, kMount), 0.0, rng), wheel);
+  EXPECT_TRUE(lo.addScan(castScan(w, laserAt(wheel, kMount), 0.0, rng), wheel).heading_from_scans);  // the origin
   // the scans see nothing (everything beyond a 0.3 m range): the wheels' motion, said so
   ScanInput empty = castScan(w, laserAt(wheel, kMount), 0.0, rng, 0.3);
   wheel = compose(wheel, Pose2D{0.05, 0, 0.1});
   const LaserOdometry::Update u = lo.addScan(empty, wheel);
   EXPECT_FALSE(u.matched);
+  EXPECT_FALSE(u.heading_from_scans);
   EXPECT_NE(u.reason.find("wheels"), std::string::npos) << u.reason;
   EXPECT_NEAR(u.pose.theta, 0.1, 1e-12);
   EXPECT_NEAR(u.pose.x, 0.05, 1e-12);

@@ -105,9 +105,8 @@ struct Sink : vs_nav_sim::SensorSink {
   void onScan(std::int64_t t_ns, const std::vector<float>& ranges) override {
     const auto& w = sim->odometry().pose();
     scan.ranges = ranges;
-    const bool first = !laser->started();
     const auto u = laser->addScan(scan, vs_nav_obstacles::Pose2D{w.x, w.y, w.theta});
-    laser_matched = u.matched || first;  // the nodelet publishes /laser_odom only then
+    laser_matched = u.heading_from_scans;  // the nodelet publishes /laser_odom only then
     last_scan = 1e-9 * static_cast<double>(t_ns);
     ++scans;
     scans_matched += u.matched;
@@ -128,8 +127,8 @@ struct Sink : vs_nav_sim::SensorSink {
     writeTum(est_laser, t, bridged_laser->add(f, t, laser_pose).T_odom_base);
     // the heading source as the nodelets have it: /laser_odom at the pair's stamp while the
     // last scan matched and is at most max_scan_age (0.5 s) old
-    std::optional<HeadingFix> fix;
-    if (laser_pose && laser_matched && t - last_scan <= 0.5) fix = HeadingFix{t, *laser_pose};
+    std::optional<StampedPose3> fix;
+    if (laser_pose && laser_matched && t - last_scan <= 0.5) fix = StampedPose3{t, *laser_pose};
     const auto& a = aided->add(f, t, planar(w), fix);
     writeTum(est_aided, t, a.T_odom_base);
     heading_aided += a.heading_aided;

@@ -669,7 +669,7 @@ TEST(StereoTrajectory, HeadingSourceHoldsTheHeadingTheVoDrifts) {
       return Pose2{p.x + v * s * std::cos(p.yaw + w * s / 2), p.y + v * s * std::sin(p.yaw + w * s / 2), p.yaw + w * s};
     };
     const StereoFrame first = firstPair();
-    aided.add(first, t, std::nullopt, HeadingFix{t, source_frame * basePose(truth)});
+    aided.add(first, t, std::nullopt, StampedPose3{t, source_frame * basePose(truth)});
     alone.add(first, t);
     EXPECT_TRUE(aided.state().heading_aided);
     int pairs = 0, aided_pairs = 0;
@@ -699,9 +699,9 @@ TEST(StereoTrajectory, HeadingSourceHoldsTheHeadingTheVoDrifts) {
         truth = next;
         t += dt;
         const StereoFrame f = trustedStep(T_bc.inverse() * M_vo * T_bc);
-        std::optional<HeadingFix> fix;
+        std::optional<StampedPose3> fix;
         if (leg.source != kOff)
-          fix = HeadingFix{t - lag, source_frame * basePose({at_fix.x, at_fix.y, at_fix.yaw + 3e-4 * n(rng)})};
+          fix = StampedPose3{t - lag, source_frame * basePose({at_fix.x, at_fix.y, at_fix.yaw + 3e-4 * n(rng)})};
         const double yaw_before = yawOfPose(aided.state().T_odom_base);
         const auto& s = aided.add(f, t, std::nullopt, fix);
         alone.add(f, t);
@@ -742,18 +742,18 @@ TEST(StereoTrajectory, HeadingSourceWhileTheVoHoldsIsCheckedForJumpsOnly) {
   // taken as they are (no filtering against a guess); a jump of 0.3 rad is not
   StereoTrajectory traj(Pose3::Identity(), StereoTrajectory::Params{});
   const StereoFrame first = firstPair();
-  traj.add(first, 0.0, std::nullopt, HeadingFix{0.0, Pose3::Identity()});
+  traj.add(first, 0.0, std::nullopt, StampedPose3{0.0, Pose3::Identity()});
   StereoFrame blank;
   blank.reason = "textureless";
   double yaw = 0.0;
   for (int k = 1; k <= 20; ++k) {
     yaw += 0.04;
-    const auto& s = traj.add(blank, k / 15.0, std::nullopt, HeadingFix{k / 15.0, basePose({0, 0, yaw})});
+    const auto& s = traj.add(blank, k / 15.0, std::nullopt, StampedPose3{k / 15.0, basePose({0, 0, yaw})});
     EXPECT_TRUE(s.heading_aided) << k;
     EXPECT_FALSE(s.trusted);
   }
   EXPECT_NEAR(yawOfPose(traj.state().T_odom_base), yaw, 1e-9);
-  const auto& s = traj.add(blank, 21 / 15.0, std::nullopt, HeadingFix{21 / 15.0, basePose({0, 0, yaw + 0.04 + 0.3})});
+  const auto& s = traj.add(blank, 21 / 15.0, std::nullopt, StampedPose3{21 / 15.0, basePose({0, 0, yaw + 0.04 + 0.3})});
   EXPECT_FALSE(s.heading_aided);
 }
 
@@ -801,21 +801,21 @@ TEST(StereoTrajectory, TwoDModeKeepsThePoseOnTheFloor) {
 TEST(StereoTrajectory, HeadingFixesOutsideTheVosRecentPairsAreNotUsed) {
   StereoTrajectory traj(Pose3::Identity(), StereoTrajectory::Params{});
   const StereoFrame first = firstPair();
-  traj.add(first, 10.0, std::nullopt, HeadingFix{10.0, Pose3::Identity()});
+  traj.add(first, 10.0, std::nullopt, StampedPose3{10.0, Pose3::Identity()});
   const StereoFrame f = trustedStep();
-  EXPECT_TRUE(traj.add(f, 10.1, std::nullopt, HeadingFix{10.05, Pose3::Identity()}).heading_aided);
-  EXPECT_FALSE(traj.add(f, 10.2, std::nullopt, HeadingFix{5.0, Pose3::Identity()}).heading_aided);   // older than the pairs kept
-  EXPECT_FALSE(traj.add(f, 10.3, std::nullopt, HeadingFix{10.5, Pose3::Identity()}).heading_aided);  // after the pair
+  EXPECT_TRUE(traj.add(f, 10.1, std::nullopt, StampedPose3{10.05, Pose3::Identity()}).heading_aided);
+  EXPECT_FALSE(traj.add(f, 10.2, std::nullopt, StampedPose3{5.0, Pose3::Identity()}).heading_aided);   // older than the pairs kept
+  EXPECT_FALSE(traj.add(f, 10.3, std::nullopt, StampedPose3{10.5, Pose3::Identity()}).heading_aided);  // after the pair
   Pose3 bad = Pose3::Identity();
   bad(0, 0) = std::nan("");
-  EXPECT_FALSE(traj.add(f, 10.4, std::nullopt, HeadingFix{10.4, bad}).heading_aided);
+  EXPECT_FALSE(traj.add(f, 10.4, std::nullopt, StampedPose3{10.4, bad}).heading_aided);
   EXPECT_TRUE(traj.state().T_odom_base.matrix().allFinite());
-  EXPECT_FALSE(traj.add(f, 10.5, std::nullopt, HeadingFix{10.5, Pose3::Identity()}).heading_aided);  // anchored again
-  EXPECT_TRUE(traj.add(f, 10.6, std::nullopt, HeadingFix{10.6, Pose3::Identity()}).heading_aided);
+  EXPECT_FALSE(traj.add(f, 10.5, std::nullopt, StampedPose3{10.5, Pose3::Identity()}).heading_aided);  // anchored again
+  EXPECT_TRUE(traj.add(f, 10.6, std::nullopt, StampedPose3{10.6, Pose3::Identity()}).heading_aided);
   // the VO's turns are kept for 30 pairs: a fix from before them is not placed
-  for (int k = 1; k <= 30; ++k) traj.add(f, 10.6 + 0.1 * k, std::nullopt, HeadingFix{10.6 + 0.1 * k, Pose3::Identity()});
-  EXPECT_TRUE(traj.add(f, 13.7, std::nullopt, HeadingFix{10.9, Pose3::Identity()}).heading_aided);   // 28 pairs back
-  EXPECT_FALSE(traj.add(f, 13.8, std::nullopt, HeadingFix{10.7, Pose3::Identity()}).heading_aided);  // 31 back
+  for (int k = 1; k <= 30; ++k) traj.add(f, 10.6 + 0.1 * k, std::nullopt, StampedPose3{10.6 + 0.1 * k, Pose3::Identity()});
+  EXPECT_TRUE(traj.add(f, 13.7, std::nullopt, StampedPose3{10.9, Pose3::Identity()}).heading_aided);   // 28 pairs back
+  EXPECT_FALSE(traj.add(f, 13.8, std::nullopt, StampedPose3{10.7, Pose3::Identity()}).heading_aided);  // 31 back
   StereoTrajectory::Params p;
   p.heading_max_gap = 0.0;
   EXPECT_THROW(StereoTrajectory(Pose3::Identity(), p), std::invalid_argument);
@@ -833,9 +833,9 @@ TEST(StereoOdometryInput, PoseHistoryInterpolatesAndRefusesGaps) {
   ASSERT_TRUE(m);
   EXPECT_NEAR(m->translation().x(), 0.5, 1e-12);
   EXPECT_NEAR(Eigen::AngleAxisd(m->linear()).angle(), 0.1, 1e-12);
-  EXPECT_NEAR(h.stampedAt(0.05)->first, 0.05, 1e-12);
+  EXPECT_NEAR(h.stampedAt(0.05)->stamp, 0.05, 1e-12);
   EXPECT_TRUE(h.at(0.15));   // just after the newest
-  EXPECT_NEAR(h.stampedAt(0.15)->first, 0.1, 1e-12);  // the newest, held: its own stamp
+  EXPECT_NEAR(h.stampedAt(0.15)->stamp, 0.1, 1e-12);  // the newest, held: its own stamp
   EXPECT_FALSE(h.at(0.3));   // too long after it
   EXPECT_FALSE(h.at(-0.1));  // before the oldest
   h.add(0.5, a);             // a gap of 0.4 s: not interpolated across

@@ -158,10 +158,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "stereo_odometry_offline: pair at %.3f refused: %s\n", t, f.reason.c_str());
       return;
     }
-    std::optional<HeadingFix> fix;
-    if (!heading_topic.empty())
-      if (const auto h = heading_poses.stampedAt(t)) fix = HeadingFix{h->first, h->second};
-    const auto& s = traj.add(f, t, bridge_topic.empty() ? std::nullopt : wheel_poses.at(t), fix);
+    const auto& s = traj.add(f, t, bridge_topic.empty() ? std::nullopt : wheel_poses.at(t),
+                             heading_topic.empty() ? std::nullopt : heading_poses.stampedAt(t));
     heading_aided += s.heading_aided;
     ++pairs;
     untrusted += !f.trusted;
@@ -170,28 +168,21 @@ int main(int argc, char** argv) {
       info << std::fixed << std::setprecision(6) << t << ',' << f.trusted << ',' << f.features << ',' << f.circle_matches
            << ',' << f.inliers << ',' << f.rms << ',' << f.ms << ",\"" << s.reason << "\"\n";
   };
-  auto odomToTum = [](std::ofstream& f, const nav_msgs::Odometry& o) {
+  auto poseOf = [](const nav_msgs::Odometry& o) {
     Eigen::Isometry3d T;
     tf2::fromMsg(o.pose.pose, T);
-    writeTum(f, o.header.stamp.toSec(), T);
+    return T;
+  };
+  auto odomToTum = [&](std::ofstream& f, const nav_msgs::Odometry& o) { writeTum(f, o.header.stamp.toSec(), poseOf(o)); };
+  auto addTo = [&](PoseHistory& h, const rosbag::MessageInstance& m) {
+    if (const auto o = m.instantiate<nav_msgs::Odometry>()) h.add(o->header.stamp.toSec(), poseOf(*o));
   };
   std::vector<std::string> topics{left_topic, right_topic, gt_topic, wheel_topic};
   if (!bridge_topic.empty()) topics.push_back(bridge_topic);
   if (!heading_topic.empty()) topics.push_back(heading_topic);
   for (const auto& m : rosbag::View(bag, rosbag::TopicQuery(topics))) {
-    if (!heading_topic.empty() && m.getTopic() == heading_topic) {
-      if (const auto o = m.instantiate<nav_msgs::Odometry>()) {
-        Eigen::Isometry3d T;
-        tf2::fromMsg(o->pose.pose, T);
-        heading_poses.add(o->header.stamp.toSec(), T);
-      }
-    }
-    if (m.getTopic() == bridge_topic)
-      if (const auto o = m.instantiate<nav_msgs::Odometry>()) {
-        Eigen::Isometry3d T;
-        tf2::fromMsg(o->pose.pose, T);
-        wheel_poses.add(o->header.stamp.toSec(), T);
-      }
+    if (!heading_topic.empty() && m.getTopic() == heading_topic) addTo(heading_poses, m);
+    if (m.getTopic() == bridge_topic) addTo(wheel_poses, m);
     if (m.getTopic() == gt_topic) {
       if (gt)
         if (const auto o = m.instantiate<nav_msgs::Odometry>()) odomToTum(gt, *o);

@@ -76,6 +76,7 @@ class LaserOdometry {
  public:
   struct Update {
     bool matched = false;  ///< the heading came from the scan match (else the wheels')
+    bool heading_from_scans = false;  ///< matched, or the first scan (the origin): the heading is the scans'
     Pose2D pose;           ///< base_link in the laser odometry's frame at the scan
     ScanMatch match;
     bool new_key = false;

@@ -248,6 +248,7 @@ LaserOdometry::Update LaserOdometry::addScan(const ScanInput& scan, const Pose2D
     u.pose = wheel;
     u.new_key = true;
     u.reason = "first scan: the origin";
+    u.heading_from_scans = true;
     return u;
   }
   const Pose2D step = between(last_wheel_, wheel);  // base_link, by the wheels
@@ -262,7 +263,7 @@ LaserOdometry::Update LaserOdometry::addScan(const ScanInput& scan, const Pose2D
   }
   if (u.match.ok) {
     // the match's rotation, the wheels' translation
-    u.matched = true;
+    u.matched = u.heading_from_scans = true;
     u.pose = compose(last_pose_, step);
     u.pose.theta = wrapAngle(key_pose_.theta + u.match.T_key_cur.theta);
     T_key_last_ = u.match.T_key_cur;

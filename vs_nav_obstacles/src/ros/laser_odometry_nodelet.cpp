@@ -159,9 +159,8 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
         return;
       }
     }
-    const bool first = !odometry_->started();
     const LaserOdometry::Update u = odometry_->addScan(in, *at);
-    scan_matched_ = u.matched || first;
+    scan_matched_ = u.heading_from_scans;
     last_scan_stamp_ = t;
     if (!u.matched && !u.match.reason.empty())  // (the first scan tries no match)
       NODELET_WARN_THROTTLE(2.0, "LaserOdometry: %s", u.reason.c_str());

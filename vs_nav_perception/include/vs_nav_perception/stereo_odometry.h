@@ -302,6 +302,12 @@ class StereoOdometry {
 
 /// Recent stamped poses (the wheel odometry, for bridging): the pose at any stamp between
 /// two of them, interpolated, or just after the newest.
+/// A pose with the time it is for: a PoseHistory's, a heading source's fix.
+struct StampedPose3 {
+  double stamp = 0.0;  ///< s
+  Pose3 pose = Pose3::Identity();
+};
+
 class PoseHistory {
  public:
   explicit PoseHistory(double max_gap = 0.2, double max_extrapolation = 0.1, std::size_t capacity = 200)
@@ -313,7 +319,7 @@ class PoseHistory {
   std::optional<Pose3> at(double t) const;
   /// The same with the stamp the pose is for: `t` when interpolated, the newest pose's
   /// stamp when that is held.
-  std::optional<std::pair<double, Pose3>> stampedAt(double t) const;
+  std::optional<StampedPose3> stampedAt(double t) const;
 
  private:
   double max_gap_, max_extrapolation_;
@@ -370,12 +376,6 @@ std::string validate(const WheelCalibrationParams& p);
 /// change `yaw` rad, the chord at half the heading change.
 Pose3 arcMotion(double distance, double yaw);
 
-/// base_link by a heading source (its own frame) at `stamp`, at or before a pair's.
-struct HeadingFix {
-  double stamp = 0.0;
-  Pose3 pose = Pose3::Identity();
-};
-
 /// The chain of camera motions as base_link poses in the VO's own odometry frame (the
 /// first pair's base_link), with velocities and covariances.
 class StereoTrajectory {
@@ -430,7 +430,7 @@ class StereoTrajectory {
   /// heading_max_gap) the VO's own turns carry the heading, and the source is anchored again
   /// when it is back: the pose never jumps.
   const State& add(const StereoFrame& f, double stamp, const std::optional<Pose3>& wheel_pose = std::nullopt,
-                   const std::optional<HeadingFix>& heading = std::nullopt);
+                   const std::optional<StampedPose3>& heading = std::nullopt);
   const State& state() const { return s_; }
   bool started() const { return started_; }
   const WheelCalibration& calibration() const { return calibration_; }
@@ -447,7 +447,7 @@ class StereoTrajectory {
   WheelCalibration calibration_;
   /// s_ from the VO's chain (vo_): its steps (on the floor in 2-D mode) after the last pose,
   /// with the heading source's heading when there is one
-  void output(const Pose3& vo_before, const std::optional<HeadingFix>& heading, bool first);
+  void output(const Pose3& vo_before, const std::optional<StampedPose3>& heading, bool first);
   /// The VO's heading (unwrapped) at `t`, interpolated over the last pairs
   double voYawAt(double t) const;
   State vo_;                            ///< the VO's own chain (s_ in 3-D and without the heading source)

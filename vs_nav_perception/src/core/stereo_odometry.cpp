@@ -612,10 +612,10 @@ void PoseHistory::add(double stamp, const Pose3& pose) {
 
 std::optional<Pose3> PoseHistory::at(double t) const {
   const auto p = stampedAt(t);
-  return p ? std::optional<Pose3>(p->second) : std::nullopt;
+  return p ? std::optional<Pose3>(p->pose) : std::nullopt;
 }
 
-std::optional<std::pair<double, Pose3>> PoseHistory::stampedAt(double t) const {
+std::optional<StampedPose3> PoseHistory::stampedAt(double t) const {
   const auto after = std::upper_bound(poses_.begin(), poses_.end(), t,
                                       [](double v, const std::pair<double, Pose3>& p) { return v < p.first; });
   if (after == poses_.begin()) return std::nullopt;
@@ -625,9 +625,9 @@ std::optional<std::pair<double, Pose3>> PoseHistory::stampedAt(double t) const {
     Pose3 T = Pose3::Identity();
     T.translation() = (1 - u) * before.second.translation() + u * after->second.translation();
     T.linear() = Eigen::Quaterniond(before.second.linear()).slerp(u, Eigen::Quaterniond(after->second.linear())).toRotationMatrix();
-    return std::make_pair(t, T);
+    return StampedPose3{t, T};
   }
-  if (t - before.first <= max_extrapolation_) return before;
+  if (t - before.first <= max_extrapolation_) return StampedPose3{before.first, before.second};
   return std::nullopt;
 }
 
@@ -769,7 +769,7 @@ Pose3 orthonormal(Pose3 T) {
 
 const StereoTrajectory::State& StereoTrajectory::add(const StereoFrame& f, double stamp,
                                                      const std::optional<Pose3>& wheel_pose,
-                                                     const std::optional<HeadingFix>& heading) {
+                                                     const std::optional<StampedPose3>& heading) {
   if (f.refused) return s_;
   // the wheel odometry's motion since the previous pair
   std::optional<Pose3> wheel_motion;
@@ -881,7 +881,7 @@ double StereoTrajectory::voYawAt(double t) const {
   return (1 - u) * before->second + u * after->second;
 }
 
-void StereoTrajectory::output(const Pose3& vo_before, const std::optional<HeadingFix>& fix, bool first) {
+void StereoTrajectory::output(const Pose3& vo_before, const std::optional<StampedPose3>& fix, bool first) {
   constexpr std::size_t kYawHistory = 30;  // pairs: 2 s at 15 Hz, more than a fix lags
   const Pose3& vo = vo_.T_odom_base;
   if (first) vo_yaws_.clear();

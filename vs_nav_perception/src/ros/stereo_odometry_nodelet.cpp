@@ -128,17 +128,13 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     right_info_ = m;
   }
-  void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+  void onOdom(const nav_msgs::Odometry::ConstPtr& m) { addPose(wheel_, *m); }
+  void onHeadingOdom(const nav_msgs::Odometry::ConstPtr& m) { addPose(heading_, *m); }
+  void addPose(PoseHistory& history, const nav_msgs::Odometry& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     Pose3 T;
-    tf2::fromMsg(m->pose.pose, T);
-    wheel_.add(m->header.stamp.toSec(), T);
-  }
-  void onHeadingOdom(const nav_msgs::Odometry::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Pose3 T;
-    tf2::fromMsg(m->pose.pose, T);
-    heading_.add(m->header.stamp.toSec(), T);
+    tf2::fromMsg(m.pose.pose, T);
+    history.add(m.header.stamp.toSec(), T);
   }
 
   void onLeft(const sensor_msgs::Image::ConstPtr& m) {
@@ -222,11 +218,9 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
       complain("pair refused: " + f.reason);
       return;
     }
-    // the wheel odometry's pose, for bridging untrusted pairs
-    // ... and the heading source's, at the pair's stamp or its newest before
-    std::optional<HeadingFix> fix;
-    if (!heading_topic_.empty())
-      if (const auto h = heading_.stampedAt(stamp)) fix = HeadingFix{h->first, h->second};
+    // the wheel odometry's pose, for bridging untrusted pairs, and the heading source's, at
+    // the pair's stamp or its newest before
+    const std::optional<StampedPose3> fix = heading_topic_.empty() ? std::nullopt : heading_.stampedAt(stamp);
     const auto& s = traj_->add(f, stamp, bridge_topic_.empty() ? std::nullopt : wheel_.at(stamp), fix);
     if (!f.trusted) NODELET_WARN_THROTTLE(5.0, "StereoOdometry: not trusted: %s", s.reason.c_str());
     if (!heading_topic_.empty() && !s.heading_aided)
