@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The scenario benchmark: ./vsnav bench nav [SCENARIO.yaml | DIR ...] [--runs N] [--rate R]
+"""The scenario benchmark: ./vsnav bench nav [SCENARIO.yaml | DIR ...] [--runs N] [--rate R] [--poster-size ...]
 
 Runs every run of every scenario headless (navigate.launch with its own ROS master per
 run), scores it with vs_nav_sim's nav_monitor.py against the ground truth and writes
@@ -7,6 +7,10 @@ results/nav/runs.csv (one row per run) and results/nav/summary.md (per scenario:
 Wilson 95 % intervals, medians). Scenario files: vs_nav_sim/README.md, "Scenarios".
 Randomization is uniform and seeded: run k of a scenario uses seed k + 1000 * (its
 position in the sorted list), so a run is repeatable as far as the closed loop is.
+The poster's size is the goal's: the scenario's poster_size, or, when the scenario is
+silent, the size of the world's poster the reference shows (said in the output); none when
+the scenario says `poster_size: unknown` or with --poster-size none (measured from the
+motion); --poster-size-factor F gives every size F times too large (the mismatch check).
 """
 import argparse
 import csv
@@ -25,15 +29,19 @@ import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MONITOR = os.path.join(ROOT, "vs_nav_sim", "scripts", "nav_monitor.py")
+sys.path.insert(0, os.path.dirname(MONITOR))
+from nav_monitor import poster_in_view  # noqa: E402
 COLUMNS = ["scenario", "run", "seed", "success", "collision", "timeout", "final_position_error",
            "final_heading_error_deg", "min_clearance", "time_within_d0_pct", "path_length", "time",
            "mean_abs_dw", "w_sign_changes", "lambda_switches", "target_losses", "recoveries", "re_detections",
-           "image_latency_median_ms", "behaviour", "failure", "recovery_error_median_px"]
+           "image_latency_median_ms", "behaviour", "failure", "recovery_error_median_px", "poster_size_given",
+           "size_source", "false_success", "not_found_but_visible", "detections_untracked", "untracked_time",
+           "detection_ms_median", "max_detection_gap_s"]
 
 
 def load_scenario(path):
     s = yaml.safe_load(open(path))
-    known = {"name", "description", "world", "start", "goal", "runs", "timeout_s", "randomize", "faults"}
+    known = {"name", "description", "world", "start", "goal", "poster_size", "runs", "timeout_s", "randomize", "faults"}
     bad = set(s) - known
     if bad:
         sys.exit("%s: unknown keys %s" % (path, sorted(bad)))
@@ -45,7 +53,30 @@ def load_scenario(path):
     s.setdefault("timeout_s", 180)
     s.setdefault("randomize", {})
     s["name"] = s.get("name") or os.path.splitext(os.path.basename(path))[0]
+    ps = s.get("poster_size")
+    if ps is not None and ps != "unknown" and not (
+            isinstance(ps, list) and len(ps) == 2 and all(isinstance(v, (int, float)) and v > 0 for v in ps)):
+        sys.exit("%s: poster_size must be [width, height] in m or 'unknown'" % path)
     return s
+
+
+def goal_poster_size(s, args):
+    """The size the goal gives (m, m), or None, and where it came from."""
+    ps = s.get("poster_size")
+    if args.poster_size == "none" or ps == "unknown":
+        return None, "not given"
+    if ps is None:
+        world = yaml.safe_load(open(s["world"]))
+        gx, gy, gyaw = s["goal"]
+        seen = poster_in_view(world, (gx, gy, math.radians(gyaw)))
+        if seen is None:
+            return None, "not given (no poster wholly in the reference view)"
+        i, p, _ = seen
+        ps, where = [p["width"], p["height"]], "the world's poster %d seen in the reference" % i
+    else:
+        where = "the scenario"
+    f = args.poster_size_factor
+    return [f * ps[0], f * ps[1]], where + ("" if f == 1 else ", x%g" % f)
 
 
 def absolute_paths(world, base):
@@ -128,10 +159,12 @@ def run_one(s, k, seed, args, tmp, log_dir):
         if mon.poll() is not None:
             break
         time.sleep(0.1)
+    size, _ = goal_poster_size(s, args)
     launch = subprocess.Popen(
         ["roslaunch", "-p", str(port), "vs_nav_sim", "navigate.launch", "world:=" + world,
          "goal:=[%f, %f, %f]" % (gx, gy, math.radians(gyaw)), "rate_factor:=%g" % args.rate,
-         "law:=" + args.law] + args.launch_arg,
+         "law:=" + args.law, "poster_size:=[%s]" % (", ".join("%g" % v for v in size) if size else "")] +
+        args.launch_arg,
         env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     t0 = time.time()
     died = False
@@ -171,7 +204,8 @@ def run_one(s, k, seed, args, tmp, log_dir):
         json.dump(r, open(out, "w"), indent=1)
         return r
     r = json.load(open(out))
-    r.update(scenario=s["name"], run=k, seed=seed, wall=wall, world_file=world)
+    r.update(scenario=s["name"], run=k, seed=seed, wall=wall, world_file=world,
+             poster_size_given="%gx%g" % tuple(size) if size else "no")
     if died:
         r["success"] = False
         r["timeout"] = False
@@ -196,6 +230,21 @@ def median(rows, key, only_success=False):
     return statistics.median(v) if v else float("nan")
 
 
+def sizes(rows):
+    """The given sizes and what the tracker ended up using, e.g. '0.9x0.9 → given (10)'."""
+    counts = {}
+    for r in rows:
+        k = "%s → %s" % (r.get("poster_size_given", "?"), r.get("size_source") or "?")
+        counts[k] = counts.get(k, 0) + 1
+    return ", ".join("%s (%d)" % kv for kv in sorted(counts.items()))
+
+
+def detection_rate(rows):
+    n = sum(r.get("detections_untracked", 0) for r in rows)
+    t = sum(r.get("untracked_time", 0.0) for r in rows)
+    return "%.1f (%.0f)" % (n / t, median(rows, "detection_ms_median")) if t > 0 else "–"
+
+
 def summary(rows, args):
     lines = ["# Scenario benchmark", "",
              "`./vsnav bench nav` (%s), rate factor %g, law %s. Success: GOAL_REACHED within 10 cm and 5 deg "
@@ -203,8 +252,10 @@ def summary(rows, args):
              "(errors: over the successful runs)." % (time.strftime("%Y-%m-%d"), args.rate, args.law), "",
              "| scenario | runs | success | 95 % CI | collisions | timeouts | final error median (cm) | "
              "heading median (deg) | min clearance (m) | within d0 (%) | path (m) | time (s) | sign changes | "
-             "losses / recovered | re-detections | estimate vs re-detection, median px (n) | latency median (ms) |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "losses / recovered | re-detections | estimate vs re-detection, median px (n) | latency median (ms) | "
+             "false successes | poster size given → used | detections while not tracked, per s (median ms) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
+             "| --- | --- | --- |"]
     names = []
     for r in rows:
         if r["scenario"] not in names:
@@ -226,13 +277,16 @@ def summary(rows, args):
             median(rs, "time"), median(rs, "w_sign_changes"),
             sum(r.get("target_losses", 0) for r in rs), sum(r.get("recoveries", 0) for r in rs),
             sum(r.get("re_detections", 0) for r in rs),
-            ("%.1f (%d)" % (rec[len(rec) // 2], len(rec))) if rec else "–", median(rs, "image_latency_median_ms")))
+            ("%.1f (%d)" % (rec[len(rec) // 2], len(rec))) if rec else "–", median(rs, "image_latency_median_ms"))
+            + " %d | %s | %s |" % (
+                sum(1 for r in rs if r.get("false_success")), sizes(rs), detection_rate(rs)))
     fails = [r for r in rows if not r.get("success")]
     if fails:
         lines += ["", "## Runs that did not succeed", ""]
         for r in fails:
-            lines.append("- %s run %d (seed %d): %s%s, final error %.3f m / %.1f deg%s" % (
+            lines.append("- %s run %d (seed %d): %s%s%s, final error %.3f m / %.1f deg%s" % (
                 r["scenario"], r["run"], r["seed"], r.get("behaviour"), " (timeout)" if r.get("timeout") else "",
+                " (FALSE SUCCESS: the truth contradicts it)" if r.get("false_success") else "",
                 r.get("final_position_error", float("nan")), r.get("final_heading_error_deg", float("nan")),
                 (": " + r["failure"]) if r.get("failure") else ""))
     return "\n".join(lines) + "\n"
@@ -248,6 +302,11 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "nav"))
     ap.add_argument("--snapshots", help="camera snapshots at key moments into this directory")
     ap.add_argument("--launch-arg", action="append", default=[], help="extra navigate.launch arg:=value")
+    ap.add_argument("--poster-size", choices=["scenario", "none"], default="scenario",
+                    help="scenario: the scenario's poster_size, else the world's poster in the reference view; "
+                         "none: never given (measured from the motion)")
+    ap.add_argument("--poster-size-factor", type=float, default=1.0,
+                    help="give every poster size this many times too large (the mismatch check)")
     ap.add_argument("--only", action="append", default=[], metavar="SCENARIO:RUN",
                     help="run only these runs (same seeds), then rebuild runs.csv and summary.md from every run in OUT")
     args = ap.parse_args()
@@ -266,6 +325,12 @@ def main():
     if not files:
         sys.exit("nav_bench: no scenario files")
     scenarios = [load_scenario(f) for f in files]
+    if not args.poster_size_factor > 0:
+        sys.exit("nav_bench: --poster-size-factor must be > 0")
+    for s in scenarios:
+        size, where = goal_poster_size(s, args)
+        print("nav_bench: %-20s poster size %s (%s)" % (
+            s["name"], "%.3f x %.3f m" % tuple(size) if size else "-", where), flush=True)
     os.makedirs(args.out, exist_ok=True)
     log_dir = os.path.join(args.out, "runs")
     os.makedirs(log_dir, exist_ok=True)

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Writes docs/results.md from the latest results: results/nav/summary.md (./vsnav bench nav),
 results/nav_spherical/summary.md (the same with positioning:=spherical) and the two
-runs.csv compared run by run, results/nav_wheel_est and results/nav_stereo (the lost poster
+runs.csv compared run by run, results/nav_size_none and results/nav_size_wrong (the poster's
+size not given, given 1.5x too large), results/nav_wheel_est and results/nav_stereo (the lost poster
 estimated from the wheel odometry or the stereo VO, run by run), results/vo/summary.md
 (./vsnav bench vo), results/demo/
 (./vsnav demo) and docs/img/sibvs_*.png (./vsnav bench spherical), copying the demo's
@@ -130,6 +131,37 @@ if common:
     if os.path.exists(st):
         out += ["### The stereo default over all its runs in results/nav_stereo", "",
                 open(st).read().split("\n", 1)[1]]
+# the poster's size: given (the default: the scenario's, else the world's), not given, given wrong
+size_sets = [("given (the default)", "nav"), ("not given (`--poster-size none`)", "nav_size_none"),
+             ("given 1.5x too large (`--poster-size-factor 1.5`)", "nav_size_wrong")]
+size_rows = [(label, run_jsons(name)) for label, name in size_sets]
+if any(rs for _, rs in size_rows[1:]):
+    out += ["## The poster's size given, not given, given wrong", "",
+            "The same scenarios and seeds with the size the goal gives (`./vsnav bench nav`), with none "
+            "(`--poster-size none --out results/nav_size_none`: the tracker measures it from the motion) and with "
+            "every size 1.5 times too large (`--poster-size-factor 1.5 --out results/nav_size_wrong`: the tracker "
+            "must notice). *Used*: what the tracker ended with; estimate vs re-detection as above (px, mean over "
+            "the corners, the first detection of each loss).", "",
+            "| size | runs | success | false successes | collisions | sizes used (runs) | estimate vs re-detection "
+            "median / p90 (px, n) | final error median (cm / deg) | time median (s) |", "|---|---|---|---|---|---|---|---|---|"]
+    for label, rs in size_rows:
+        R = list(rs.values())
+        if not R:
+            continue
+        errs = sorted(e for r in R for e in (r.get("recovery_errors_px") or []))
+        ok = [r for r in R if r.get("success")]
+        used = {}
+        for r in R:
+            used[r.get("size_source") or "?"] = used.get(r.get("size_source") or "?", 0) + 1
+        q = lambda v, f: v[min(len(v) - 1, int(f * (len(v) - 1)))] if v else float("nan")
+        out.append("| %s | %d | %d/%d | %d | %d | %s | %.1f / %.1f (%d) | %.1f / %.2f | %.0f |" % (
+            label, len(R), len(ok), len(R), sum(1 for r in R if r.get("false_success")),
+            sum(1 for r in R if r.get("collision")), ", ".join("%s (%d)" % kv for kv in sorted(used.items())),
+            q(errs, 0.5), q(errs, 0.9), len(errs),
+            100 * statistics.median(r["final_position_error"] for r in ok) if ok else float("nan"),
+            statistics.median(r["final_heading_error_deg"] for r in ok) if ok else float("nan"),
+            statistics.median(r["time"] for r in R)))
+    out.append("")
 vo = os.path.join(ROOT, "results", "vo", "summary.md")
 if os.path.exists(vo):
     text = open(vo).read().split("\n", 1)[1]

@@ -66,7 +66,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_avoidance.cpp
     test/test_positioning.cpp
     test/test_spherical.cpp
-    test/test_navigator.cpp)
+    test/test_navigator.cpp
+    test/test_looking_for_the_poster.cpp)
   target_include_directories(test_control_core PRIVATE ${VISP_INCLUDE_DIRS})
   target_link_libraries(test_control_core vs_nav_control_harness ${VISP_LIBRARIES})
 

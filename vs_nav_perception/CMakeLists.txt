@@ -29,6 +29,8 @@ add_library(vs_nav_perception_core
   src/core/detector.cpp
   src/core/tracker.cpp
   src/core/estimation.cpp
+  src/core/poster_structure.cpp
+  src/core/poster_size.cpp
   src/core/target.cpp)
 target_include_directories(vs_nav_perception_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
 target_link_libraries(vs_nav_perception_core PUBLIC ${OpenCV_LIBS} ${VISP_LIBRARIES} gsl)
@@ -91,6 +93,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_tracker.cpp
     test/test_estimation.cpp
     test/test_target.cpp
+    test/test_poster_size.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_compile_definitions(test_perception_core PRIVATE
     VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds"

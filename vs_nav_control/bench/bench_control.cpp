@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
 
   int reached = 0, collided = 0, obstacles_total = 0, with_avoidance = 0, with_loss = 0;
   std::map<std::string, int> failures;
-  std::vector<double> pos_err, head_err, clearance, path, mean_dw, max_dwdt, us, us_max, time_s, sign_changes,
+  std::vector<double> pos_err, head_err, feature_err, refusals, clearance, path, mean_dw, max_dwdt, us, us_max, time_s, sign_changes,
       lambda_switches;
   std::ofstream out;
   if (!csv.empty()) {
@@ -107,8 +107,7 @@ int main(int argc, char** argv) {
     // the room of §3.5.6 and 0-2 obstacles between the start and the goal, apart from each
     // other by more than 2 d+ (the thesis's one-obstacle-at-a-time assumption), away from
     // the walls, the start and the goal
-    Scene scene;
-    scene.polyline({{-1.5, -2.5}, {6.5, -2.5}, {6.5, 2.5}, {-1.5, 2.5}, {-1.5, -2.5}});
+    Scene scene = harness::thesisRoom();
     Pose2D start;
     harness::Harness probe(scene, poster, goal, np.mount, np.safety.robot_radius, harness::HarnessParams{});
     do {
@@ -177,6 +176,8 @@ int main(int argc, char** argv) {
     }
     pos_err.push_back(r.position_error);
     head_err.push_back(r.heading_error * 180 / M_PI);
+    if (r.final_feature_error >= 0) feature_err.push_back(r.final_feature_error);
+    refusals.push_back(r.goal_refusals);
     clearance.push_back(r.min_clearance);
     path.push_back(r.path_length);
     mean_dw.push_back(r.mean_abs_dw);
@@ -210,6 +211,8 @@ int main(int argc, char** argv) {
   };
   row("position error", pos_err, "m", 4);
   row("heading error", head_err, "deg", 3);
+  row("feature error", feature_err, "(normalized |s - s*| at GOAL_REACHED)", 4);
+  row("goal refusals", refusals, "(endings the image refused)", 0);
   std::printf("  %-18s min %.3f  p5 %.3f  median %.3f m (robot disc to the obstacles and walls)\n", "clearance",
               pct(clearance, 0.0), pct(clearance, 0.05), pct(clearance, 0.5));
   row("path length", path, "m", 2);

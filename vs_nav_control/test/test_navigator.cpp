@@ -16,12 +16,7 @@ namespace {
 
 const Pose2D kGoal{5.0, 0.0, 0.0};
 
-/// The thesis experiment's room (walls at x = -1.5 .. 6.5, y = ±2.5) with its poster.
-Scene room() {
-  Scene s;
-  s.polyline({{-1.5, -2.5}, {6.5, -2.5}, {6.5, 2.5}, {-1.5, 2.5}, {-1.5, -2.5}});
-  return s;
-}
+Scene room() { return harness::thesisRoom(); }
 
 harness::RunResult runFrom(const Scene& scene, const Pose2D& start, NavigatorParams np = harness::defaultNavigatorParams(),
                            harness::HarnessParams hp = harness::HarnessParams{}) {

@@ -32,3 +32,5 @@ float64 collision_time          # s ahead, -1 when none
 geometry_msgs/Pose2D robot      # in odom
 float64 cycle_us                # wall time of the control cycle, microseconds
 float64 image_latency           # s (ROS time) from the stamp of the image whose target triggered this cycle to its command; -1 for timer cycles
+bool request_detection          # looking for the poster (OBJECT_RECOGNITION, TARGET_REACQUISITION, SEARCH, confirming the goal): detector/request every cycle
+string goal_check               # at the goal by the pose: why the image has not confirmed it (the last time); "" otherwise

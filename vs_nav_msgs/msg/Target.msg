@@ -15,3 +15,9 @@ geometry_msgs/Vector3 plane_normal  # in the current camera frame (unit), when k
 float64 plane_distance     # m, when known
 float64 quality            # 0..1
 float64 time_since_seen    # s since the last TRACKING frame (-1: never seen)
+float64 position_sigma     # m, 1-sigma of the estimated poster's centre (ESTIMATED, BEHIND_CAMERA); -1 otherwise
+float64 bearing_sigma      # rad, 1-sigma of the estimated poster's bearing from the camera; -1 otherwise
+float64[2] poster_size     # m, width and height of the poster's model the estimation uses; 0 0 while unknown
+string size_source         # unknown | given | measured | given, corrected by the measurement
+float64 scale_sigma        # relative 1-sigma of the poster's scale (every distance to it)
+time last_detection        # stamp of the image of the newest detection the tracker received, found or not (0: none)

@@ -3,6 +3,7 @@ reference_from_simulator: true  # render the reference at reference_pose with th
 reference_image: ""             # or: a file with the goal's reference image
 reference_pose: [5.0, 0.0, 0.0] # [m, m, rad] goal pose in map (thesis world)
 render_service: /simulator/render_camera
+poster_size: []                 # [m, m] the poster's printed width and height, as the goal gives them; [] = not given (measured from the motion)
 region: []                      # [px] 8 numbers u0 v0 .. u3 v3 (TL TR BR BL); [] = the poster the simulator reports in the reference view, else the whole image
 method: 2pt                     # 2pt (constrained RANSAC, thesis 1.38-1.46) or 4pt (cv::findHomography)
 max_features: 1500              # [-] SIFT keypoints per image

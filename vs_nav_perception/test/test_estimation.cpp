@@ -147,7 +147,7 @@ TEST(Estimation, KnownTargetPlaneFromPnP) {
   auto& t = truth();
   Quad c;
   ASSERT_TRUE(t.scene.corners(3.5, 0.4, 0.1, c));
-  const auto p = planeFromKnownTarget(c, t.scene.K(), 0.558, 0.735);
+  const auto p = planeFromModel(c, t.scene.K(), PosterModel::rectangle(0.558, 0.735));
   ASSERT_TRUE(p);
   const Plane truth_plane = transformPlane(t.scene.planeInMap(), t.scene.cameraPose(3.5, 0.4, 0.1).inverse());
   EXPECT_LT((p->n - truth_plane.n).norm(), 1e-3);
@@ -167,7 +167,7 @@ TEST(Estimation, KnownTargetPlaneIsVerticalWithNoisyCorners) {
   for (int k = 0; k < 20; ++k) {
     Quad q = c;
     for (auto& m : q) m += Vec2(N(rng), N(rng));
-    const auto p = planeFromKnownTarget(q, t.scene.K(), 0.558, 0.735);
+    const auto p = planeFromModel(q, t.scene.K(), PosterModel::rectangle(0.558, 0.735));
     ASSERT_TRUE(p);
     EXPECT_EQ(p->n.y(), 0.0);
     EXPECT_NEAR(p->d, truth_plane.d, 0.03 * truth_plane.d);

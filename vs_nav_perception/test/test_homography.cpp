@@ -207,3 +207,29 @@ TEST(Ransac, MethodNames) {
   parseMethod("5pt", &ok);
   EXPECT_FALSE(ok);
 }
+
+TEST(Ransac, BunchedMatchesEndWithoutAModel) {
+  // every image point matched to reference points within 3 px of each other (SIFT's ratio
+  // test lets many image keypoints match one reference keypoint): no minimal sample exists;
+  // the estimate must end, not found (it once drew samples for ever, the detector's thread
+  // spinning at 100 % with the poster in plain view)
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0, 600), jitter(-1.5, 1.5);
+  std::vector<Vec2> ref, cur;
+  for (int i = 0; i < 30; ++i) {
+    ref.emplace_back(300 + jitter(rng), 200 + jitter(rng));
+    cur.emplace_back(u(rng), u(rng) * 0.8);
+  }
+  for (auto method : {HomographyMethod::kTwoPoint, HomographyMethod::kFourPointLoop}) {
+    RansacParams p;
+    p.method = method;
+    const HomographyResult r = estimateHomography(ref, cur, camera(), p);
+    EXPECT_FALSE(r.found);
+    EXPECT_LE(r.hypotheses, p.max_iterations);
+  }
+  // two distinct reference points among the bunch: a 2-point sample exists and is found
+  ref[7] = Vec2(100, 100);
+  RansacParams p;
+  const HomographyResult r = estimateHomography(ref, cur, camera(), p);
+  EXPECT_GE(r.hypotheses, 1);
+}

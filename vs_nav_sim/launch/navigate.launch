@@ -12,12 +12,15 @@
   <arg name="law" default="IJP"/>
   <arg name="positioning" default="axis"/>
   <arg name="odom_topic" default="odom"/>
-  <!-- the poster's plane while it is tracked: known_target (PnP with its size, §3.5.5.1) or
-       homography (from the homography and the measured motion, (3.30); poorly conditioned
-       for a poster spanning a few degrees: see vs_nav_perception/README.md) -->
-  <arg name="estimation" default="known_target"/>
-  <arg name="target_width" default="0.558"/>   <!-- m -->
-  <arg name="target_height" default="0.735"/>  <!-- m -->
+  <!-- the poster's printed size, a property of the goal: "[w, h]" in m, or [] (not given:
+       measured from the motion while the poster is tracked). A scenario's poster_size is
+       used when this is []. A given size is checked against the measured one and replaced
+       by the measured scale when they disagree (vs_nav_perception/README.md) -->
+  <arg name="poster_size" default="[]"/>
+  <!-- the poster's plane while it is tracked: auto (PnP on the poster's model: the size
+       given, or measured, §3.5.5.1) or homography (pairs of homographies and the measured
+       motion, (3.30); poorly conditioned for a poster spanning a few degrees) -->
+  <arg name="estimation" default="auto"/>
   <!-- stereo:=true (the default) renders the stereo pair (two renders at 15 Hz) and runs
        StereoOdometry in the manager; the tracker estimates the lost poster from vo/odom (the
        thesis's motion source, §3.5.5.2: with the laser odometry's heading 0.17 % / 0.012 deg/m
@@ -51,6 +54,7 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="start_manager" value="false"/>
     <arg name="goal" value="$(arg goal)"/>
+    <arg name="poster_size" value="$(arg poster_size)"/>
     <arg name="odom_topic" value="$(arg estimation_odom)"/>
   </include>
   <include if="$(arg stereo)" file="$(find vs_nav_perception)/launch/stereo_odometry.launch">
@@ -64,8 +68,6 @@
   </include>
   <rosparam if="$(eval scenario != '')" command="load" file="$(arg scenario)" ns="landmark_detector/scenario"/>
   <param name="target_tracker/estimation/method" value="$(arg estimation)"/>
-  <param name="target_tracker/estimation/target_width" value="$(arg target_width)"/>
-  <param name="target_tracker/estimation/target_height" value="$(arg target_height)"/>
   <include file="$(find vs_nav_obstacles)/launch/laser_obstacles.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="start_manager" value="false"/>

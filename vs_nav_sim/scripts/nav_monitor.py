@@ -32,6 +32,8 @@ from vs_nav_msgs.srv import SetSensorEnabled
 SUCCESS_POSITION = 0.10  # m
 SUCCESS_HEADING = 5.0    # deg
 TRACKING, ESTIMATED = 0, 1
+# the simulator's forward camera (config/simulator.yaml): K, size, mounting
+CAMERA = {"fx": 554.0, "fy": 554.0, "cx": 319.5, "cy": 239.5, "width": 640, "height": 480, "z": 0.9}
 
 
 def yaw_of(q):
@@ -61,6 +63,50 @@ def load_geometry(world_file):
             circles.append((o["center"][0], o["center"][1], o["radius"], "obstacle[%d]" % i))
     radius = (w.get("robot") or {}).get("radius", 0.25)
     return w, rects, circles, radius
+
+
+def poster_corners(p):
+    """A world poster's corners TL, TR, BR, BL (as a camera facing it sees them), map."""
+    viewer = math.radians(p["yaw_deg"]) + math.pi
+    rx, ry = math.sin(viewer), -math.cos(viewer)  # the viewer's right
+    (cx, cy, cz), hw, hh = p["center"], p["width"] / 2, p["height"] / 2
+    return [(cx - hw * rx, cy - hw * ry, cz + hh), (cx + hw * rx, cy + hw * ry, cz + hh),
+            (cx + hw * rx, cy + hw * ry, cz - hh), (cx - hw * rx, cy - hw * ry, cz - hh)]
+
+
+def project(pose, point, camera=CAMERA):
+    """Pixel of a map point in the forward camera of a robot at pose (x, y, yaw rad); None behind."""
+    x, y, th = pose
+    dx, dy, dz = point[0] - x, point[1] - y, point[2] - camera["z"]
+    fwd = dx * math.cos(th) + dy * math.sin(th)
+    left = -dx * math.sin(th) + dy * math.cos(th)
+    if fwd <= 0.05:
+        return None
+    return (camera["cx"] - camera["fx"] * left / fwd, camera["cy"] - camera["fy"] * dz / fwd)
+
+
+def poster_in_view(world, pose, camera=CAMERA):
+    """The world's poster wholly in the forward camera's view from pose with the largest
+    image (occlusion not considered), as (index, poster, area px²), or None: the one the
+    detector takes as the goal's when no region is given."""
+    best = None
+    for i, p in enumerate(world.get("posters", []) or []):
+        px = [project(pose, c, camera) for c in poster_corners(p)]
+        if any(q is None or not (0 <= q[0] <= camera["width"] - 1 and 0 <= q[1] <= camera["height"] - 1) for q in px):
+            continue
+        area = 0.5 * abs(sum(px[k][0] * px[(k + 1) % 4][1] - px[(k + 1) % 4][0] * px[k][1] for k in range(4)))
+        if best is None or area > best[2]:
+            best = (i, p, area)
+    return best
+
+
+def poster_findable(world, pose, camera=CAMERA):
+    """Some heading from pose's position shows a world poster wholly (occlusion not considered)."""
+    for p in world.get("posters", []) or []:
+        bearing = math.atan2(p["center"][1] - pose[1], p["center"][0] - pose[0])
+        if poster_in_view({"posters": [p]}, (pose[0], pose[1], bearing), camera):
+            return True
+    return False
 
 
 def distance_to_geometry(x, y, rects, circles, obstacles_only=False):
@@ -106,6 +152,13 @@ class Monitor:
         self.recoveries = 0
         self.lost_since = None
         self.estimates = {}         # stamp -> corners of the recent ESTIMATED messages
+        self.detections_untracked = []  # (t, ms) of every detection made while the poster was not tracked
+        self.size_source = None
+        self.poster_size = None
+        self.untracked_time = 0.0   # s of target messages not TRACKING (after the first detection)
+        self.last_detection_t = None
+        self.max_detection_gap = 0.0  # s: the longest wait for a detection while the navigator asked for one
+        self.last_target_t = None
         self.recovery_errors = []   # px: the estimate's corners against a re-detection's on the same frame
         self.start = None     # the world's start pose (map), odometry starts there at zero
         rs = (self.world.get("robot") or {}).get("start", [0, 0, 0])
@@ -138,6 +191,11 @@ class Monitor:
     def on_detection(self, m):
         # the first detection, and the first one after each loss (a re-detection); the
         # detections the tracker asks for while it still tracks are not events
+        with self.lock:
+            self.last_detection_t = m.header.stamp.to_sec()
+            # after the first detection, as untracked_time
+            if self.last_target_status != TRACKING and self.detections_found:
+                self.detections_untracked.append((m.header.stamp.to_sec(), m.ms_total))
         if not m.found:
             return
         with self.lock:
@@ -169,6 +227,16 @@ class Monitor:
             t = m.header.stamp.to_sec()
             prev = self.last_target_status
             self.last_target_status = m.status
+            if prev is not None and prev != TRACKING and self.detections_found and self.done_at is None:
+                self.untracked_time += max(0.0, t - self.last_target_t)
+            self.last_target_t = t
+            source = getattr(m, "size_source", "")
+            if source and source != self.size_source:
+                w, h = list(getattr(m, "poster_size", (0, 0)))
+                self.event(t, "poster size", "poster size %s%s" % (source, ": %.2f x %.2f m" % (w, h) if w > 0 else ""))
+                self.size_source = source
+            if source:
+                self.poster_size = list(m.poster_size)
             if m.status == ESTIMATED:
                 self.estimates[m.header.stamp.to_nsec()] = list(m.corners)
                 if len(self.estimates) > 200:
@@ -221,6 +289,8 @@ class Monitor:
             self.last_state = m
             self.states.append((t, m.behaviour, m.cmd.linear.x, m.cmd.angular.z, getattr(m, "lambda_", 0.0),
                                 m.image_latency, m.missing))
+            if getattr(m, "request_detection", False) and self.last_detection_t is not None and self.done_at is None:
+                self.max_detection_gap = max(self.max_detection_gap, t - self.last_detection_t)
             if m.last_transition and (prev is None or prev.last_transition != m.last_transition):
                 self.event(m.last_transition_time or t, "transition", m.last_transition)
                 to = m.last_transition.split(" -> ")[1].split(":")[0] if " -> " in m.last_transition else ""
@@ -342,6 +412,20 @@ class Monitor:
         r["success"] = (behaviour == "GOAL_REACHED" and not r["collision"] and
                         r["final_position_error"] <= SUCCESS_POSITION and
                         r["final_heading_error_deg"] <= SUCCESS_HEADING)
+        # a "reached" the truth contradicts: worse than a failure (nothing downstream can tell)
+        r["false_success"] = behaviour == "GOAL_REACHED" and not r["success"]
+        # a search that gave up while a poster could be seen from where the robot stood
+        r["not_found_but_visible"] = bool(
+            behaviour == "FAILED" and "not found" in (r["failure"] or "") and gt and
+            poster_findable(self.world, gt[-1][1:4]))
+        r["size_source"] = self.size_source
+        r["poster_size_final"] = self.poster_size
+        lost = [d for d in self.detections_untracked if d[0] <= (self.done_at or float("inf"))]
+        r["detections_untracked"] = len(lost)
+        r["untracked_time"] = self.untracked_time
+        r["max_detection_gap_s"] = self.max_detection_gap
+        ms = sorted(d[1] for d in lost)
+        r["detection_ms_median"] = ms[len(ms) // 2] if ms else float("nan")
         # clearance to the true geometry, the disc's (centre distance - radius)
         clear, within, path = float("inf"), 0, 0.0
         end = self.done_at if self.done_at is not None else float("inf")

@@ -3,7 +3,8 @@
 
 Private parameters: scenario (file), expect (success | failed | stop), fault (SENSOR@S,
 optional), need_avoidance, need_recovery (bool), stop_reason (text the navigator must give
-when expect is stop or failed).
+when expect is stop or failed), size_source (what the tracker must end up using for the
+poster's size: given | measured | "given, corrected by the measurement"; checked when set).
   success: GOAL_REACHED within 10 cm and 5 deg by the truth, no collision, every behaviour
            change with a cause, the robot stopped at the end;
   stop:    after the fault the navigator commands zero within 0.5 s saying what is missing,
@@ -64,6 +65,11 @@ class Scenario(unittest.TestCase):
             self.assertLess(r["final_heading_error_deg"], 5.0, timeline)
             self.assertTrue(r["success"])
             self.assertEqual(last.cmd.linear.x, 0.0)
+            size_source = rospy.get_param("~size_source", "")
+            if size_source:
+                self.assertEqual(r["size_source"], size_source, timeline)
+                said = [e for e in r["events"] if e["kind"] == "poster size" and size_source in e["text"]]
+                self.assertTrue(said, "the size's source was never said\n" + timeline)
             if rospy.get_param("~need_avoidance", False):
                 self.assertTrue(any("-> COLLISION_AVOIDANCE" in e["text"] for e in r["events"]), timeline)
             if rospy.get_param("~need_recovery", False):

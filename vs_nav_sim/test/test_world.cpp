@@ -159,7 +159,7 @@ TEST(Scenario, ShippedScenariosLoadWithTheirWorlds) {
     EXPECT_GE(s.runs, 1);
     ++n;
   }
-  EXPECT_GE(n, 8);
+  EXPECT_GE(n, 10);
   const Scenario t = loadScenario(std::string(VS_NAV_SIM_DIR) + "/scenarios/thesis.yaml");
   EXPECT_NEAR(t.goal.x, 5.0, 1e-12);
   EXPECT_NEAR(t.start_dyaw, 8.0 * M_PI / 180.0, 1e-12);
@@ -187,4 +187,20 @@ TEST(Scenario, BadScenariosNameTheField) {
   check(base + "randomize: {start: {dx: -1}}\n", "randomize.start.dx");
   check(base + "randomize: {obstacles: [{index: 7, dx: 0.1}]}\n", "index 7");
   check("start: [0, 0, 0]\ngoal: [5, 0, 0]\n", "'world' is required");
+  check(base + "poster_size: [0.9]\n", "poster_size");
+  check(base + "poster_size: [0.9, -1]\n", "poster_size");
+  check(base + "poster_size: big\n", "poster_size");
+}
+
+TEST(Scenario, PosterSizeIsTheGoals) {
+  const Scenario lab = loadScenario(std::string(VS_NAV_SIM_DIR) + "/scenarios/lab_square_poster.yaml");
+  ASSERT_TRUE(lab.poster_size);
+  EXPECT_EQ(lab.poster_size->first, 0.9);
+  EXPECT_EQ(lab.poster_size->second, 0.9);
+  const Scenario gallery = loadScenario(std::string(VS_NAV_SIM_DIR) + "/scenarios/gallery_wide_poster.yaml");
+  EXPECT_FALSE(gallery.poster_size);
+  EXPECT_TRUE(gallery.poster_size_unknown);
+  const Scenario thesis = loadScenario(std::string(VS_NAV_SIM_DIR) + "/scenarios/thesis.yaml");
+  EXPECT_FALSE(thesis.poster_size);
+  EXPECT_FALSE(thesis.poster_size_unknown);
 }

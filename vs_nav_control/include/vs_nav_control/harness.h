@@ -1,9 +1,12 @@
 // A closed-loop kinematic harness for the navigator, with no ROS and no images: a unicycle
 // (2.9) in a world of analytic obstacles that a simulated laser sees through the obstacle
 // core (scan -> clusters -> chains -> B-splines), a poster whose corners are projected
-// ideally through a pinhole camera, and a target that is TRACKING while fully in view,
-// found by a detection that takes `detection_delay`, and ESTIMATED exactly (ideal
-// estimation) or LOST when out of view. Used by the tests and by `./vsnav bench control`.
+// ideally through a pinhole camera, and a target that is TRACKING while fully in view once
+// a detection found it: a detection looks at the frame it was asked on and answers
+// `detection_delay` later, asked as the tracker asks (every frame while the poster is not
+// tracked and its estimate is in view or unknown, every blind_detection_period otherwise)
+// and as the navigator asks; the target is ESTIMATED exactly (ideal estimation) or LOST
+// when out of view. Used by the tests and by `./vsnav bench control`.
 #pragma once
 
 #include <string>
@@ -42,7 +45,8 @@ inline vs_nav_obstacles::ExtractorParams navigationExtractorParams() {
 struct HarnessParams {
   double dt = 0.1;                 ///< s: control, camera and odometry period
   int laser_every = 1;             ///< scans every this many cycles
-  double detection_delay = 0.5;    ///< s the poster must be in view (robot still) before it is recognised
+  double detection_delay = 0.5;    ///< s a detection takes (it finds the poster if it was wholly in view in its frame)
+  double blind_detection_period = 1.0;  ///< s between the tracker's requests while its estimate is out of view
   bool ideal_estimation = true;    ///< out of view: ESTIMATED with the true corners (else LOST)
   bool plane_known = true;         ///< the poster's plane is given (else never: IBVS with z_bar only)
   double max_time = 240.0;         ///< s
@@ -67,6 +71,15 @@ struct TraceSample {
   double v_go;
 };
 
+/// A detection the harness ran: the frame it looked at.
+struct DetectionSample {
+  double stamp;
+  Pose2D pose;
+  Behaviour behaviour;
+  bool found;
+  bool moving;  ///< the robot was moving (turning or driving) when the frame was taken
+};
+
 struct RunResult {
   bool reached = false;            ///< GOAL_REACHED and truly within the tolerances below
   Behaviour final_behaviour = Behaviour::kObjectRecognition;
@@ -89,7 +102,10 @@ struct RunResult {
   int view_losses_goal_driven = 0; ///< ... while GOAL_DRIVEN with no avoidance so far
   int avoidances = 0;
   int emergency_stops = 0;
+  double final_feature_error = -1.0; ///< normalized |s - s*| at the end (-1: no features)
+  int goal_refusals = 0;           ///< positioning endings the image refused
   std::vector<Transition> transitions;
+  std::vector<DetectionSample> detections;
   std::vector<TraceSample> trace;
 };
 
@@ -100,8 +116,9 @@ class Harness {
 
   /// The obstacles the laser sees from `robot`, in base_link.
   ObstacleObservation sense(const Pose2D& robot, double stamp);
-  /// The target as the tracker would report it from `robot`; `tracking` is the tracker's state.
-  TargetObservation observe(const Pose2D& robot, double stamp, bool tracking) const;
+  /// The target as the tracker would report it from `robot`; `tracking` is the tracker's
+  /// state, `last_detection` the frame stamp of its newest detection (-1: none).
+  TargetObservation observe(const Pose2D& robot, double stamp, bool tracking, double last_detection = -1.0) const;
   /// All four corners in front of the camera and inside the image.
   bool inView(const Pose2D& robot) const;
 
@@ -123,5 +140,9 @@ class Harness {
 
 /// Params of the navigator matching the simulator's robot (the defaults, camera at 0.9 m).
 NavigatorParams defaultNavigatorParams();
+
+/// The thesis experiment's room: walls at x = -1.5 .. 6.5, y = ±2.5 (the default Poster
+/// hangs on its far wall; the goal of the tests is (5, 0, 0)).
+vs_nav_obstacles::testing::Scene thesisRoom();
 
 }  // namespace vs_nav_control::harness

@@ -3,13 +3,15 @@
 // estimated target, the laser's obstacle models), the output is the command and everything
 // that explains it. The Navigator nodelet only converts messages.
 //
-//   OBJECT_RECOGNITION ──poster recognised──▶ GOAL_DRIVEN ──within tolerances──▶ GOAL_REACHED
+//   OBJECT_RECOGNITION ──poster recognised──▶ GOAL_DRIVEN ──at the goal, the image agrees──▶ GOAL_REACHED
 //        ▲    │ not recognised                 │   ▲  collision predicted (always running)
 //        │    ▼                                ▼   │ escape, target tracked
 //        │  SEARCH (bounded) ◀──lost── COLLISION_AVOIDANCE (estimated target, virtual line)
 //        │                                     │ escape, target out of view
-//        └──── heading aligned ──── TARGET_REACQUISITION ◀┘
+//        └──── heading aligned ──── TARGET_REACQUISITION ◀┘ (only while the estimate is plausible)
 //   any bound exceeded ──▶ FAILED (stopped, with the reason)
+// The navigator asks for detection (request_detection) whenever it looks for the poster:
+// OBJECT_RECOGNITION, TARGET_REACQUISITION, SEARCH, and at the goal until the image confirms it.
 #pragma once
 
 #include <deque>
@@ -46,6 +48,8 @@ struct TargetObservation {
   std::vector<Vec2> corners;          ///< normalized, TL TR BR BL; empty when LOST / BEHIND_CAMERA
   Mat3 H_N = Mat3::Identity();        ///< reference -> current, normalized
   std::optional<Plane> plane;         ///< the poster's plane in the camera frame, when known
+  double bearing_sigma = -1.0;        ///< rad, 1-sigma of an estimate's bearing (ESTIMATED, BEHIND_CAMERA); -1 unknown
+  double last_detection = -1.0;       ///< s, stamp of the frame of the newest detection (found or not); -1 none
 };
 
 struct OdometrySample {
@@ -77,15 +81,23 @@ struct NavigatorParams {
   double half_fov = 0.523;            ///< rad: the camera's horizontal half angle of view (atan(cx / fx))
   double view_margin = 0.05;          ///< rad the poster is kept inside the view while positioning
   double feature_tolerance = 0.005;   ///< normalized: goal reached by IBVS alone (positioning: none)
+  /// normalized |s - s*| (the feature error): a positioning that ends at the goal by its
+  /// pose ends in GOAL_REACHED only when the tracked corners are this close to the
+  /// reference's; farther, the ending is refused and the positioning goes on from the image
+  double reached_feature_tolerance = 0.05;
+  double reached_wait = 3.0;          ///< s at the goal by the pose waiting for the poster to be tracked; then OBJECT_RECOGNITION
+  int reached_max_refusals = 3;       ///< endings the image refused; one more: FAILED
   double lambda_h = 0.8;              ///< 1/s: re-acquisition gain (3.27)
   double thr_hc = 0.05;               ///< normalized: re-acquisition ends when |x_mc| < thr_HC
   double recognition_timeout = 10.0;  ///< s in OBJECT_RECOGNITION before searching
   double estimation_grace = 1.0;      ///< s the goal-driven behaviour continues on an estimated target
   double positioning_blind_time = 30.0;  ///< s positioning may go on with the poster out of view, on odometry
   double reacquisition_timeout = 20.0;///< s
+  double reacquisition_max_sigma = 0.35;  ///< rad: re-acquisition turns towards an estimate only while its bearing's sigma is below; else SEARCH
   double search_speed = 0.4;          ///< rad/s
-  double search_step = 0.6;           ///< rad turned between pauses
-  double search_pause = 1.5;          ///< s still after each step, for the detector
+  double search_step = 0.5;           ///< rad turned between pauses (< 2 half_fov: every heading is seen)
+  double search_settle = 0.25;        ///< s after a step before a frame counts as taken still
+  double search_pause = 3.0;          ///< s at most still after each step, waiting for a detection on a still frame
   double search_max_angle = 2 * M_PI; ///< rad: a search turning more fails
   double max_avoidance_time = 90.0;   ///< s for one avoidance
   int max_avoidances = 20;            ///< avoidances in a mission
@@ -123,6 +135,8 @@ struct NavigatorOutput {
   double w_virtual = 0.0;
   EnvelopeErrors errors;
   double feature_error = -1.0;        ///< |s - s*| (normalized), -1: no features
+  bool request_detection = false;     ///< the navigator is looking for the poster: the detector should run on every frame
+  std::string goal_check;             ///< at the goal by the pose: why the image did not confirm it (last time)
   std::optional<Pose2D> goal_pose;    ///< the robot in the goal frame (homography + plane)
   int positioning_step = -1;
   bool positioning_blocked = false;   ///< within positioning_distance, but the manoeuvre's roll-out is not clear: IBVS goes on
@@ -153,6 +167,8 @@ class Navigator {
 
   Behaviour behaviour() const { return behaviour_; }
   const std::vector<Transition>& transitions() const { return transitions_; }
+  /// positioning endings the image refused (the pose said "at the goal", the image did not)
+  int goalRefusals() const { return reached_refusals_; }
   const NavigatorParams& params() const { return p_; }
 
  private:
@@ -167,6 +183,15 @@ class Navigator {
   void rememberTarget(const Pose2D& robot);
   double targetBearing(const Pose2D& robot) const;
   Command reacquisition(const Pose2D& robot, double* error) const;
+  /// The estimate is worth turning to: its bearing's sigma is unknown or below reacquisition_max_sigma.
+  bool estimatePlausible() const;
+  std::string doubtText() const;
+  /// The feature error of the tracked poster (nothing unless TRACKING).
+  std::optional<double> imageError() const;
+  /// The positioning says "at the goal": GOAL_REACHED when the image agrees; else a refusal
+  /// (the positioning restarts from the image: false, the cycle goes on) or, with the poster
+  /// not tracked, standing still to look (true: the cycle ends here, as after a transition).
+  bool confirmGoal(double now, const std::string& pose_text, NavigatorOutput& out);
   /// The positioning manoeuvre from the robot (odom) with its pose `goal_pose` in the goal
   /// frame, rolled out positioning_check_time s: clear of the remembered laser points?
   bool positioningClear(const Pose2D& robot, const Pose2D& goal_pose) const;
@@ -209,6 +234,9 @@ class Navigator {
   double search_turned_ = 0.0, search_phase_start_ = 0.0, search_last_theta_ = 0.0, search_step_turned_ = 0.0;
   bool search_pausing_ = false;
   double search_direction_ = 1.0;
+  // goal confirmation
+  double reached_waiting_since_ = -1.0;
+  int reached_refusals_ = 0;
   std::string failure_;
 };
 

@@ -22,6 +22,12 @@ bool CameraModel::inImage(const Vec2& x) const {
   return u >= 0 && u <= width - 1 && v >= 0 && v <= height - 1;
 }
 
+vs_nav_obstacles::testing::Scene thesisRoom() {
+  vs_nav_obstacles::testing::Scene s;
+  s.polyline({{-1.5, -2.5}, {6.5, -2.5}, {6.5, 2.5}, {-1.5, 2.5}, {-1.5, -2.5}});
+  return s;
+}
+
 NavigatorParams defaultNavigatorParams() {
   NavigatorParams p;
   p.mount = CameraMount{0.0, 0.0, 0.9};
@@ -65,9 +71,10 @@ ObstacleObservation Harness::sense(const Pose2D& robot, double stamp) {
   return o;
 }
 
-TargetObservation Harness::observe(const Pose2D& robot, double stamp, bool tracking) const {
+TargetObservation Harness::observe(const Pose2D& robot, double stamp, bool tracking, double last_detection) const {
   TargetObservation t;
   t.stamp = stamp;
+  t.last_detection = last_detection;
   // the true homography from the goal's camera to this one, H = R + t nᵀ / d*
   const Eigen::Isometry3d T_w_des = cameraPose(goal_, mount_), T_w_cur = cameraPose(robot, mount_);
   const Eigen::Isometry3d T_cur_des = T_w_cur.inverse() * T_w_des;
@@ -101,8 +108,12 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
   RunResult r;
   Pose2D pose = start;
   Command last;
-  double in_view_since = -1.0, t = 0.0;
-  bool tracking = false, was_in_view = false;
+  double t = 0.0;
+  bool tracking = false, was_in_view = false, want_detection = true;
+  // the detector: one detection at a time, on the frame it was asked on
+  bool detecting = false;
+  double detection_due = 0.0, last_detection = -1.0, last_blind_request = -1e9;
+  DetectionSample running{};
   double last_lambda = 0.0, sum_dw = 0.0, total_us = 0.0;
   int last_sign = 0;
   for (int k = 0; t <= p_.max_time; ++k, t = k * p_.dt) {
@@ -110,23 +121,37 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
     nav.onOdometry(OdometrySample{t, pose, last.v, last.w});
     if (k % p_.laser_every == 0) nav.onObstacles(sense(pose, t));
     const bool in_view = inView(pose);
-    if (!in_view) {
-      tracking = false;
-      in_view_since = -1.0;
-    } else if (!tracking) {
-      // the detector needs the poster in view (and looks at one image) for detection_delay
-      if (in_view_since < 0) in_view_since = t;
-      if (t - in_view_since >= p_.detection_delay - 1e-9) tracking = true;
+    if (!in_view) tracking = false;
+    if (detecting && t >= detection_due - 1e-9) {
+      // the answer: found if the poster was in its frame; tracking catches up to now if the
+      // poster is still in view
+      detecting = false;
+      last_detection = running.stamp;
+      r.detections.push_back(running);
+      if (running.found && in_view) tracking = true;
+    }
+    if (!tracking && !detecting) {
+      // the tracker asks on every frame while its (ideal) estimate shows the poster or there
+      // is none, every blind_detection_period otherwise; the navigator asks when it looks
+      const bool estimate_in_view = in_view || !p_.ideal_estimation;
+      bool ask = want_detection || estimate_in_view;
+      if (!ask && t - last_blind_request >= p_.blind_detection_period - 1e-9) ask = true, last_blind_request = t;
+      if (ask) {
+        detecting = true;
+        detection_due = t + p_.detection_delay;
+        running = DetectionSample{t, pose, nav.behaviour(), in_view, std::abs(last.v) > 1e-3 || std::abs(last.w) > 1e-3};
+      }
     }
     if (was_in_view && !in_view) {
       ++r.view_losses;
       if (nav.behaviour() == Behaviour::kGoalDriven && r.avoidances == 0) ++r.view_losses_goal_driven;
     }
     was_in_view = in_view;
-    nav.onTarget(observe(pose, t, tracking));
+    nav.onTarget(observe(pose, t, tracking, last_detection));
 
     const auto t0 = std::chrono::steady_clock::now();
     const NavigatorOutput out = nav.update(t);
+    want_detection = out.request_detection;
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     total_us += us;
     r.us_per_cycle_max = std::max(r.us_per_cycle_max, us);
@@ -157,6 +182,7 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
       r.collided = true;
       break;
     }
+    r.final_feature_error = out.feature_error;
     if (out.behaviour == Behaviour::kGoalReached || out.behaviour == Behaviour::kFailed) break;
 
     const Pose2D next = vs_nav_obstacles::unicycleStep(pose, out.command.v, out.command.w, p_.dt);
@@ -167,6 +193,7 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
   r.time = t;
   r.final_behaviour = nav.behaviour();
   r.transitions = nav.transitions();
+  r.goal_refusals = nav.goalRefusals();
   if (!r.transitions.empty() && r.final_behaviour == Behaviour::kFailed) r.failure = r.transitions.back().cause;
   r.position_error = std::hypot(pose.x - goal_.x, pose.y - goal_.y);
   r.heading_error = std::abs(wrapAngle(pose.theta - goal_.theta));

@@ -64,14 +64,20 @@ std::string validate(const NavigatorParams& p) {
   if (!(p.half_fov > 0 && p.half_fov < M_PI / 2)) os << "half_fov must be in (0, pi/2) rad; ";
   if (!(p.view_margin >= 0 && p.view_margin < p.half_fov)) os << "view_margin must be in [0, half_fov) rad; ";
   if (!(p.feature_tolerance > 0)) os << "feature_tolerance must be > 0; ";
+  if (!(p.reached_feature_tolerance > 0)) os << "reached_feature_tolerance must be > 0 (normalized); ";
+  if (!(p.reached_wait > 0)) os << "reached_wait must be > 0 s; ";
+  if (p.reached_max_refusals < 0) os << "reached_max_refusals must be >= 0; ";
+  if (!(p.reacquisition_max_sigma > 0)) os << "reacquisition_max_sigma must be > 0 rad; ";
   if (!(p.lambda_h > 0)) os << "lambda_h must be > 0 1/s; ";
   if (!(p.thr_hc > 0 && p.thr_hc < 1)) os << "thr_hc must be in (0, 1) (normalized image units); ";
   if (!(p.recognition_timeout > 0)) os << "recognition_timeout must be > 0 s; ";
   if (!(p.estimation_grace >= 0)) os << "estimation_grace must be >= 0 s; ";
   if (!(p.positioning_blind_time >= 0)) os << "positioning_blind_time must be >= 0 s; ";
   if (!(p.reacquisition_timeout > 0)) os << "reacquisition_timeout must be > 0 s; ";
-  if (!(p.search_speed > 0) || !(p.search_step > 0) || !(p.search_pause >= 0) || !(p.search_max_angle > 0))
-    os << "search_speed, search_step, search_max_angle must be > 0 and search_pause >= 0; ";
+  if (!(p.search_speed > 0) || !(p.search_step > 0) || !(p.search_pause >= 0) || !(p.search_max_angle > 0) ||
+      !(p.search_settle >= 0))
+    os << "search_speed, search_step, search_max_angle must be > 0 and search_pause, search_settle >= 0; ";
+  if (!(p.search_step < 2 * p.half_fov)) os << "search_step must be < 2 half_fov rad (headings between pauses unseen); ";
   if (!(p.max_avoidance_time > 0) || p.max_avoidances < 1 || !(p.max_mission_time > 0))
     os << "max_avoidance_time, max_avoidances and max_mission_time must be > 0; ";
   if (!(p.odom_timeout > 0) || !(p.laser_timeout > 0) || !(p.camera_timeout > 0) || !(p.max_missing_time > 0))
@@ -215,10 +221,12 @@ void Navigator::transition(double now, Behaviour to, const std::string& cause, N
   if (to == Behaviour::kGoalDriven) {
     positioning_active_ = false;
     positioning_.reset();
+    reached_waiting_since_ = -1.0;
   }
   if (to == Behaviour::kSearch) {
+    // a pause first: the heading the search starts from is looked at still too
     search_turned_ = search_step_turned_ = 0.0;
-    search_pausing_ = false;
+    search_pausing_ = true;
     search_phase_start_ = now;
     search_last_theta_ = out.robot.theta;
     const double e = target_point_ ? wrapAngle(targetBearing(out.robot) - out.robot.theta) : 1.0;
@@ -337,6 +345,59 @@ Command Navigator::reacquisition(const Pose2D& robot, double* error) const {
   return c;
 }
 
+std::string Navigator::doubtText() const {
+  return "the estimate is too uncertain to turn to (bearing sigma " +
+         fmt((target_ ? target_->bearing_sigma : -1.0) * 180 / M_PI, 0) + " deg > " +
+         fmt(p_.reacquisition_max_sigma * 180 / M_PI, 0) + ")";
+}
+
+bool Navigator::estimatePlausible() const {
+  return !target_ || visible() || target_->bearing_sigma < 0 || target_->bearing_sigma <= p_.reacquisition_max_sigma;
+}
+
+std::optional<double> Navigator::imageError() const {
+  if (!visible() || !servo_) return std::nullopt;
+  const VisualState s = visualState(Pose2D{});
+  if (s.x.empty()) return std::nullopt;
+  return servo_->error(s);
+}
+
+bool Navigator::confirmGoal(double now, const std::string& pose_text, NavigatorOutput& out) {
+  const auto e = imageError();
+  if (!e) {
+    // the poster is not tracked: stand still and look; the image must confirm the goal
+    if (reached_waiting_since_ < 0) reached_waiting_since_ = now;
+    out.request_detection = true;
+    out.goal_check = "at the goal by the pose (" + pose_text + "), waiting for the poster to be tracked";
+    if (now - reached_waiting_since_ > p_.reached_wait)
+      transition(now, Behaviour::kObjectRecognition,
+                 "at the goal by the pose (" + pose_text + ") but the poster is not in view for " +
+                     fmt(p_.reached_wait, 1) + " s: the image cannot confirm it",
+                 out);
+    return true;
+  }
+  reached_waiting_since_ = -1.0;
+  out.feature_error = *e;
+  if (*e < p_.reached_feature_tolerance) {
+    transition(now, Behaviour::kGoalReached,
+               "at the goal: " + pose_text + ", feature error " + fmt(*e, 4) +
+                   (positioning_.settled() ? " (settled: lateral error below the manoeuvres' reach)" : ""),
+               out);
+    return true;
+  }
+  // the pose says "there", the image does not: not a success; the positioning starts again
+  // from the pose the image gives now
+  out.goal_check = "the pose says at the goal (" + pose_text + ") but the feature error is " + fmt(*e, 4) + " > " +
+                   fmt(p_.reached_feature_tolerance, 4);
+  if (++reached_refusals_ > p_.reached_max_refusals) {
+    transition(now, Behaviour::kFailed, out.goal_check + ", " + std::to_string(reached_refusals_) + " times", out);
+    return true;
+  }
+  positioning_active_ = false;
+  positioning_.reset();
+  return false;
+}
+
 // ---- the cycle --------------------------------------------------------------------------
 
 NavigatorOutput Navigator::update(double now) {
@@ -416,13 +477,15 @@ NavigatorOutput Navigator::update(double now) {
           // positioning may go on blind, on odometry from where vision last put the goal
           const bool on_odometry = positioning_active_ && goal_pose_ && now - last_seen_ <= p_.positioning_blind_time;
           if (!avoiding && !haveCorners() && !on_odometry) {
-            if (target_point_) transition(now, Behaviour::kTargetReacquisition, "target lost", out);
-            else transition(now, Behaviour::kSearch, "target lost, no estimate", out);
+            if (!target_point_) transition(now, Behaviour::kSearch, "target lost, no estimate", out);
+            else if (!estimatePlausible()) transition(now, Behaviour::kSearch, "target lost, " + doubtText(), out);
+            else transition(now, Behaviour::kTargetReacquisition, "target lost", out);
             break;
           }
           if (!avoiding && !visible() && !on_odometry && now - last_seen_ > p_.estimation_grace) {
-            transition(now, Behaviour::kTargetReacquisition,
-                       "poster out of view for " + fmt(now - last_seen_, 1) + " s", out);
+            const std::string why = "poster out of view for " + fmt(now - last_seen_, 1) + " s";
+            if (estimatePlausible()) transition(now, Behaviour::kTargetReacquisition, why, out);
+            else transition(now, Behaviour::kSearch, why + ", " + doubtText(), out);
             break;
           }
           if (avoiding && now - entered_ > p_.max_avoidance_time) {
@@ -458,12 +521,10 @@ NavigatorOutput Navigator::update(double now) {
               go = positioning_.compute(*goal_pose_, done, view);
               out.positioning_step = positioning_.step();
               if (!avoiding && done) {
-                transition(now, Behaviour::kGoalReached,
-                           "at the goal: " + fmt(100 * std::hypot(goal_pose_->x, goal_pose_->y), 1) + " cm, " +
-                               fmt(goal_pose_->theta * 180 / M_PI, 2) + " deg" +
-                               (positioning_.settled() ? " (settled: lateral error below the manoeuvres' reach)" : ""),
-                           out);
-                break;
+                const Pose2D at = *goal_pose_;
+                if (confirmGoal(now, fmt(100 * std::hypot(at.x, at.y), 1) + " cm, " + fmt(at.theta * 180 / M_PI, 2) + " deg",
+                                out))
+                  break;
               }
               if (positioning_.failed()) {
                 transition(now, Behaviour::kFailed, "positioning: arrived beside the goal too often", out);
@@ -476,7 +537,8 @@ NavigatorOutput Navigator::update(double now) {
               fe = servo_->error(s);
             }
             out.feature_error = fe;
-            if (!avoiding && p_.positioning == PositioningScheme::kNone && fe >= 0 && fe < p_.feature_tolerance) {
+            if (!avoiding && p_.positioning == PositioningScheme::kNone && visible() && fe >= 0 &&
+                fe < p_.feature_tolerance) {
               transition(now, Behaviour::kGoalReached, "feature error " + fmt(fe, 4) + " below tolerance", out);
               break;
             }
@@ -538,9 +600,11 @@ NavigatorOutput Navigator::update(double now) {
             transition(now, Behaviour::kCollisionAvoidance, s.cause, out);
           } else if (s.ended) {
             if (visible()) transition(now, Behaviour::kGoalDriven, s.cause + ", poster in view", out);
-            else if (haveCorners() || target_point_)
-              transition(now, Behaviour::kTargetReacquisition, s.cause + ", poster out of view", out);
-            else transition(now, Behaviour::kSearch, s.cause + ", no estimate of the poster", out);
+            else if (!(haveCorners() || target_point_))
+              transition(now, Behaviour::kSearch, s.cause + ", no estimate of the poster", out);
+            else if (!estimatePlausible())
+              transition(now, Behaviour::kSearch, s.cause + ", poster out of view, " + doubtText(), out);
+            else transition(now, Behaviour::kTargetReacquisition, s.cause + ", poster out of view", out);
           }
           break;
         }
@@ -550,6 +614,8 @@ NavigatorOutput Navigator::update(double now) {
           const Command c = reacquisition(robot, &err);
           if (!haveCorners() && !target_point_) {
             transition(now, Behaviour::kSearch, "no estimate of the target", out);
+          } else if (!estimatePlausible()) {
+            transition(now, Behaviour::kSearch, doubtText(), out);
           } else if (err < p_.thr_hc) {
             transition(now, Behaviour::kObjectRecognition, "heading aligned (|x_mc| = " + fmt(err, 3) + ")", out);
           } else if (in_state > p_.reacquisition_timeout) {
@@ -569,7 +635,9 @@ NavigatorOutput Navigator::update(double now) {
             transition(now, Behaviour::kFailed,
                        "poster not found after turning " + fmt(search_turned_ * 180 / M_PI, 0) + " deg", out);
           } else if (search_pausing_) {
-            if (now - search_phase_start_ > p_.search_pause) {
+            // still until a detection has looked at a frame taken still (or search_pause)
+            const bool looked = target_ && target_->last_detection >= search_phase_start_ + p_.search_settle;
+            if (looked || now - search_phase_start_ > p_.search_pause) {
               search_pausing_ = false;
               search_phase_start_ = now;
               search_step_turned_ = search_turned_;
@@ -588,6 +656,11 @@ NavigatorOutput Navigator::update(double now) {
     }
   }
   if (behaviour_ == Behaviour::kGoalReached || behaviour_ == Behaviour::kFailed || !missing.empty()) cmd = Command{};
+  // looking for the poster: the detector on every frame (the tracker asks at its own rate
+  // otherwise, lower while its estimate says the poster is out of view)
+  if (!visible() && (behaviour_ == Behaviour::kObjectRecognition || behaviour_ == Behaviour::kTargetReacquisition ||
+                     behaviour_ == Behaviour::kSearch))
+    out.request_detection = true;
 
   // safety, always: the emergency stop on the laser's points, then the limits
   if (!cmd.finite()) cmd = Command{};

@@ -29,6 +29,8 @@ TargetObservation fromMsg(const vs_nav_msgs::Target& m) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) t.H_N(r, c) = m.H_N[3 * r + c];
   if (m.plane_known) t.plane = Plane{Vec3(m.plane_normal.x, m.plane_normal.y, m.plane_normal.z), m.plane_distance};
+  t.bearing_sigma = std::isfinite(m.bearing_sigma) ? m.bearing_sigma : -1.0;
+  t.last_detection = m.last_detection.isZero() ? -1.0 : m.last_detection.toSec();
   return t;
 }
 
@@ -88,6 +90,8 @@ vs_nav_msgs::NavigatorState toStateMsg(const NavigatorOutput& o, const std::stri
   s.alpha = o.errors.alpha;
   s.chi = o.errors.chi;
   s.feature_error = o.feature_error;
+  s.request_detection = o.request_detection;
+  s.goal_check = o.goal_check;
   s.goal_pose_known = o.goal_pose.has_value();
   if (o.goal_pose) {
     s.goal_pose.x = o.goal_pose->x;

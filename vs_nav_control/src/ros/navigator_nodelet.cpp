@@ -1,5 +1,5 @@
 // vs_nav_control/Navigator: target + obstacles + odometry -> cmd_vel (its only publisher),
-// navigator/state and navigator/markers. Parameters, conversions and the timer only; the
+// navigator/state, navigator/markers, and detector/request while it looks for the poster. Parameters, conversions and the timer only; the
 // behaviour and the controllers are in the core (vs_nav_control::Navigator).
 #include <chrono>
 #include <cmath>
@@ -11,6 +11,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <std_msgs/Empty.h>
 
 #include "conversions.h"
 
@@ -75,6 +76,9 @@ class NavigatorNodelet : public nodelet::Nodelet {
     r.num("servo/z_bar", p.servo.z_bar);
     r.num("servo/w_max", p.servo.w_max);
     r.num("feature_tolerance", p.feature_tolerance);
+    r.num("reached/feature_tolerance", p.reached_feature_tolerance);
+    r.num("reached/wait", p.reached_wait);
+    r.integer("reached/max_refusals", p.reached_max_refusals);
     p.positioning = parsePositioning(r.text("positioning/scheme", "axis"), &ok);
     if (!ok) r.error("~positioning/scheme must be one of none axis four_step spherical");
     r.num("positioning/distance", p.positioning_distance);
@@ -142,12 +146,14 @@ class NavigatorNodelet : public nodelet::Nodelet {
     r.num("reacquisition/lambda_h", p.lambda_h);
     r.num("reacquisition/thr_hc", p.thr_hc);
     r.num("reacquisition/timeout", p.reacquisition_timeout);
+    r.num("reacquisition/max_sigma", p.reacquisition_max_sigma);
     r.num("recognition_timeout", p.recognition_timeout);
     r.num("estimation_grace", p.estimation_grace);
     r.num("positioning_blind_time", p.positioning_blind_time);
     r.num("search/speed", p.search_speed);
     r.num("search/step", p.search_step);
     r.num("search/pause", p.search_pause);
+    r.num("search/settle", p.search_settle);
     r.num("search/max_angle", p.search_max_angle);
     r.num("max_avoidance_time", p.max_avoidance_time);
     r.integer("max_avoidances", p.max_avoidances);
@@ -175,6 +181,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
     state_pub_ = nh.advertise<vs_nav_msgs::NavigatorState>("navigator/state", 10);
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("navigator/markers", 2);
+    request_pub_ = nh.advertise<std_msgs::Empty>("detector/request", 2);
     odom_sub_ = nh.subscribe(odom_topic, 20, &NavigatorNodelet::onOdom, this);
     target_sub_ = nh.subscribe("target", 5, &NavigatorNodelet::onTarget, this);
     obstacles_sub_ = nh.subscribe("obstacles", 5, &NavigatorNodelet::onObstacles, this);
@@ -238,6 +245,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
     const NavigatorOutput out = navigator_->update(now.toSec());
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     cmd_pub_.publish(toTwist(out.command));
+    if (out.request_detection) request_pub_.publish(std_msgs::Empty());
     if (out.transition) {
       std::ostringstream os;
       os << toString(out.transition->from) << " -> " << toString(out.transition->to) << ": " << out.transition->cause;
@@ -261,7 +269,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
   std::string last_transition_;
   double last_transition_time_ = 0.0;
   ros::Time last_cycle_;
-  ros::Publisher cmd_pub_, state_pub_, markers_pub_;
+  ros::Publisher cmd_pub_, state_pub_, markers_pub_, request_pub_;
   ros::Subscriber odom_sub_, target_sub_, obstacles_sub_, info_sub_;
   ros::Timer timer_;
 };

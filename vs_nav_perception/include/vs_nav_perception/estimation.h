@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "vs_nav_perception/camera.h"
+#include "vs_nav_perception/poster_model.h"
 
 namespace vs_nav_perception {
 
@@ -52,9 +53,9 @@ std::optional<Plane> planeFromHomography(const Mat3& H_N, const Pose3& T_2_1_mea
 /// motion is too small or the solution is not a plane in front of the camera.
 std::optional<Plane> planeFromMotion(const Mat3& H_N, const Pose3& T_2_1, bool vertical);
 
-/// §3.5.5.1: the plane of a poster of known size from its four corners (pixels, image
-/// order TL, TR, BR, BL) by PnP.
-std::optional<Plane> planeFromKnownTarget(const Quad& corners, const Intrinsics& K, double width, double height);
+/// §3.5.5.1: the plane of a poster of known shape (its printed size, or as measured) from
+/// its four corners (pixels, image order TL, TR, BR, BL) by PnP.
+std::optional<Plane> planeFromModel(const Quad& corners, const Intrinsics& K, const PosterModel& model);
 
 enum class PlaneFrom { kMotion, kDecomposition };
 
@@ -65,6 +66,18 @@ Pose3 interpolatePose(const Pose3& a, double ta, const Pose3& b, double tb, doub
 /// A base pose moved on by a planar twist (v m/s forward, w rad/s about z) for dt s: the
 /// unicycle (2.9) integrated exactly. For odometry that is a little older than an image.
 Pose3 extrapolatePlanar(const Pose3& T_odom_base, double v, double w, double dt);
+
+/// The doubt of an estimated poster (§3.5.5 with its uncertainty): the 1-sigma of its centre
+/// (horizontal, in odom) seen from the camera now, from the scale's relative sigma (along the
+/// line of sight of the last tracked frame, where a wrong distance moves it) and from the
+/// motion's uncertainty since then (the variances of the position and of the heading the
+/// odometry accumulated: a heading error moves it by D_now per radian).
+struct EstimateDoubt {
+  double position_sigma = 0.0;  ///< m, the largest axis
+  double bearing_sigma = 0.0;   ///< rad, seen from the camera now
+};
+EstimateDoubt estimateDoubt(const Vec3& poster_centre_odom, const Pose3& T_odom_cam_last, const Pose3& T_odom_cam_now,
+                            double scale_sigma, double motion_var_xy, double motion_var_yaw);
 
 struct EstimatorParams {
   PlaneFrom plane_from = PlaneFrom::kMotion;  ///< least squares with the measured motion, or the decomposition
@@ -88,11 +101,11 @@ class TargetEstimator {
   void addTrackedFrame(const Mat3& G, const Pose3& T_odom_cam);
 
   /// A frame in which the poster was tracked, remembered for `predict` alone (no plane
-  /// estimate from it: the known-target variant's plane comes from setPlaneFromKnownTarget).
+  /// estimate from it: with a poster model the plane comes from setPlaneFromModel).
   void setLastTrackedFrame(const Mat3& G, const Pose3& T_odom_cam);
 
-  /// The known-target variant: sets the plane from the poster's corners and size.
-  bool setPlaneFromKnownTarget(const Quad& corners, const Pose3& T_odom_cam, double width, double height);
+  /// Sets the plane from the poster's corners and its model (size given or measured).
+  bool setPlaneFromModel(const Quad& corners, const Pose3& T_odom_cam, const PosterModel& model);
 
   bool planeKnown() const { return n_estimates_ > 0; }
   Plane planeInOdom() const;

@@ -102,10 +102,10 @@ std::optional<Plane> planeFromMotion(const Mat3& H_N, const Pose3& T_2_1, bool v
   return p;
 }
 
-std::optional<Plane> planeFromKnownTarget(const Quad& corners, const Intrinsics& K, double width, double height) {
-  if (corners.size() != 4 || !(width > 0) || !(height > 0)) return std::nullopt;
-  std::vector<cv::Point3d> obj = {{-width / 2, -height / 2, 0}, {width / 2, -height / 2, 0},
-                                  {width / 2, height / 2, 0}, {-width / 2, height / 2, 0}};
+std::optional<Plane> planeFromModel(const Quad& corners, const Intrinsics& K, const PosterModel& model) {
+  if (corners.size() != 4 || !(model.area() > 0)) return std::nullopt;
+  std::vector<cv::Point3d> obj;
+  for (const auto& c : model.corners) obj.emplace_back(c.x(), c.y(), c.z());
   std::vector<cv::Point2d> img;
   for (const auto& c : corners) img.emplace_back(c.x(), c.y());
   cv::Mat Km = (cv::Mat_<double>(3, 3) << K.fx, 0, K.cx, 0, K.fy, K.cy, 0, 0, 1), rvec, tvec;
@@ -146,6 +146,21 @@ Pose3 extrapolatePlanar(const Pose3& T, double v, double w, double dt) {
   step.translation() = Vec3(v * dt * sinc * std::cos(half), v * dt * sinc * std::sin(half), 0.0);
   step.linear() = Eigen::AngleAxisd(w * dt, Vec3::UnitZ()).toRotationMatrix();
   return T * step;
+}
+
+EstimateDoubt estimateDoubt(const Vec3& P, const Pose3& T_last, const Pose3& T_now, double scale_sigma, double var_xy,
+                            double var_yaw) {
+  using V2 = Eigen::Vector2d;
+  const V2 p = P.head<2>(), c_last = T_last.translation().head<2>(), c_now = T_now.translation().head<2>();
+  const double D_last = std::max(1e-3, (p - c_last).norm()), D_now = std::max(1e-3, (p - c_now).norm());
+  const V2 u = (p - c_last) / D_last, v = (p - c_now) / D_now, w(-v.y(), v.x());
+  const Eigen::Matrix2d S = std::pow(scale_sigma * D_last, 2) * u * u.transpose() +
+                            std::max(0.0, var_xy) * Eigen::Matrix2d::Identity() +
+                            std::max(0.0, var_yaw) * D_now * D_now * w * w.transpose();
+  EstimateDoubt d;
+  d.position_sigma = std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues()(1)));
+  d.bearing_sigma = std::min(M_PI, std::sqrt(std::max(0.0, w.dot(S * w))) / D_now);
+  return d;
 }
 
 std::string validate(const EstimatorParams& p) {
@@ -194,9 +209,8 @@ void TargetEstimator::addTrackedFrame(const Mat3& G, const Pose3& T_odom_cam) {
   T_base_ = T_odom_cam;
 }
 
-bool TargetEstimator::setPlaneFromKnownTarget(const Quad& corners, const Pose3& T_odom_cam, double width,
-                                              double height) {
-  const auto p = planeFromKnownTarget(corners, K_, width, height);
+bool TargetEstimator::setPlaneFromModel(const Quad& corners, const Pose3& T_odom_cam, const PosterModel& model) {
+  const auto p = planeFromModel(corners, K_, model);
   if (!p) return false;
   estimates_.assign(1, transformPlane(*p, T_odom_cam));
   n_estimates_ = 1;

@@ -194,19 +194,25 @@ HomographyResult estimateHomography(const std::vector<Vec2>& m1, const std::vect
   Mat3 best_G = Mat3::Identity();
   std::vector<Vec2> s1(minimal), s2(minimal);
   std::vector<std::size_t> idx(minimal);
-  for (int it = 0; it < limit; ++it) {
+  bool degenerate = false;
+  for (int it = 0; it < limit && !degenerate; ++it) {
     ++r.hypotheses;
-    // a minimal sample of distinct matches, not bunched together in the reference
-    for (int k = 0; k < minimal; ++k) {
-      bool ok;
-      do {
+    // a minimal sample of distinct matches, not bunched together in the reference; bounded:
+    // matches whose reference points all lie within 5 px of each other (many image points
+    // matched to one reference keypoint) have no such sample, and an unbounded draw spun
+    // for ever there (the detector's thread at 100 %, the nodelet manager unkillable)
+    for (int k = 0; k < minimal && !degenerate; ++k) {
+      bool ok = false;
+      for (int tries = 0; !ok && tries < 1000; ++tries) {
         idx[k] = pick(rng);
         ok = true;
         for (int j = 0; j < k; ++j) ok = ok && idx[j] != idx[k] && (m1[idx[j]] - m1[idx[k]]).squaredNorm() > 25.0;
-      } while (!ok);
+      }
+      degenerate = !ok;
       s1[k] = two ? x1[idx[k]] : m1[idx[k]];
       s2[k] = two ? x2[idx[k]] : m2[idx[k]];
     }
+    if (degenerate) break;
     Mat3 G;
     if (two) {
       Mat3 H_N;

@@ -1,5 +1,7 @@
 #include "conversions.h"
 
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include <opencv2/imgproc.hpp>
@@ -65,7 +67,8 @@ void put(boost::array<double, N>& a, const std::vector<Vec2>& q) {
 }
 }  // namespace
 
-vs_nav_msgs::Detection toMsg(const Detection& d, const Quad& region, const std_msgs::Header& h, const std::string& method) {
+vs_nav_msgs::Detection toMsg(const Detection& d, const Quad& region, const std_msgs::Header& h, const std::string& method,
+                             const std::optional<Vec2>& poster_size) {
   vs_nav_msgs::Detection m;
   m.header = h;
   m.found = d.found;
@@ -83,10 +86,11 @@ vs_nav_msgs::Detection toMsg(const Detection& d, const Quad& region, const std_m
   m.ms_matching = d.ms_matching;
   m.ms_ransac = d.ms_ransac;
   m.ms_total = d.ms_total;
+  if (poster_size) m.poster_size = {poster_size->x(), poster_size->y()};
   return m;
 }
 
-Detection fromMsg(const vs_nav_msgs::Detection& m, Quad* region) {
+Detection fromMsg(const vs_nav_msgs::Detection& m, Quad* region, std::optional<Vec2>* poster_size) {
   Detection d;
   d.found = m.found;
   d.reason = m.reason;
@@ -102,6 +106,10 @@ Detection fromMsg(const vs_nav_msgs::Detection& m, Quad* region) {
   }
   d.inliers = static_cast<int>(m.inliers);
   d.matches = static_cast<int>(m.matches);
+  if (poster_size) {
+    poster_size->reset();
+    if (m.poster_size[0] > 0 || m.poster_size[1] > 0) *poster_size = Vec2(m.poster_size[0], m.poster_size[1]);
+  }
   return d;
 }
 
@@ -123,6 +131,12 @@ vs_nav_msgs::Target toMsg(const TargetOutput& o, const std_msgs::Header& h) {
   }
   m.quality = o.quality;
   m.time_since_seen = o.time_since_seen;
+  m.position_sigma = o.position_sigma;
+  m.bearing_sigma = o.bearing_sigma;
+  if (o.poster) m.poster_size = {o.poster->width(), o.poster->height()};
+  m.size_source = toString(o.size_source);
+  m.scale_sigma = o.scale_sigma;
+  if (o.last_detection_stamp > 0) m.last_detection.fromSec(o.last_detection_stamp);
   return m;
 }
 
@@ -148,8 +162,18 @@ cv::Mat overlay(const cv::Mat& image, const TargetOutput& o) {
       cv::circle(out, a, 4, colour, -1, cv::LINE_AA);
     }
   }
-  cv::putText(out, toString(o.status), cv::Point(10, 25), cv::FONT_HERSHEY_SIMPLEX, 0.7,
+  char text[160];
+  std::snprintf(text, sizeof text, "%s", toString(o.status));
+  if (o.bearing_sigma >= 0)
+    std::snprintf(text, sizeof text, "%s, bearing +/-%.0f deg", toString(o.status), o.bearing_sigma * 180 / M_PI);
+  cv::putText(out, text, cv::Point(10, 25), cv::FONT_HERSHEY_SIMPLEX, 0.7,
               o.status == TargetStatus::kTracking ? cv::Scalar(0, 220, 0) : cv::Scalar(0, 140, 255), 2);
+  if (o.poster)
+    std::snprintf(text, sizeof text, "poster %.2f x %.2f m, %s", o.poster->width(), o.poster->height(),
+                  toString(o.size_source));
+  else
+    std::snprintf(text, sizeof text, "poster size %s", toString(o.size_source));
+  cv::putText(out, text, cv::Point(10, 50), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255), 1);
   return out;
 }
 

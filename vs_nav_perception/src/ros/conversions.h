@@ -25,9 +25,11 @@ cv::Mat toMat(const sensor_msgs::Image& img, std::string* why);
 /// A mono8 (1 channel) or bgr8 (3 channels) message of an 8-bit image.
 sensor_msgs::Image toImageMsg(const cv::Mat& image, const std_msgs::Header& h);
 
+/// `poster_size`: the goal's printed width and height (m), when given.
 vs_nav_msgs::Detection toMsg(const Detection& d, const Quad& reference_region, const std_msgs::Header& h,
-                             const std::string& method);
-Detection fromMsg(const vs_nav_msgs::Detection& m, Quad* reference_region);
+                             const std::string& method, const std::optional<Vec2>& poster_size);
+/// `poster_size` receives the goal's printed size (nothing when not given).
+Detection fromMsg(const vs_nav_msgs::Detection& m, Quad* reference_region, std::optional<Vec2>* poster_size = nullptr);
 
 vs_nav_msgs::Target toMsg(const TargetOutput& o, const std_msgs::Header& h);
 

@@ -1,7 +1,11 @@
 // vs_nav_perception/LandmarkDetector: detects the poster when asked (at start, and whenever
-// the tracker publishes on detector/request), on a worker thread so that the image callback
-// never waits; publishes vs_nav_msgs/Detection on `detection`.
+// the tracker or the navigator publishes on detector/request), on a worker thread so that
+// the image callback never waits; publishes vs_nav_msgs/Detection on `detection`, with the
+// goal's poster size when it is given.
 #include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <optional>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -38,6 +42,19 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
       // navigate.launch scenario:=FILE loads the scenario here: its goal is [x, y, yaw_deg]
       goal_ = p.list("scenario/goal", 3, {0, 0, 0});
       if (goal_.size() == 3) goal_[2] *= M_PI / 180.0;
+    }
+    // the poster's printed size is the goal's: ~poster_size, or the scenario's
+    auto size = p.list("poster_size", 2, {});
+    if (size.empty() && pnh.hasParam("scenario/poster_size")) {
+      XmlRpc::XmlRpcValue v;
+      pnh.getParam("scenario/poster_size", v);
+      if (v.getType() == XmlRpc::XmlRpcValue::TypeArray) size = p.list("scenario/poster_size", 2, {});
+    }
+    if (size.size() == 2) {
+      if (size[0] > 0 && size[1] > 0 && std::isfinite(size[0]) && std::isfinite(size[1]))
+        poster_size_ = Vec2(size[0], size[1]);
+      else
+        p.error("~poster_size must be [width, height] in m, both > 0, or [] (not given)");
     }
     render_service_ = p.str("render_service", "/simulator/render_camera");
     const auto region = p.list("region", 8, {});
@@ -116,8 +133,10 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
       NODELET_FATAL("LandmarkDetector: bad reference: %s", e.what());
       return false;
     }
-    NODELET_INFO("LandmarkDetector: reference %dx%d with %d SIFT features in its region, method %s", ref.cols, ref.rows,
-                 detector_->referenceKeypoints(), method_name_.c_str());
+    char size[64] = "not given (measured from the motion)";
+    if (poster_size_) std::snprintf(size, sizeof size, "%.3f x %.3f m", poster_size_->x(), poster_size_->y());
+    NODELET_INFO("LandmarkDetector: reference %dx%d with %d SIFT features in its region, method %s, poster size %s",
+                 ref.cols, ref.rows, detector_->referenceKeypoints(), method_name_.c_str(), size);
     std_msgs::Header h;
     h.stamp = ros::Time::now();
     h.frame_id = "reference";
@@ -174,7 +193,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
         continue;
       }
       const Detection d = detector_->detect(frame, K);
-      pub_.publish(toMsg(d, detector_->region(), img->header, method_name_));
+      pub_.publish(toMsg(d, detector_->region(), img->header, method_name_, poster_size_));
       if (d.found)
         NODELET_INFO("LandmarkDetector: found, %d inliers of %d matches, %.0f ms", d.inliers, d.matches, d.ms_total);
       else
@@ -186,6 +205,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
   bool from_sim_ = false, continuous_ = false;
   std::vector<double> goal_;
   Quad region_;
+  std::optional<Vec2> poster_size_;
   DetectorParams params_;
   std::unique_ptr<LandmarkDetector> detector_;
   ros::Publisher pub_, reference_pub_;

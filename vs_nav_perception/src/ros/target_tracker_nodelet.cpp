@@ -1,6 +1,8 @@
 // vs_nav_perception/TargetTracker: owns the target's state. ESM-tracks the poster from each
-// detection, estimates it from odometry while it is out of view, asks the detector for
-// help (detector/request), and publishes vs_nav_msgs/Target on `target` and an overlay.
+// detection, estimates it from odometry while it is out of view (with its doubt, from the
+// odometry's covariance), checks or measures the poster's size, asks the detector for help
+// (detector/request: the core decides when), and publishes vs_nav_msgs/Target on `target`
+// and an overlay.
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -45,21 +47,41 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
     if (plane_from == "motion") e.plane_from = PlaneFrom::kMotion;
     else if (plane_from == "decomposition") e.plane_from = PlaneFrom::kDecomposition;
     else p.error("~estimation/plane_from must be motion or decomposition (got '" + plane_from + "')");
-    const std::string method = p.str("estimation/method", "homography");
-    if (method == "homography") params_.estimation = EstimationMethod::kHomography;
-    else if (method == "known_target") params_.estimation = EstimationMethod::kKnownTarget;
-    else p.error("~estimation/method must be homography or known_target (got '" + method + "')");
-    params_.target_width = p.num("estimation/target_width", 0.558);
-    params_.target_height = p.num("estimation/target_height", 0.735);
+    const std::string method = p.str("estimation/method", "auto");
+    if (method == "auto") params_.estimation = EstimationMethod::kPosterModel;
+    else if (method == "homography") params_.estimation = EstimationMethod::kHomography;
+    else if (method == "known_target")
+      p.error("~estimation/method known_target is now auto: the poster's size comes with the goal (the detector's "
+              "~poster_size), is checked against the size measured from the motion, and is measured when not given");
+    else p.error("~estimation/method must be auto or homography (got '" + method + "')");
+    auto& z = params_.size;
+    z.tolerance = p.num("size/tolerance", z.tolerance);
+    z.max_sigma = p.num("size/max_sigma", z.max_sigma);
+    z.given_sigma = p.num("size/given_sigma", z.given_sigma);
+    z.persist = p.integer("size/persist", z.persist);
+    z.view_margin = p.num("size/view_margin", z.view_margin);
+    z.structure.outlier_gate = p.num("size/outlier_gate", z.structure.outlier_gate);
+    z.structure.view_spacing = p.num("size/view_spacing", z.structure.view_spacing);
+    z.structure.max_views = p.integer("size/max_views", z.structure.max_views);
+    z.structure.min_baseline = p.num("size/min_baseline", z.structure.min_baseline);
+    z.structure.bearing_sigma_floor = p.num("size/bearing_sigma_floor", z.structure.bearing_sigma_floor);
+    z.structure.scale_sigma_floor = p.num("size/scale_sigma_floor", z.structure.scale_sigma_floor);
+    z.structure.min_view_spread = p.num("size/min_view_spread", z.structure.min_view_spread);
     params_.frame_buffer = p.num("frame_buffer", params_.frame_buffer);
     params_.redetect_margin = p.num("redetect_margin", params_.redetect_margin);
+    params_.blind_detection_period = p.num("blind_detection_period", params_.blind_detection_period);
+    params_.contradiction_distance = p.num("contradiction_distance", params_.contradiction_distance);
+    params_.motion_drift = p.num("estimation/motion_drift", params_.motion_drift);
+    params_.heading_drift = p.num("estimation/heading_drift", params_.heading_drift);
+    params_.turn_drift = p.num("estimation/turn_drift", params_.turn_drift);
     odom_topic_ = p.str("odom_topic", "odom");
     base_frame_ = p.str("base_frame", "base_link");
     max_odom_age_ = p.num("max_odom_age", 0.2);
-    request_period_ = p.num("request_period", 0.5);
+    if (pnh.hasParam("request_period") || pnh.hasParam("estimation/target_width"))
+      p.error("~request_period and ~estimation/target_width, target_height are gone: the detection's rate is "
+              "~blind_detection_period's, the poster's size comes with the goal");
     std::string errors = p.errors() + validate(params_);
     if (!(max_odom_age_ > 0)) errors += "~max_odom_age must be > 0 s; ";
-    if (!(request_period_ > 0)) errors += "~request_period must be > 0 s; ";
     if (!errors.empty()) {
       NODELET_FATAL("TargetTracker: bad parameters, not started: %s", errors.c_str());
       return;
@@ -107,15 +129,19 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   void onDetection(const vs_nav_msgs::Detection::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     Quad region;
-    const Detection d = fromMsg(*m, &region);
+    std::optional<Vec2> size;
+    const Detection d = fromMsg(*m, &region, &size);
     if (!manager_) {
-      if (!isConvexQuad(region)) {
-        NODELET_WARN_THROTTLE(5.0, "TargetTracker: detection with an unusable reference region ignored");
+      try {
+        manager_ = std::make_unique<TargetManager>(region, params_, size);
+      } catch (const std::invalid_argument& e) {
+        NODELET_WARN_THROTTLE(5.0, "TargetTracker: detection with an unusable goal ignored: %s", e.what());
         return;
       }
-      manager_ = std::make_unique<TargetManager>(region, params_);
       if (have_K_) manager_->setIntrinsics(K_);
       if (!reference_.empty()) manager_->setReference(reference_);
+      if (size) NODELET_INFO("TargetTracker: the goal gives the poster's size, %.3f x %.3f m", size->x(), size->y());
+      else NODELET_INFO("TargetTracker: the goal gives no poster size: it is measured from the motion");
     }
     manager_->onDetection(d, m->header.stamp.toSec());
   }
@@ -126,9 +152,19 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
     while (odom_.size() > 200) odom_.pop_front();
   }
 
+  /// The odometry's variances (x/y, yaw) from its covariance; nothing when it gives none.
+  static std::optional<OdometryVariance> varianceOf(const nav_msgs::Odometry& o) {
+    const auto& c = o.pose.covariance;
+    const double xy = 0.5 * (c[0] + c[7]), yaw = c[35];
+    if (!(xy > 0) || !(yaw > 0) || !(xy < 1e3) || !(yaw < 1e3)) return std::nullopt;  // unset, or "not estimated"
+    return OdometryVariance{xy, yaw};
+  }
+
   /// The camera's pose in odom at `stamp`: the odometry message nearest in time (within
-  /// max_odom_age) composed with the static base -> camera transform.
-  std::optional<Pose3> cameraPose(const ros::Time& stamp, const std::string& camera_frame) {
+  /// max_odom_age) composed with the static base -> camera transform; `var` the odometry's
+  /// variances then.
+  std::optional<Pose3> cameraPose(const ros::Time& stamp, const std::string& camera_frame,
+                                  std::optional<OdometryVariance>* var) {
     if (!T_base_cam_) {
       try {
         const auto tf = tf_->lookupTransform(base_frame_, camera_frame, ros::Time(0), ros::Duration(0.05));
@@ -146,6 +182,7 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
       if (o->header.stamp <= stamp && (!before || o->header.stamp > before->header.stamp)) before = o;
       if (o->header.stamp >= stamp && (!after || o->header.stamp < after->header.stamp)) after = o;
     }
+    if (before) *var = varianceOf(*before);
     if (before && after) {
       if ((after->header.stamp - before->header.stamp).toSec() > 2 * max_odom_age_) return std::nullopt;
       return interpolatePose(toPose3(before->pose.pose), before->header.stamp.toSec(), toPose3(after->pose.pose),
@@ -175,18 +212,18 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
       out.request_detection = true;
     } else {
       const cv::Mat gray = toGray(frame);
-      out = manager_->onFrame(gray, m->header.stamp.toSec(), cameraPose(m->header.stamp, m->header.frame_id));
+      std::optional<OdometryVariance> var;
+      const auto T = cameraPose(m->header.stamp, m->header.frame_id, &var);
+      out = manager_->onFrame(gray, m->header.stamp.toSec(), T, var);
     }
+    for (const auto& e : out.events) NODELET_WARN("TargetTracker: %s", e.c_str());
     std_msgs::Header h = m->header;
     target_pub_.publish(toMsg(out, h));
     if (out.status != last_status_) {
       NODELET_INFO("TargetTracker: %s%s%s", toString(out.status), out.reason.empty() ? "" : ": ", out.reason.c_str());
       last_status_ = out.status;
     }
-    if (out.request_detection && (m->header.stamp - last_request_).toSec() > request_period_) {
-      request_pub_.publish(std_msgs::Empty());
-      last_request_ = m->header.stamp;
-    }
+    if (out.request_detection) request_pub_.publish(std_msgs::Empty());
     if (overlay_pub_.getNumSubscribers() > 0) {
       const cv::Mat o = overlay(frame, out);
       overlay_pub_.publish(toImageMsg(o, h));
@@ -206,8 +243,7 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   Intrinsics K_;
   bool have_K_ = false;
   std::string odom_topic_, base_frame_;
-  double max_odom_age_ = 0.2, request_period_ = 0.5;
-  ros::Time last_request_;
+  double max_odom_age_ = 0.2;
   TargetStatus last_status_ = TargetStatus::kLost;
 };
 

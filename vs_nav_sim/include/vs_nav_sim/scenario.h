@@ -2,6 +2,7 @@
 // pose, and how the scenario benchmark runs and randomizes it. No ROS.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,10 @@ struct Scenario {
   std::string world_file;  ///< absolute
   Pose2D start;            ///< map; the file gives yaw in degrees
   Pose2D goal;             ///< map; the reference image is rendered here
+  /// the poster's printed [width, height] (m) the goal gives (for the estimation); nothing
+  /// when the scenario is silent or says `unknown` (then `poster_size_unknown`)
+  std::optional<std::pair<double, double>> poster_size;
+  bool poster_size_unknown = false;  ///< `poster_size: unknown`: the runner must not take it from the world
   int runs = 10;
   double timeout_s = 180.0;  ///< sim time
   double start_dx = 0.0, start_dy = 0.0, start_dyaw = 0.0;  ///< randomize.start (m, m, rad)

@@ -45,13 +45,26 @@ Scenario loadScenario(const std::string& path) {
   Scenario s;
   s.file = fs::absolute(path).lexically_normal().string();
   try {
-    onlyKeys(root, {"name", "description", "world", "start", "goal", "runs", "timeout_s", "randomize", "faults"}, path);
+    onlyKeys(root,
+             {"name", "description", "world", "start", "goal", "poster_size", "runs", "timeout_s", "randomize", "faults"},
+             path);
     if (!root["world"]) throw WorldError(path + ": 'world' is required");
     fs::path w(root["world"].as<std::string>());
     if (w.is_relative()) w = fs::path(s.file).parent_path() / w;
     s.world_file = w.lexically_normal().string();
     s.start = pose3(root["start"], path + ": start");
     s.goal = pose3(root["goal"], path + ": goal");
+    if (const auto ps = root["poster_size"]) {
+      if (ps.IsScalar() && ps.as<std::string>() == "unknown") {
+        s.poster_size_unknown = true;
+      } else {
+        if (!ps.IsSequence() || ps.size() != 2) throw WorldError(path + ": poster_size: must be [width, height] in m or 'unknown'");
+        const double w = ps[0].as<double>(), h = ps[1].as<double>();
+        if (!(w > 0) || !(h > 0) || !std::isfinite(w) || !std::isfinite(h))
+          throw WorldError(path + ": poster_size: width and height must be > 0 m");
+        s.poster_size = std::make_pair(w, h);
+      }
+    }
     if (root["runs"]) s.runs = root["runs"].as<int>();
     if (s.runs < 1) throw WorldError(path + ": runs must be >= 1");
     if (root["timeout_s"]) s.timeout_s = root["timeout_s"].as<double>();
