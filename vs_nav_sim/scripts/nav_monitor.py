@@ -231,7 +231,7 @@ class Monitor:
                 self.untracked_time += max(0.0, t - self.last_target_t)
             self.last_target_t = t
             source = getattr(m, "size_source", "")
-            if source and source != self.size_source:
+            if source and source != self.size_source and (source != "unknown" or self.size_source is not None):
                 w, h = list(getattr(m, "poster_size", (0, 0)))
                 self.event(t, "poster size", "poster size %s%s" % (source, ": %.2f x %.2f m" % (w, h) if w > 0 else ""))
                 self.size_source = source

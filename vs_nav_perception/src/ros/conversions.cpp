@@ -165,7 +165,7 @@ cv::Mat overlay(const cv::Mat& image, const TargetOutput& o) {
   char text[160];
   std::snprintf(text, sizeof text, "%s", toString(o.status));
   if (o.bearing_sigma >= 0)
-    std::snprintf(text, sizeof text, "%s, bearing +/-%.0f deg", toString(o.status), o.bearing_sigma * 180 / M_PI);
+    std::snprintf(text, sizeof text, "%s, bearing +/-%.1f deg", toString(o.status), o.bearing_sigma * 180 / M_PI);
   cv::putText(out, text, cv::Point(10, 25), cv::FONT_HERSHEY_SIMPLEX, 0.7,
               o.status == TargetStatus::kTracking ? cv::Scalar(0, 220, 0) : cv::Scalar(0, 140, 255), 2);
   if (o.poster)
