@@ -19,6 +19,10 @@ servo:                      # goal-driven visual servoing (3.12)-(3.26)
   z_bar: 2.0                # [m] uniform depth of IJPU / IJCU, and of every law until the plane is known
   w_max: 1.0                # [rad/s]
 feature_tolerance: 0.005    # [normalized] goal reached by IBVS alone (positioning/scheme: none)
+reached:                    # a positioning that ends at the goal by its pose: the image must agree
+  feature_tolerance: 0.05   # [normalized] |s - s*| of the tracked corners for GOAL_REACHED; farther: refused, positioning goes on
+  wait: 3.0                 # [s] the poster not tracked: standing still asking for detection, then OBJECT_RECOGNITION
+  max_refusals: 3           # [-] endings the image refused; one more: FAILED
 positioning:                # ending at the goal pose
   scheme: axis              # axis, four_step, spherical (§3.6.4.5 on spherical features) or none
   distance: 2.0             # [m] positioning takes over from IBVS this close to the goal (once the pose is known) ...
@@ -78,6 +82,7 @@ reacquisition:              # (3.27)-(3.29)
   lambda_h: 0.8             # [1/s]
   thr_hc: 0.05              # [normalized] ends when |x_mc| < thr_HC
   timeout: 20.0             # [s] then SEARCH
+  max_sigma: 0.35           # [rad] turns to an estimate only while its bearing sigma is below; else SEARCH
 recognition_timeout: 10.0   # [s] in OBJECT_RECOGNITION before SEARCH (the detector needs a few s at start-up)
 estimation_grace: 1.0       # [s] GOAL_DRIVEN continues on an estimated target
 positioning_blind_time: 30.0  # [s] positioning goes on with the poster out of view, on odometry
@@ -85,6 +90,7 @@ search:
   speed: 0.4                # [rad/s]
   step: 0.6                 # [rad] turned between pauses
   pause: 1.5                # [s] still, for the detector
+  settle: 0.25              # [s] a pause ends when a detection looked at a frame taken this long after the turn stopped
   max_angle: 6.2832         # [rad] more fails
 max_avoidance_time: 90.0    # [s] one avoidance longer fails
 max_avoidances: 20          # [-] more fails

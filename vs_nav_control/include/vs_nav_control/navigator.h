@@ -95,9 +95,9 @@ struct NavigatorParams {
   double reacquisition_timeout = 20.0;///< s
   double reacquisition_max_sigma = 0.35;  ///< rad: re-acquisition turns towards an estimate only while its bearing's sigma is below; else SEARCH
   double search_speed = 0.4;          ///< rad/s
-  double search_step = 0.5;           ///< rad turned between pauses (< 2 half_fov: every heading is seen)
+  double search_step = 0.6;           ///< rad turned between pauses (< 2 half_fov: every heading is seen)
   double search_settle = 0.25;        ///< s after a step before a frame counts as taken still
-  double search_pause = 3.0;          ///< s at most still after each step, waiting for a detection on a still frame
+  double search_pause = 1.5;          ///< s at most still after each step, waiting for a detection on a still frame
   double search_max_angle = 2 * M_PI; ///< rad: a search turning more fails
   double max_avoidance_time = 90.0;   ///< s for one avoidance
   int max_avoidances = 20;            ///< avoidances in a mission
