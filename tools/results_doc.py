@@ -188,39 +188,6 @@ if any(rs for _, rs in held):
             "`--runs 3` for each size.", "",
             ] + size_table(held)
     out.append("")
-# the concave obstacle: the behaviour loop before and after
-bay = [("before (the build above)", "nav_deep_bay_before"), ("after (one way round)", "nav_deep_bay")]
-bay_rows = [(label, run_jsons(name)) for label, name in bay]
-if any(rs for _, rs in bay_rows):
-    out += ["## A concave obstacle between the robot and the goal: the loop, before and after", "",
-            "`deep_bay` (a bay of three boxes 1.4 m deep, 1.8 m wide, opening towards the start, right between "
-            "it and the poster; the goal 2.6 m behind the bay). Before: avoidance ended beside the bay, "
-            "re-acquisition and the approach swung back into it, again and again. After: the approach predicted "
-            "as it will run (re-acquisition turn, then the servo) and clear of the whole obstacle passed, the "
-            "way round kept, the bay's hull followed once a scan splits it, model-free steps out of it from "
-            "inside.", "",
-            "| build | runs | success | timeouts | collisions | episodes of one obstacle, median (max) | livelocks (> 3) "
-            "| model-free steps | time median / max (s) | time per m, median | final error median (cm / deg) |",
-            "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for label, rs in bay_rows:
-        R = list(rs.values())
-        if not R:
-            continue
-        ok = [r for r in R if r.get("success")]
-        ep = sorted(r.get("max_episodes_one_obstacle", 0) for r in R)
-        out.append("| %s | %d | %d/%d | %d | %d | %g (%d) | %d | %d | %.0f / %.0f | %.1f | %.1f / %.2f |" % (
-            label, len(R), len(ok), len(R), sum(1 for r in R if r.get("timeout")), sum(1 for r in R if r.get("collision")),
-            statistics.median(ep), ep[-1], sum(1 for r in R if r.get("livelock")),
-            sum(r.get("model_free_steps", 0) for r in R),
-            statistics.median(r["time"] for r in R), max(r["time"] for r in R),
-            statistics.median(r["time_per_metre"] for r in R if isinstance(r.get("time_per_metre"), (int, float))),
-            100 * statistics.median(r["final_position_error"] for r in ok) if ok else float("nan"),
-            statistics.median(r["final_heading_error_deg"] for r in ok) if ok else float("nan")))
-    out.append("")
-loop = os.path.join(ROOT, "results", "nav_loop", "summary.md")
-if os.path.exists(loop):
-    out += ["## The scenarios again, after the concave-obstacle work (`--runs 5 --out results/nav_loop`)", "",
-            open(loop).read().split("\n", 1)[1]]
 vo = os.path.join(ROOT, "results", "vo", "summary.md")
 if os.path.exists(vo):
     text = open(vo).read().split("\n", 1)[1]
