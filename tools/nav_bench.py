@@ -142,7 +142,8 @@ def run_one(s, k, seed, args, tmp, log_dir):
             time.sleep(0.1)
     out = os.path.join(log_dir, "%s_run%02d.json" % (s["name"], k))
     cmd = [sys.executable, MONITOR, "--world", world, "--goal", str(gx), str(gy), str(gyaw),
-           "--timeout", str(s["timeout_s"]), "--out", out]
+           "--timeout", str(s["timeout_s"]), "--out", out,
+           "--trace", os.path.join(log_dir, "%s_run%02d_trace.txt" % (s["name"], k))]
     if args.snapshots:
         cmd += ["--snapshots", args.snapshots]
     for f in s.get("faults", []) or []:

@@ -21,7 +21,7 @@ def catkin_make(root, build, args):
 
 
 def count(results_dir):
-    passed, failed, skipped, failures = 0, 0, 0, []
+    passed, failed, skipped, failures, details = 0, 0, 0, [], []
     paths = sorted(glob.glob(os.path.join(results_dir, "**", "*.xml"), recursive=True))
     # rostest writes a summary (rostest-*.xml, one case per <test> node) beside the test
     # node's own results (rosunit-<test-name>.xml): count a summary case only when its
@@ -50,6 +50,7 @@ def count(results_dir):
                 msg = (node.get("message") or node.text or "").strip().splitlines()
                 failures.append("%s: %s%s" % (os.path.relpath(path, results_dir), name,
                                               (" - " + msg[0][:200]) if msg else ""))
+                details.append((failures[-1], msg[1:]))
             elif case.find("skipped") is not None or case.get("status") == "notrun":
                 skipped += 1
             else:
@@ -60,7 +61,7 @@ def count(results_dir):
             if errs:
                 failed += errs
                 failures.append("%s: %d error(s) outside any test case" % (os.path.relpath(path, results_dir), errs))
-    return passed, failed, skipped, failures
+    return passed, failed, skipped, failures, details
 
 
 def main():
@@ -80,8 +81,13 @@ def main():
     # one test at a time: rostests start their own master and simulator
     catkin_make(args.root, args.build, ["run_tests", "-j1"])
     t2 = time.time()
-    passed, failed, skipped, failures = count(results)
+    passed, failed, skipped, failures, details = count(results)
     print("\nvsnav test: built tests in %.0f s, ran them in %.0f s" % (t1 - t0, t2 - t1))
+    # what each failure said beyond its first line (a scenario's timeline and the navigator's
+    # trace): the CI log keeps only the tail, so it comes last, bounded
+    for first, rest in details[:3]:
+        if rest:
+            print("\n%s\n%s" % (first, "\n".join("    " + l[:240] for l in rest[-80:])))
     if failures:
         print("failures:")
         for f in failures:

@@ -1,6 +1,8 @@
 // The positioning schemes on the relative pose, kinematically (no camera).
 #include <gtest/gtest.h>
 
+#include <deque>
+
 #include "vs_nav_control/positioning.h"
 #include "vs_nav_obstacles/collision.h"
 
@@ -177,4 +179,46 @@ TEST(Positioning, SphericalSchemeReachesTheGoalFromAnyHeading) {
   bool ok = false;
   EXPECT_EQ(parsePositioning("spherical", &ok), PositioningScheme::kSpherical);
   EXPECT_TRUE(ok);
+}
+
+TEST(Positioning, ALateralErrorAtTheToleranceIsNotAnEndlessDither) {
+  // gallery_wide_poster (benchmark seed 1004, and once in CI): the robot stopped 3.04 cm
+  // beside the goal, on its abscissa: lateral_tolerance itself. The homography's lateral
+  // error shifts a few mm with the heading, so it crossed the tolerance both ways as the
+  // robot turned: "beside the goal: the four steps" started the turn towards the axis, a
+  // few degrees later "on the axis: skip steps 1-2" turned it back, and again, 130 s of
+  // 2-9° kicks until the scenario's timeout. Every scheme that can end in the four steps
+  // must end: a decision to go onto the axis is kept until the robot is there, and the
+  // estimate is delayed (0.3 s) as the camera's is.
+  const PositioningParams p;
+  for (auto scheme : {PositioningScheme::kFourStep, PositioningScheme::kSpherical}) {
+    for (const double side : {-1.0, 1.0}) {
+      SCOPED_TRACE(testing::Message() << toString(scheme) << " side " << side);
+      PositioningController pc(scheme, p);
+      Pose2D q{0.001, side * 1.015 * p.lateral_tolerance, 0.0};
+      std::deque<Pose2D> delayed(6, q);  // 0.3 s at 20 Hz
+      Pose2D offset;                     // the estimate's error, frozen while out of view
+      bool done = false;
+      int turns_towards_axis = 0, last_step = -1;
+      double t = 0;
+      for (; t < 120 && !done; t += 0.05) {
+        const Pose2D old = delayed.front();
+        delayed.pop_front();
+        delayed.push_back(q);
+        // in view (|θ| < 0.4): the lateral error shrinks by 2.5 mm per 0.1 rad turned towards
+        // the axis; out of view the odometry carries the last in-view error
+        if (std::abs(old.theta) < 0.4) offset = Pose2D{0.0, -side * 0.025 * std::max(0.0, -side * old.theta), 0.0};
+        const Pose2D seen{old.x + offset.x, old.y + offset.y, old.theta + offset.theta};
+        const Command c = pc.compute(seen, done);
+        if (done) break;
+        if (pc.step() == 1 && last_step != 1) ++turns_towards_axis;
+        last_step = pc.step();
+        q = vs_nav_obstacles::unicycleStep(q, c.v, c.w, 0.05);
+      }
+      EXPECT_TRUE(done) << "still positioning after " << t << " s, " << turns_towards_axis << " turns towards the axis";
+      EXPECT_LE(turns_towards_axis, 2);
+      EXPECT_LT(std::hypot(q.x, q.y), 2 * p.lateral_tolerance);
+      EXPECT_LT(std::abs(q.theta), 2 * p.heading_tolerance);
+    }
+  }
 }

@@ -168,6 +168,9 @@ class Monitor:
         self.last_overlay = None
         self.t0 = None
         self.done_at = None
+        self.trace = []       # lines: the navigator's state when it changes, else every 0.5 s
+        self.trace_key = None
+        self.trace_t = -1e9
 
     # ---- callbacks -----------------------------------------------------------------
     def on_gt(self, m):
@@ -303,6 +306,19 @@ class Monitor:
                 self.event(t, "missing", "stopped: missing %s" % m.missing)
             if m.behaviour in ("GOAL_REACHED", "FAILED") and self.done_at is None:
                 self.done_at = t
+            self.trace_state(t, m)
+
+    def trace_state(self, t, m):
+        key = (m.behaviour, m.controller, m.positioning_step, m.missing, m.goal_check, m.emergency_stop)
+        if key == self.trace_key and t - self.trace_t < 0.5:
+            return
+        self.trace_key, self.trace_t = key, t
+        g = m.goal_pose
+        self.trace.append("%.2f %s %s step %d v %.3f w %.3f goal %s fe %.4f lat %.3f%s%s%s" % (
+            t - self.t0, m.behaviour, m.controller, m.positioning_step, m.cmd.linear.x, m.cmd.angular.z,
+            "%.3f %.3f %.3f" % (g.x, g.y, g.theta) if m.goal_pose_known else "-", m.feature_error,
+            m.image_latency, " missing " + m.missing if m.missing else "", " e-stop" if m.emergency_stop else "",
+            " | " + m.goal_check if m.goal_check else ""))
 
     # ---- helpers (lock held) -------------------------------------------------------
     def event(self, t, kind, text):
@@ -511,6 +527,8 @@ def main():
     ap.add_argument("--out", help="JSON result file")
     ap.add_argument("--snapshots", help="directory for camera snapshots at key moments")
     ap.add_argument("--fault", action="append", default=[], help="SENSOR@SECONDS: silence a sensor")
+    ap.add_argument("--trace", help="text file: the navigator's state (behaviour, controller, positioning step, "
+                    "command, goal pose, feature error, missing inputs) when it changes, else every 0.5 s")
     args = ap.parse_args(rospy.myargv()[1:])
     faults = []
     for f in args.fault:
@@ -526,6 +544,9 @@ def main():
     if args.out:
         with open(args.out, "w") as f:
             json.dump(r, f, indent=1, allow_nan=True)
+    if args.trace:
+        with open(args.trace, "w") as f:
+            f.write("\n".join(m.trace) + "\n")
     print("nav_monitor: %s%s, final error %.3f m %.2f deg, %d collisions, %.1f s" % (
         r["behaviour"], " (timeout)" if r["timeout"] else "", r["final_position_error"],
         r["final_heading_error_deg"], len(r["collisions"]), r["time"]))

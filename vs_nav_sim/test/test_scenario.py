@@ -60,7 +60,8 @@ class Scenario(unittest.TestCase):
             len(st), st[-1][0] if st else -1, last.behaviour, last.controller, last.missing, last.cmd.linear.x,
             last.cmd.angular.z, last.robot.x, last.robot.y)
         if expect == "success":
-            self.assertEqual(r["behaviour"], "GOAL_REACHED", "%s\n%s\n%s" % (r["failure"], said, timeline))
+            self.assertEqual(r["behaviour"], "GOAL_REACHED", "%s\n%s\n%s\nthe navigator's last states:\n%s" % (
+                r["failure"], said, timeline, "\n".join(m.trace[-40:])))
             self.assertLess(r["final_position_error"], 0.10, timeline)
             self.assertLess(r["final_heading_error_deg"], 5.0, timeline)
             self.assertTrue(r["success"])

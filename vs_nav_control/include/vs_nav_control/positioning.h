@@ -109,7 +109,7 @@ class PositioningController {
   std::vector<Vec3> sphere_goal_;            ///< spherical: the virtual points in the goal's frame
   Eigen::VectorXd sphere_s_star_;
   std::optional<spherical::SwitchingScheme> sphere_;
-  double heading1_ = 0.0;
+  double heading1_ = 0.0;  ///< four-step: step 1's heading (±π/2), 0 while undecided
   double backup_x_ = 0.0;
 };
 

@@ -124,6 +124,7 @@ void PositioningController::reset() {
   failed_ = false;
   fallback_ = false;
   settled_ = false;
+  heading1_ = 0.0;  // step 1 undecided
   if (sphere_) {
     sphere_->reset();
     step_ = sphere_->step();
@@ -201,6 +202,7 @@ Command PositioningController::axis(const Pose2D& q, const HeadingWindow& view) 
       // odometry while the turns take the poster out of view
       fallback_ = true;
       step_ = 1;
+      heading1_ = 0.0;
       return fourStep(q);
     } else if (backups_ < p_.max_backups) {
       // back up far enough for the bounded heading to take the lateral error out on the
@@ -238,10 +240,12 @@ Command PositioningController::fourStep(const Pose2D& q) {
   // §3.6.4.5: 1 face the goal's x axis, 2 drive onto it, 3 align with it, 4 drive along it
   Command c;
   if (step_ == 1) {
-    if (std::abs(q.y) < p_.lateral_tolerance) {
+    // decided once on entering the step: the lateral error shifts a few mm as the robot
+    // turns, and re-deciding at lateral_tolerance turned it back and forth for ever
+    if (heading1_ == 0.0 && std::abs(q.y) < p_.lateral_tolerance) {
       step_ = 3;
     } else {
-      heading1_ = q.y > 0 ? -M_PI / 2 : M_PI / 2;
+      if (heading1_ == 0.0) heading1_ = q.y > 0 ? -M_PI / 2 : M_PI / 2;
       const double e = wrapAngle(q.theta - heading1_);
       if (std::abs(e) < p_.rotation_tolerance) step_ = 2;
       else c.w = -p_.lambda * e;
@@ -269,6 +273,7 @@ Command PositioningController::fourStep(const Pose2D& q) {
         return Command{0.0, -p_.lambda * q.theta};
       }
       step_ = 1;  // beside the goal: the four steps again
+      heading1_ = 0.0;
       return Command{};
     }
     // the line y = 0 followed by (2.11) with χ = 0, the remaining x as the speed; moving
