@@ -31,12 +31,15 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MONITOR = os.path.join(ROOT, "vs_nav_sim", "scripts", "nav_monitor.py")
 sys.path.insert(0, os.path.dirname(MONITOR))
 from nav_monitor import poster_in_view  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from loop_measures import LIVELOCK_EPISODES, loop_measures  # noqa: E402
 COLUMNS = ["scenario", "run", "seed", "success", "collision", "timeout", "final_position_error",
            "final_heading_error_deg", "min_clearance", "time_within_d0_pct", "path_length", "time",
            "mean_abs_dw", "w_sign_changes", "lambda_switches", "target_losses", "recoveries", "re_detections",
            "image_latency_median_ms", "behaviour", "failure", "recovery_error_median_px", "poster_size_given",
            "size_source", "false_success", "not_found_but_visible", "detections_untracked", "untracked_time",
-           "detection_ms_median", "max_detection_gap_s"]
+           "detection_ms_median", "max_detection_gap_s", "avoidance_episodes", "max_episodes_one_obstacle",
+           "livelock", "time_per_metre", "model_free_steps"]
 
 
 def load_scenario(path):
@@ -206,6 +209,7 @@ def run_one(s, k, seed, args, tmp, log_dir):
     r = json.load(open(out))
     r.update(scenario=s["name"], run=k, seed=seed, wall=wall, world_file=world,
              poster_size_given="%gx%g" % tuple(size) if size else "no")
+    loop_measures(r, world)
     if died:
         r["success"] = False
         r["timeout"] = False
@@ -245,6 +249,17 @@ def detection_rate(rows):
     return "%.1f (%.0f)" % (n / t, median(rows, "detection_ms_median")) if t > 0 else "–"
 
 
+def episodes_text(rows):
+    v = [r["max_episodes_one_obstacle"] for r in rows if isinstance(r.get("max_episodes_one_obstacle"), int)]
+    return "%g (%d)" % (statistics.median(v), max(v)) if v else "–"
+
+
+def slowest_text(rows):
+    m = median(rows, "time")
+    t = [r["time"] for r in rows if isinstance(r.get("time"), (int, float))]
+    return "%.1f" % (max(t) / m) if t and m > 0 else "–"
+
+
 def summary(rows, args):
     lines = ["# Scenario benchmark", "",
              "`./vsnav bench nav` (%s), rate factor %g, law %s. Success: GOAL_REACHED within 10 cm and 5 deg "
@@ -253,9 +268,10 @@ def summary(rows, args):
              "| scenario | runs | success | 95 % CI | collisions | timeouts | final error median (cm) | "
              "heading median (deg) | min clearance (m) | within d0 (%) | path (m) | time (s) | sign changes | "
              "losses / recovered | re-detections | estimate vs re-detection, median px (n) | latency median (ms) | "
-             "false successes | poster size given → used | detections while not tracked, per s (median ms) |",
+             "false successes | poster size given → used | detections while not tracked, per s (median ms) | "
+             "avoidance episodes per obstacle, median (max) | livelocks | time per m, median | slowest / median time |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
-             "| --- | --- | --- |"]
+             "| --- | --- | --- | --- | --- | --- | --- |"]
     names = []
     for r in rows:
         if r["scenario"] not in names:
@@ -279,7 +295,17 @@ def summary(rows, args):
             sum(r.get("re_detections", 0) for r in rs),
             ("%.1f (%d)" % (rec[len(rec) // 2], len(rec))) if rec else "–", median(rs, "image_latency_median_ms"))
             + " %d | %s | %s |" % (
-                sum(1 for r in rs if r.get("false_success")), sizes(rs), detection_rate(rs)))
+                sum(1 for r in rs if r.get("false_success")), sizes(rs), detection_rate(rs))
+            + " %s | %d | %.1f | %s |" % (
+                episodes_text(rs), sum(1 for r in rs if r.get("livelock")), median(rs, "time_per_metre"),
+                slowest_text(rs) if name != "all" else "–"))
+    locked = [r for r in rows if r.get("livelock")]
+    if locked:
+        lines += ["", "## Runs flagged: one obstacle needed more than %d avoidance episodes" % LIVELOCK_EPISODES, ""]
+        for r in locked:
+            lines.append("- %s run %d (seed %d): %d episodes of one obstacle, %d in all, %.0f s, %s" % (
+                r["scenario"], r["run"], r["seed"], r["max_episodes_one_obstacle"], r["avoidance_episodes"],
+                r.get("time", float("nan")), r.get("behaviour")))
     fails = [r for r in rows if not r.get("success")]
     if fails:
         lines += ["", "## Runs that did not succeed", ""]
@@ -350,6 +376,8 @@ def main():
         for f in sorted(os.listdir(log_dir)):
             if f.endswith(".json"):
                 r = json.load(open(os.path.join(log_dir, f)))
+                if "livelock" not in r and r.get("world_file") and os.path.exists(r["world_file"]):
+                    loop_measures(r, r["world_file"])  # a run from before the loop's measures
                 if r.get("scenario") in order and r.get("run", 0) < (args.runs or scenarios[order[r["scenario"]]]["runs"]):
                     rows.append(r)
         rows.sort(key=lambda r: (order[r["scenario"]], r["run"]))

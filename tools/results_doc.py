@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Writes docs/results.md from the latest results: results/nav/summary.md (./vsnav bench nav),
+"""Writes docs/results.md from the latest results (sections whose results are not on this machine are
+kept as they were): results/nav/summary.md (./vsnav bench nav),
 results/nav_spherical/summary.md (the same with positioning:=spherical) and the two
 runs.csv compared run by run, results/nav_size_none and results/nav_size_wrong (the poster's
 size not given, given 1.5x too large), results/nav_wheel_est and results/nav_stereo (the lost poster
@@ -50,11 +51,14 @@ summary = os.path.join(ROOT, "results", "nav", "summary.md")
 if os.path.exists(summary):
     text = open(summary).read().split("\n", 1)[1]
     out += ["## Scenario benchmark (positioning `axis`, the default)", "",
-            "Run with the wheel odometry as the tracker's motion source and before the known-target estimation fix "
-            "(every loss said \"the poster's plane is not estimated yet\": the lost poster was never ESTIMATED and "
-            "the navigator turned back to its own remembered target point; vs_nav_perception/README.md). The "
-            "comparison further down (\"The lost poster estimated from ...\") is on the current build, 3 runs per "
-            "scenario; `./vsnav bench nav` now runs the stereo default.", text]
+            "The build of the issue \"When the lost poster's estimate is wrong, the robot must still find the "
+            "poster\" (detection never gated off by the estimate, the poster's size the goal's and checked, "
+            "GOAL_REACHED only when the image agrees), before the concave-obstacle work below; ten scenarios, "
+            "two of them (`lab_square_poster`, `gallery_wide_poster`) posters of other sizes on untextured "
+            "walls. *False successes*: GOAL_REACHED while the truth is outside 10 cm / 5 deg. *Avoidance "
+            "episodes per obstacle*: the most one obstacle needed in a run (ground truth attributes each "
+            "episode; obstacles closer than the robot's diameter count as one), median over the runs and max.",
+            text]
 sph = os.path.join(ROOT, "results", "nav_spherical", "summary.md")
 if os.path.exists(sph):
     text = open(sph).read().split("\n", 1)[1]
@@ -132,19 +136,12 @@ if common:
         out += ["### The stereo default over all its runs in results/nav_stereo", "",
                 open(st).read().split("\n", 1)[1]]
 # the poster's size: given (the default: the scenario's, else the world's), not given, given wrong
-size_sets = [("given (the default)", "nav"), ("not given (`--poster-size none`)", "nav_size_none"),
-             ("given 1.5x too large (`--poster-size-factor 1.5`)", "nav_size_wrong")]
-size_rows = [(label, run_jsons(name)) for label, name in size_sets]
-if any(rs for _, rs in size_rows[1:]):
-    out += ["## The poster's size given, not given, given wrong", "",
-            "The same scenarios and seeds with the size the goal gives (`./vsnav bench nav`), with none "
-            "(`--poster-size none --out results/nav_size_none`: the tracker measures it from the motion) and with "
-            "every size 1.5 times too large (`--poster-size-factor 1.5 --out results/nav_size_wrong`: the tracker "
-            "must notice). *Used*: what the tracker ended with; estimate vs re-detection as above (px, mean over "
-            "the corners, the first detection of each loss).", "",
-            "| size | runs | success | false successes | collisions | sizes used (runs) | estimate vs re-detection "
-            "median / p90 (px, n) | final error median (cm / deg) | time median (s) |", "|---|---|---|---|---|---|---|---|---|"]
-    for label, rs in size_rows:
+def size_table(rows):
+    """The size variants' table: (label, {key: run}) rows, one line each."""
+    lines = ["| size | runs | success | false successes | collisions | sizes used (runs) | estimate vs re-detection "
+             "median / p90 (px, n) | final error median (cm / deg) | time median (s) |", "|---|---|---|---|---|---|---|---|---|"]
+    q = lambda v, f: v[min(len(v) - 1, int(f * (len(v) - 1)))] if v else float("nan")
+    for label, rs in rows:
         R = list(rs.values())
         if not R:
             continue
@@ -153,15 +150,77 @@ if any(rs for _, rs in size_rows[1:]):
         used = {}
         for r in R:
             used[r.get("size_source") or "?"] = used.get(r.get("size_source") or "?", 0) + 1
-        q = lambda v, f: v[min(len(v) - 1, int(f * (len(v) - 1)))] if v else float("nan")
-        out.append("| %s | %d | %d/%d | %d | %d | %s | %.1f / %.1f (%d) | %.1f / %.2f | %.0f |" % (
+        lines.append("| %s | %d | %d/%d | %d | %d | %s | %.1f / %.1f (%d) | %.1f / %.2f | %.0f |" % (
             label, len(R), len(ok), len(R), sum(1 for r in R if r.get("false_success")),
             sum(1 for r in R if r.get("collision")), ", ".join("%s (%d)" % kv for kv in sorted(used.items())),
             q(errs, 0.5), q(errs, 0.9), len(errs),
             100 * statistics.median(r["final_position_error"] for r in ok) if ok else float("nan"),
             statistics.median(r["final_heading_error_deg"] for r in ok) if ok else float("nan"),
             statistics.median(r["time"] for r in R)))
+    return lines
+
+
+size_sets = [("given (the default)", "nav"), ("not given (`--poster-size none`)", "nav_size_none"),
+             ("given 1.5x too large (`--poster-size-factor 1.5`)", "nav_size_wrong")]
+size_rows = [(label, run_jsons(name)) for label, name in size_sets]
+# the same (scenario, run) under every size that was run
+size_keys = None
+for _, rs in size_rows:
+    if rs:
+        size_keys = set(rs) if size_keys is None else size_keys & set(rs)
+size_rows = [(label, {k: rs[k] for k in sorted(size_keys or [])}) for label, rs in size_rows]
+if any(rs for _, rs in size_rows[1:]):
+    out += ["## The poster's size given, not given, given wrong", "",
+            "The same scenarios and seeds with the size the goal gives (`./vsnav bench nav`), with none "
+            "(`--poster-size none --out results/nav_size_none`: the tracker measures it from the motion) and with "
+            "every size 1.5 times too large (`--poster-size-factor 1.5 --out results/nav_size_wrong`: the tracker "
+            "must notice). *Used*: what the tracker ended with; estimate vs re-detection as above (px, mean over "
+            "the corners, the first detection of each loss).", "",
+            ] + size_table(size_rows)
     out.append("")
+# the poster's size on a world no parameter was tuned on
+held = [("given (the scenario's)", run_jsons("nav_heldout_scenario")), ("not given", run_jsons("nav_heldout_none")),
+        ("given 1.5x too large", run_jsons("nav_heldout_wrong"))]
+if any(rs for _, rs in held):
+    out += ["## A held-out world: the size given, not given, given wrong", "",
+            "A 10.5 x 6.5 m hall written after the size work was done and not in the repository (OpenCV's `graf1.png` "
+            "printed 1.2 x 0.96 m on the far wall, two boxes and a cylinder across the way, randomized), "
+            "`--runs 3` for each size.", "",
+            ] + size_table(held)
+    out.append("")
+# the concave obstacle: the behaviour loop before and after
+bay = [("before (the build above)", "nav_deep_bay_before"), ("after (one way round)", "nav_deep_bay")]
+bay_rows = [(label, run_jsons(name)) for label, name in bay]
+if any(rs for _, rs in bay_rows):
+    out += ["## A concave obstacle between the robot and the goal: the loop, before and after", "",
+            "`deep_bay` (a bay of three boxes 1.4 m deep, 1.8 m wide, opening towards the start, right between "
+            "it and the poster; the goal 2.6 m behind the bay). Before: avoidance ended beside the bay, "
+            "re-acquisition and the approach swung back into it, again and again. After: the approach predicted "
+            "as it will run (re-acquisition turn, then the servo) and clear of the whole obstacle passed, the "
+            "way round kept, the bay's hull followed once a scan splits it, model-free steps out of it from "
+            "inside.", "",
+            "| build | runs | success | timeouts | collisions | episodes of one obstacle, median (max) | livelocks (> 3) "
+            "| model-free steps | time median / max (s) | time per m, median | final error median (cm / deg) |",
+            "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for label, rs in bay_rows:
+        R = list(rs.values())
+        if not R:
+            continue
+        ok = [r for r in R if r.get("success")]
+        ep = sorted(r.get("max_episodes_one_obstacle", 0) for r in R)
+        out.append("| %s | %d | %d/%d | %d | %d | %g (%d) | %d | %d | %.0f / %.0f | %.1f | %.1f / %.2f |" % (
+            label, len(R), len(ok), len(R), sum(1 for r in R if r.get("timeout")), sum(1 for r in R if r.get("collision")),
+            statistics.median(ep), ep[-1], sum(1 for r in R if r.get("livelock")),
+            sum(r.get("model_free_steps", 0) for r in R),
+            statistics.median(r["time"] for r in R), max(r["time"] for r in R),
+            statistics.median(r["time_per_metre"] for r in R if isinstance(r.get("time_per_metre"), (int, float))),
+            100 * statistics.median(r["final_position_error"] for r in ok) if ok else float("nan"),
+            statistics.median(r["final_heading_error_deg"] for r in ok) if ok else float("nan")))
+    out.append("")
+loop = os.path.join(ROOT, "results", "nav_loop", "summary.md")
+if os.path.exists(loop):
+    out += ["## The scenarios again, after the concave-obstacle work (`--runs 5 --out results/nav_loop`)", "",
+            open(loop).read().split("\n", 1)[1]]
 vo = os.path.join(ROOT, "results", "vo", "summary.md")
 if os.path.exists(vo):
     text = open(vo).read().split("\n", 1)[1]
@@ -172,5 +231,42 @@ if plots:
     out += ["## Spherical IBVS: Appendix C and §3.6.4 (`./vsnav bench spherical`)", ""]
     out += ["![%s](img/%s)" % (p, p) for p in plots]
     out.append("")
-open(os.path.join(ROOT, "docs", "results.md"), "w").write("\n".join(out) + "\n")
+# sections whose results are not on this machine are kept as they were (each benchmark is
+# run where it was run; regenerating one must not drop the others)
+def sections(text):
+    parts, head, body = [], None, []
+    for line in text.split("\n"):
+        if line.startswith("## "):
+            parts.append((head, body))
+            head, body = line, []
+        else:
+            body.append(line)
+    parts.append((head, body))
+    return parts
+
+
+path = os.path.join(ROOT, "docs", "results.md")
+new = sections("\n".join(out))
+old = sections(open(path).read()) if os.path.exists(path) else []
+have = {h for h, _ in new}
+merged, placed = [], set()
+for h, body in old:
+    if h is None:
+        continue
+    if h in have:
+        merged.append(next(p for p in new if p[0] == h))
+        placed.add(h)
+    else:
+        merged.append((h, body))
+        print("kept (no results here): %s" % h)
+# new sections not in the old file go after the one they follow in the new order
+for i, (h, body) in enumerate(new):
+    if h is None or h in placed:
+        continue
+    prev = next((new[j][0] for j in range(i - 1, -1, -1) if new[j][0] in placed), None)
+    at = next((k + 1 for k, (mh, _) in enumerate(merged) if mh == prev), len(merged)) if prev else 0
+    merged.insert(at, (h, body))
+    placed.add(h)
+text = "\n".join(new[0][1]) + "\n" + "\n".join(h + "\n" + "\n".join(b) for h, b in merged)
+open(path, "w").write(text.rstrip("\n") + "\n")
 print("wrote docs/results.md")

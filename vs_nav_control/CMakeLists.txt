@@ -28,6 +28,8 @@ add_library(vs_nav_control_core
   src/core/spherical.cpp
   src/core/positioning.cpp
   src/core/avoidance.cpp
+  src/core/avoidance_supervisor.cpp
+  src/core/model_free.cpp
   src/core/safety.cpp
   src/core/navigator.cpp)
 target_include_directories(vs_nav_control_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
@@ -67,7 +69,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_positioning.cpp
     test/test_spherical.cpp
     test/test_navigator.cpp
-    test/test_looking_for_the_poster.cpp)
+    test/test_looking_for_the_poster.cpp
+    test/test_concave_obstacles.cpp)
   target_include_directories(test_control_core PRIVATE ${VISP_INCLUDE_DIRS})
   target_link_libraries(test_control_core vs_nav_control_harness ${VISP_LIBRARIES})
 

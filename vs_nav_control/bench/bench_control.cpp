@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
 
   int reached = 0, collided = 0, obstacles_total = 0, with_avoidance = 0, with_loss = 0;
   std::map<std::string, int> failures;
-  std::vector<double> pos_err, head_err, feature_err, refusals, clearance, path, mean_dw, max_dwdt, us, us_max, time_s, sign_changes,
+  std::vector<double> pos_err, head_err, feature_err, refusals, episodes_one, model_free, clearance, path, mean_dw, max_dwdt, us, us_max, time_s, sign_changes,
       lambda_switches;
   std::ofstream out;
   if (!csv.empty()) {
@@ -155,10 +155,7 @@ int main(int argc, char** argv) {
     Navigator nav(np);
     const auto r = h.run(nav, start);
 
-    for (const auto& q : r.trace)
-      std::printf("trace %.1f %.3f %.3f %.3f %s v %.3f w %.3f lam %.2f view %d esc %d dobs %.3f vgo %.3f wgo %.3f wco %.3f %s%s\n",
-                  q.t, q.pose.x, q.pose.y, q.pose.theta, toString(q.behaviour), q.cmd.v, q.cmd.w, q.lambda, q.in_view,
-                  q.escape, q.delta_obs, q.v_go, q.w_go, q.w_co, q.controller.c_str(), q.emergency_stop ? " E-STOP" : "");
+    harness::printTrace(r, "trace ");
     if (run == trace_run) {
       for (const auto& o : placed)
         std::printf("trace obstacle %s at %.2f %.2f size %.2f %.2f yaw %.2f r %.2f\n", o.box ? "box" : "cylinder", o.c.x(),
@@ -178,6 +175,8 @@ int main(int argc, char** argv) {
     head_err.push_back(r.heading_error * 180 / M_PI);
     if (r.final_feature_error >= 0) feature_err.push_back(r.final_feature_error);
     refusals.push_back(r.goal_refusals);
+    if (r.avoidances > 0) episodes_one.push_back(r.max_episodes_one_obstacle);
+    model_free.push_back(r.model_free_cycles);
     clearance.push_back(r.min_clearance);
     path.push_back(r.path_length);
     mean_dw.push_back(r.mean_abs_dw);
@@ -213,6 +212,8 @@ int main(int argc, char** argv) {
   row("heading error", head_err, "deg", 3);
   row("feature error", feature_err, "(normalized |s - s*| at GOAL_REACHED)", 4);
   row("goal refusals", refusals, "(endings the image refused)", 0);
+  if (!episodes_one.empty()) row("episodes/obstacle", episodes_one, "(the most one obstacle needed, runs with an avoidance)", 0);
+  row("model-free", model_free, "(cycles stepping out of a concavity)", 0);
   std::printf("  %-18s min %.3f  p5 %.3f  median %.3f m (robot disc to the obstacles and walls)\n", "clearance",
               pct(clearance, 0.0), pct(clearance, 0.05), pct(clearance, 0.5));
   row("path length", path, "m", 2);

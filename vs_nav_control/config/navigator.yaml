@@ -19,6 +19,10 @@ servo:                      # goal-driven visual servoing (3.12)-(3.26)
   z_bar: 2.0                # [m] uniform depth of IJPU / IJCU, and of every law until the plane is known
   w_max: 1.0                # [rad/s]
 feature_tolerance: 0.005    # [normalized] goal reached by IBVS alone (positioning/scheme: none)
+reached:                    # a positioning that ends at the goal by its pose: the image must agree
+  feature_tolerance: 0.05   # [normalized] |s - s*| of the tracked corners for GOAL_REACHED; farther: refused, positioning goes on
+  wait: 3.0                 # [s] the poster not tracked: standing still asking for detection, then OBJECT_RECOGNITION
+  max_refusals: 3           # [-] endings the image refused; one more: FAILED
 positioning:                # ending at the goal pose
   scheme: axis              # axis, four_step, spherical (§3.6.4.5 on spherical features) or none
   distance: 2.0             # [m] positioning takes over from IBVS this close to the goal (once the pose is known) ...
@@ -65,6 +69,11 @@ avoidance:                  # thesis §2.4
   reid_gate: 0.4            # [m] re-identification of the followed obstacle across scans
   switch_margin: 0.15       # [m] a clearly closer obstacle takes over
   end_clearance: 0.0        # [m] the end needs the goal-driven motion predicted this clear; 0 = d0
+  end_horizon: 12.0         # [s] ... and clear of the obstacle being passed (all of it seen) over this long a roll-out
+  side_memory: 20.0         # [s] an avoidance beginning this soon after one on the same obstacle goes round the same side
+  same_obstacle_gate: 0.15  # [m] two models are of one obstacle when a point of one is this close to one of the other
+  max_hull_extent: 4.0      # [m] parts are one obstacle (their hull followed) only while that hull is at most this long
+  model_free_horizon: 2.0   # [s] inside a concavity (no way round by the convex model): dynamic-window samples rolled out this long
   handover_time: 1.0        # [s] lambda falls to 0 over this after the end
   max_speed: 0.5            # [m/s] no goal-driven command is faster (bounds the points the prediction looks at)
 safety:
@@ -78,6 +87,7 @@ reacquisition:              # (3.27)-(3.29)
   lambda_h: 0.8             # [1/s]
   thr_hc: 0.05              # [normalized] ends when |x_mc| < thr_HC
   timeout: 20.0             # [s] then SEARCH
+  max_sigma: 0.35           # [rad] turns to an estimate only while its bearing sigma is below; else SEARCH
 recognition_timeout: 10.0   # [s] in OBJECT_RECOGNITION before SEARCH (the detector needs a few s at start-up)
 estimation_grace: 1.0       # [s] GOAL_DRIVEN continues on an estimated target
 positioning_blind_time: 30.0  # [s] positioning goes on with the poster out of view, on odometry
@@ -85,6 +95,7 @@ search:
   speed: 0.4                # [rad/s]
   step: 0.6                 # [rad] turned between pauses
   pause: 1.5                # [s] still, for the detector
+  settle: 0.25              # [s] a pause ends when a detection looked at a frame taken this long after the turn stopped
   max_angle: 6.2832         # [rad] more fails
 max_avoidance_time: 90.0    # [s] one avoidance longer fails
 max_avoidances: 20          # [-] more fails

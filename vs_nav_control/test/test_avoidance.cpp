@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "vs_nav_control/avoidance.h"
+#include "vs_nav_control/avoidance_supervisor.h"
 #include "vs_nav_control/harness.h"
 
 using namespace vs_nav_control;

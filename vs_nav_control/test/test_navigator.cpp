@@ -24,12 +24,7 @@ harness::RunResult runFrom(const Scene& scene, const Pose2D& start, NavigatorPar
   if (std::getenv("VS_NAV_TRACE")) hp.keep_trace = true;  // prints the run, for debugging
   harness::Harness h(scene, harness::Poster{}, kGoal, np.mount, np.safety.robot_radius, hp);
   auto r = h.run(nav, start);
-  for (std::size_t i = 0; i < r.trace.size(); i += 5) {
-    const auto& q = r.trace[i];
-    std::printf("%.1f %.3f %.3f %.3f %s v %.3f w %.3f lam %.2f view %d esc %d dobs %.3f wgo %.3f wco %.3f %s\n", q.t,
-                q.pose.x, q.pose.y, q.pose.theta, toString(q.behaviour), q.cmd.v, q.cmd.w, q.lambda, q.in_view, q.escape,
-                q.delta_obs, q.w_go, q.w_co, q.controller.c_str());
-  }
+  harness::printTrace(r, "", 5);
   return r;
 }
 

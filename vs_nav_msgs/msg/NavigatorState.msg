@@ -19,6 +19,10 @@ bool escape                     # (2.15), or the virtual line's (§3.5.5.3) when
 bool virtual_used
 float64 w_virtual
 bool clockwise                  # going round the obstacle clockwise
+int32 avoidance_obstacle        # the obstacle avoided, an identity kept across episodes (-1: none)
+int32 avoidance_episodes        # avoidance episodes on that obstacle so far
+bool end_blocked                # the escape holds but the approach would meet the obstacle being passed: avoidance goes on
+bool model_free                 # inside the concave part of the obstacle (its convex model gives no way round): model-free steps towards its opening
 float64 delta_obs               # (2.10): signed distance to the obstacle curve, m
 float64 delta                   # ... to the envelope xi0, m
 float64 alpha                   # rad

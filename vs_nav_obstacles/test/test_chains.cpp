@@ -139,3 +139,37 @@ TEST(ConvexChain, NoConcaveVertexOnRandomClusters) {
     EXPECT_EQ(v.back(), n - 1);
   }
 }
+
+TEST(ConvexHull, RandomPointsAreAllInsideAndEveryVertexTurnsLeft) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-2.0, 2.0);
+  for (int trial = 0; trial < 100; ++trial) {
+    Points pts;
+    for (int i = 0; i < 3 + trial; ++i) pts.emplace_back(U(rng), U(rng));
+    const Points h = convexHull(pts);
+    ASSERT_GE(h.size(), 3u) << trial;
+    for (std::size_t i = 0; i < h.size(); ++i)
+      EXPECT_GT(cross(h[i], h[(i + 1) % h.size()], h[(i + 2) % h.size()]), 0.0) << trial;  // counter-clockwise, no collinear vertex
+    for (const auto& p : pts) {
+      // every point inside or on the hull: not strictly outside any edge
+      for (std::size_t i = 0; i < h.size(); ++i) EXPECT_GE(cross(h[i], h[(i + 1) % h.size()], p), -1e-12);
+    }
+  }
+}
+
+TEST(ConvexHull, AUIsClosedByItsOpeningAndTheInsideIsInside) {
+  // the U of the bridged-chain test: its hull is the rectangle, the opening an edge of it
+  const Points u = concat(concat(line({1.5, 0.6}, {2.5, 0.6}, 30), line({2.5, 0.6}, {2.5, -0.6}, 30)),
+                          line({2.5, -0.6}, {1.5, -0.6}, 30));
+  const Points h = convexHull(u);
+  ASSERT_EQ(h.size(), 4u);
+  EXPECT_TRUE(insideConvex(h, Vec2(2.0, 0.0)));          // between the arms
+  EXPECT_TRUE(insideConvex(h, Vec2(2.0, 0.0), 0.45));    // 0.5 from the nearest edges
+  EXPECT_FALSE(insideConvex(h, Vec2(2.0, 0.0), 0.55));
+  EXPECT_FALSE(insideConvex(h, Vec2(1.0, 0.0)));         // in front of the opening
+  EXPECT_FALSE(insideConvex(h, Vec2(2.0, 0.6)));         // on an arm: not strictly inside
+  // degenerate inputs
+  EXPECT_EQ(convexHull(Points{}).size(), 0u);
+  EXPECT_EQ(convexHull(Points{{1, 1}, {1, 1}}).size(), 1u);
+  EXPECT_FALSE(insideConvex(convexHull(line({0, 0}, {1, 0}, 10)), Vec2(0.5, 0.0)));  // collinear: no inside
+}

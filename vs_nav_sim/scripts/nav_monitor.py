@@ -299,6 +299,8 @@ class Monitor:
                     label = {"COLLISION_AVOIDANCE": "avoidance began", "GOAL_REACHED": "goal reached",
                              "TARGET_REACQUISITION": "reacquisition", "FAILED": "failed"}.get(to, "avoidance ended")
                     self.key_moment(t, label)
+            if getattr(m, "model_free", False) and not (prev is not None and getattr(prev, "model_free", False)):
+                self.event(t, "model-free", "inside the concave part of the obstacle: model-free steps towards its opening")
             if prev is not None and prev.missing != m.missing and m.missing and t - self.t0 > 2.0:
                 self.event(t, "missing", "stopped: missing %s" % m.missing)
             if m.behaviour in ("GOAL_REACHED", "FAILED") and self.done_at is None:

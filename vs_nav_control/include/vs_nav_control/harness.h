@@ -101,6 +101,8 @@ struct RunResult {
   int view_losses = 0;             ///< the poster left the view
   int view_losses_goal_driven = 0; ///< ... while GOAL_DRIVEN with no avoidance so far
   int avoidances = 0;
+  int max_episodes_one_obstacle = 0;  ///< the most avoidance episodes one obstacle needed (the navigator's identities)
+  int model_free_cycles = 0;       ///< cycles stepping model-free out of a concavity
   int emergency_stops = 0;
   double final_feature_error = -1.0; ///< normalized |s - s*| at the end (-1: no features)
   int goal_refusals = 0;           ///< positioning endings the image refused
@@ -137,6 +139,9 @@ class Harness {
   HarnessParams p_;
   vs_nav_obstacles::ObstacleExtractor extractor_;
 };
+
+/// Prints a run's trace (every `every`-th cycle), each line after `prefix`: for debugging.
+void printTrace(const RunResult& r, const char* prefix = "", std::size_t every = 1);
 
 /// Params of the navigator matching the simulator's robot (the defaults, camera at 0.9 m).
 NavigatorParams defaultNavigatorParams();

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "vs_nav_control/avoidance.h"
+#include "vs_nav_control/avoidance_supervisor.h"
 #include "vs_nav_control/positioning.h"
 #include "vs_nav_control/safety.h"
 #include "vs_nav_control/visual_servo.h"
@@ -95,9 +95,9 @@ struct NavigatorParams {
   double reacquisition_timeout = 20.0;///< s
   double reacquisition_max_sigma = 0.35;  ///< rad: re-acquisition turns towards an estimate only while its bearing's sigma is below; else SEARCH
   double search_speed = 0.4;          ///< rad/s
-  double search_step = 0.5;           ///< rad turned between pauses (< 2 half_fov: every heading is seen)
+  double search_step = 0.6;           ///< rad turned between pauses (< 2 half_fov: every heading is seen)
   double search_settle = 0.25;        ///< s after a step before a frame counts as taken still
-  double search_pause = 3.0;          ///< s at most still after each step, waiting for a detection on a still frame
+  double search_pause = 1.5;          ///< s at most still after each step, waiting for a detection on a still frame
   double search_max_angle = 2 * M_PI; ///< rad: a search turning more fails
   double max_avoidance_time = 90.0;   ///< s for one avoidance
   int max_avoidances = 20;            ///< avoidances in a mission
@@ -132,6 +132,11 @@ struct NavigatorOutput {
   Command go, co;                     ///< goal-driven and avoidance commands
   double lambda = 0.0;
   bool avoidance_active = false, escape = false, clockwise = false, virtual_used = false;
+  int avoidance_obstacle = -1;        ///< the obstacle avoided (identity across episodes), -1 none
+  int avoidance_episodes = 0;         ///< episodes on it so far
+  bool end_blocked = false;           ///< the escape holds but the approach would meet the obstacle being passed
+  bool model_free = false;            ///< inside the concave part of the obstacle: a model-free step towards its opening
+  std::string model_free_cause;       ///< the cycle model-free steps began: why
   double w_virtual = 0.0;
   EnvelopeErrors errors;
   double feature_error = -1.0;        ///< |s - s*| (normalized), -1: no features
@@ -169,6 +174,9 @@ class Navigator {
   const std::vector<Transition>& transitions() const { return transitions_; }
   /// positioning endings the image refused (the pose said "at the goal", the image did not)
   int goalRefusals() const { return reached_refusals_; }
+  /// avoidance episodes in the mission, and the most any one obstacle needed
+  int avoidanceEpisodes() const { return supervisor_.episodes(); }
+  int maxEpisodesOnOneObstacle() const { return supervisor_.maxEpisodesOnOneObstacle(); }
   const NavigatorParams& params() const { return p_; }
 
  private:
@@ -179,7 +187,13 @@ class Navigator {
   /// The goal-driven command for the robot `delta` (in the current base frame) away from
   /// where it is now; positioning: the controller `pc`.
   Command goalCommand(const Pose2D& delta, PositioningController* pc, double* feature_error) const;
-  VisualState visualState(const Pose2D& delta) const;
+  VisualState visualState(const Pose2D& delta) const { return visualStateFrom(*target_, delta); }
+  /// The corners of `t` seen from the robot `delta` (in the base frame of `t`'s robot) away.
+  VisualState visualStateFrom(const TargetObservation& t, const Pose2D& delta) const;
+  /// The goal-driven motion at pose `q` (odom) with the poster out of view: the
+  /// re-acquisition turn (3.27) until the poster is centred, then the servo — as the
+  /// behaviours that follow an avoidance will move. From the last corners known (anchor_).
+  Command approachCommand(const Pose2D& q) const;
   void rememberTarget(const Pose2D& robot);
   double targetBearing(const Pose2D& robot) const;
   Command reacquisition(const Pose2D& robot, double* error) const;
@@ -224,6 +238,11 @@ class Navigator {
   AvoidanceSupervisor supervisor_;
   double last_seen_ = -1e9;          ///< last TRACKING target
   std::optional<Vec3> target_point_;  ///< poster centroid, odom (z: height)
+  struct ViewAnchor {
+    Pose2D robot;                     ///< odom, when the corners were known
+    TargetObservation target;         ///< with corners (tracked or estimated)
+  };
+  std::optional<ViewAnchor> anchor_;  ///< the newest corners known and where from
   std::optional<Pose2D> goal_pose_;   ///< this cycle's robot pose in the goal frame
   std::optional<Pose2D> goal_odom_;   ///< the goal in odom, where vision last put it
   Eigen::Isometry3d T_base_cam_;

@@ -71,6 +71,8 @@ class GoalDrivenController {
 
  private:
   double linearVelocity(double e) const;
+  /// +1 forward, -1 backward (the poster looks larger than at the goal)
+  double direction(const VisualState& s) const;
   Command ibvs(const VisualState& s, bool centroid, bool uniform) const;
   Command pbvs(const VisualState& s) const;
   Command hvs(const VisualState& s) const;

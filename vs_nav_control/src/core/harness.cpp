@@ -1,6 +1,8 @@
 #include "vs_nav_control/harness.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 
 #include "vs_nav_obstacles/collision.h"
@@ -26,6 +28,16 @@ vs_nav_obstacles::testing::Scene thesisRoom() {
   vs_nav_obstacles::testing::Scene s;
   s.polyline({{-1.5, -2.5}, {6.5, -2.5}, {6.5, 2.5}, {-1.5, 2.5}, {-1.5, -2.5}});
   return s;
+}
+
+void printTrace(const RunResult& r, const char* prefix, std::size_t every) {
+  for (std::size_t i = 0; i < r.trace.size(); i += std::max<std::size_t>(1, every)) {
+    const auto& q = r.trace[i];
+    std::printf("%s%.1f %.3f %.3f %.3f %s v %.3f w %.3f lam %.2f view %d esc %d dobs %.3f vgo %.3f wgo %.3f wco %.3f %s%s\n",
+                prefix, q.t, q.pose.x, q.pose.y, q.pose.theta, toString(q.behaviour), q.cmd.v, q.cmd.w, q.lambda,
+                q.in_view, q.escape, q.delta_obs, q.v_go, q.w_go, q.w_co, q.controller.c_str(),
+                q.emergency_stop ? " E-STOP" : "");
+  }
 }
 
 NavigatorParams defaultNavigatorParams() {
@@ -159,6 +171,7 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
 
     if (out.transition && out.transition->to == Behaviour::kCollisionAvoidance) ++r.avoidances;
     if (out.emergency_stop) ++r.emergency_stops;
+    if (out.model_free) ++r.model_free_cycles;
     // smoothness
     const double dw = out.command.w - last.w;
     sum_dw += std::abs(dw);
@@ -194,6 +207,7 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
   r.final_behaviour = nav.behaviour();
   r.transitions = nav.transitions();
   r.goal_refusals = nav.goalRefusals();
+  r.max_episodes_one_obstacle = nav.maxEpisodesOnOneObstacle();
   if (!r.transitions.empty() && r.final_behaviour == Behaviour::kFailed) r.failure = r.transitions.back().cause;
   r.position_error = std::hypot(pose.x - goal_.x, pose.y - goal_.y);
   r.heading_error = std::abs(wrapAngle(pose.theta - goal_.theta));

@@ -235,9 +235,8 @@ void Navigator::transition(double now, Behaviour to, const std::string& cause, N
   if (to == Behaviour::kFailed) failure_ = cause;
 }
 
-VisualState Navigator::visualState(const Pose2D& delta) const {
+VisualState Navigator::visualStateFrom(const TargetObservation& t, const Pose2D& delta) const {
   VisualState s;
-  const auto& t = *target_;
   const std::size_t n = t.corners.size();
   std::vector<double> Z = t.plane ? depthsOnPlane(t.corners, *t.plane) : std::vector<double>(n, p_.servo.z_bar);
   for (double& z : Z)
@@ -284,6 +283,20 @@ Command Navigator::goalCommand(const Pose2D& delta, PositioningController* pc, d
   const VisualState s = visualState(delta);
   if (s.x.empty()) return Command{};
   if (feature_error) *feature_error = servo_->error(s);
+  return servo_->compute(s);
+}
+
+Command Navigator::approachCommand(const Pose2D& q) const {
+  if (!anchor_ || !servo_) return Command{};
+  const VisualState s = visualStateFrom(anchor_->target, relative(anchor_->robot, q));
+  if (s.x.empty()) {
+    // behind the camera there: turning towards where it is believed to be
+    if (!target_point_) return Command{};
+    return Command{0.0, p_.lambda_h * wrapAngle(targetBearing(q) - q.theta)};
+  }
+  double x_mc = 0;
+  for (const auto& c : s.x) x_mc += c.x() / double(s.x.size());
+  if (std::abs(x_mc) >= p_.thr_hc) return Command{0.0, reacquisitionOmega(s.x, p_.lambda_h)};  // (3.27)
   return servo_->compute(s);
 }
 
@@ -433,7 +446,10 @@ NavigatorOutput Navigator::update(double now) {
         servo_ = std::make_unique<GoalDrivenController>(d, p_.mount, p_.servo);
       }
     }
-    if (haveCorners()) rememberTarget(robot);
+    if (haveCorners()) {
+      rememberTarget(robot);
+      anchor_ = ViewAnchor{robot, *target_};
+    }
   }
   goal_pose_.reset();
   if (haveCorners() && target_->plane) goal_pose_ = poseFromHomography(target_->H_N, *target_->plane, p_.mount);
@@ -560,12 +576,23 @@ NavigatorOutput Navigator::update(double now) {
             // towards the target) and then the approach: predict that, not the servo on an
             // estimate the robot will not keep. Positioning on odometry goes on blind: its own
             // roll-out is the one to check
-            const Vec2 tp = target_point_->head<2>();
-            const double lh = p_.lambda_h, thr = std::atan(p_.thr_hc), v_go = p_.servo.v_max;
-            predictor = [tp, lh, thr, v_go](const Pose2D& q, double) {
-              const double e = wrapAngle(std::atan2(tp.y() - q.y, tp.x() - q.x) - q.theta);
-              return std::abs(e) > thr ? Command{0.0, lh * e} : Command{v_go, lh * e};
-            };
+            if (anchor_ && servo_) {
+              // the approach is the servo on the corners from there, towards the goal: not a
+              // straight line to the poster (ending an avoidance on that prediction let the
+              // servo's curve back to the goal's axis run into the obstacle just passed).
+              // While avoiding, the goal-driven command is that approach too: the one the
+              // roll-outs predict (the servo on corners far out of the view drove the robot
+              // into a second obstacle no roll-out saw, at the emergency stop for good)
+              predictor = [this](const Pose2D& q, double) { return approachCommand(q); };
+              if (avoiding) go = approachCommand(robot);
+            } else {
+              const Vec2 tp = target_point_->head<2>();
+              const double lh = p_.lambda_h, thr = std::atan(p_.thr_hc), v_go = p_.servo.v_max;
+              predictor = [tp, lh, thr, v_go](const Pose2D& q, double) {
+                const double e = wrapAngle(std::atan2(tp.y() - q.y, tp.x() - q.x) - q.theta);
+                return std::abs(e) > thr ? Command{0.0, lh * e} : Command{v_go, lh * e};
+              };
+            }
           }
           // what the latest scan does not already hold, within the predictions' reach
           const double stamp = obstacles_stamp_;
@@ -582,6 +609,11 @@ NavigatorOutput Navigator::update(double now) {
           out.escape = s.escape;
           out.clockwise = s.clockwise;
           out.virtual_used = s.virtual_used;
+          out.avoidance_obstacle = s.active ? s.obstacle_id : -1;
+          out.avoidance_episodes = s.active ? s.obstacle_episodes : 0;
+          out.end_blocked = s.end_blocked;
+          out.model_free = s.model_free;
+          if (s.model_free_started) out.model_free_cause = s.cause;
           out.w_virtual = s.w_virtual;
           out.errors = s.errors;
           out.collision_predicted = s.prediction.collides;
@@ -589,7 +621,9 @@ NavigatorOutput Navigator::update(double now) {
           out.predicted = s.predicted;
           if (s.active || s.ended || s.lambda > 0) out.followed = supervisor_.followed();
           cmd = s.command;
-          if (s.active || s.lambda > 0)
+          if (s.model_free)
+            out.controller = "avoidance (model-free)";
+          else if (s.active || s.lambda > 0)
             out.controller = s.lambda >= 1.0 ? "avoidance" : (s.lambda > 0 ? "blend" : "goal (avoidance armed)");
           else
             out.controller = positioning_active_ ? std::string("positioning:") + toString(p_.positioning)

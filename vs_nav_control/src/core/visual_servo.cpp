@@ -93,6 +93,16 @@ double GoalDrivenController::error(const VisualState& s) const {
   return std::sqrt(e2);
 }
 
+double GoalDrivenController::direction(const VisualState& s) const {
+  // forward while the poster looks smaller than at the goal. Its area says so only while
+  // it is roughly ahead: corners estimated far out of the view (beyond 45°) project onto a
+  // huge quadrilateral that is no sign of being too close (it backed the robot away from
+  // an obstacle it was going round)
+  for (const auto& x : s.x)
+    if (!(std::abs(x.x()) < 1.0 && std::abs(x.y()) < 1.0)) return 1.0;
+  return area(s.x) <= area(desired_.x) ? 1.0 : -1.0;
+}
+
 double GoalDrivenController::linearVelocity(double e) const {
   return params_.profiled ? params_.v_max * std::tanh(e / params_.e_ref) : params_.v_max;
 }
@@ -125,10 +135,7 @@ Command GoalDrivenController::ibvs(const VisualState& s, bool centroid_law, bool
   if (!uniform && s.Z.size() == n)
     for (std::size_t i = 0; i < n; ++i)
       if (std::isfinite(s.Z[i]) && s.Z[i] > 0.05) Z[i] = s.Z[i];
-  // the direction of the motion: forward while the poster looks smaller than at the goal
-  const double a = area(s.x), a_star = area(desired_.x);
-  const double dir = a <= a_star ? 1.0 : -1.0;
-  const double v = dir * linearVelocity(error(s));
+  const double v = direction(s) * linearVelocity(error(s));
   if (centroid_law) {
     // (3.16)-(3.18): the centroid and the mean of the points' interaction rows
     Eigen::VectorXd e(2), Lv = Eigen::VectorXd::Zero(2), Lw = Eigen::VectorXd::Zero(2);
@@ -204,8 +211,7 @@ Command GoalDrivenController::pbvs(const VisualState& s) const {
   // the camera by -w about its downward y axis)
   const double dtheta = std::atan2(m->R(0, 2), m->R(0, 0));
   c.w = std::clamp(-params_.lambda * dtheta, -params_.w_max, params_.w_max);
-  const double a = area(s.x), a_star = area(desired_.x);
-  c.v = (a <= a_star ? 1.0 : -1.0) * linearVelocity(error(s));
+  c.v = direction(s) * linearVelocity(error(s));
   return c;
 }
 

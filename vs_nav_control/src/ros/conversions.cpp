@@ -83,6 +83,10 @@ vs_nav_msgs::NavigatorState toStateMsg(const NavigatorOutput& o, const std::stri
   s.avoidance_active = o.avoidance_active;
   s.escape = o.escape;
   s.virtual_used = o.virtual_used;
+  s.avoidance_obstacle = o.avoidance_obstacle;
+  s.avoidance_episodes = o.avoidance_episodes;
+  s.end_blocked = o.end_blocked;
+  s.model_free = o.model_free;
   s.w_virtual = o.w_virtual;
   s.clockwise = o.clockwise;
   s.delta_obs = o.errors.delta_obs;

@@ -133,6 +133,11 @@ class NavigatorNodelet : public nodelet::Nodelet {
     r.num("avoidance/reid_gate", sp.reid_gate);
     r.num("avoidance/switch_margin", sp.switch_margin);
     r.num("avoidance/end_clearance", sp.end_clearance);
+    r.num("avoidance/end_horizon", sp.end_horizon);
+    r.num("avoidance/side_memory", sp.side_memory);
+    r.num("avoidance/same_obstacle_gate", sp.same_obstacle_gate);
+    r.num("avoidance/model_free_horizon", sp.model_free_horizon);
+    r.num("avoidance/max_hull_extent", sp.max_hull_extent);
     r.num("avoidance/handover_time", sp.handover_time);
     r.num("avoidance/max_speed", sp.max_speed);
     r.num("robot_radius", p.safety.robot_radius);

@@ -35,4 +35,12 @@ std::vector<int> convexChain(const Points& pts, int first, int last, const Vec2&
 /// within `tolerance` m): what convexChain guarantees.
 bool isConvexFrom(const Points& chain, const Vec2& viewpoint, double tolerance = 1e-9);
 
+/// The convex hull of `pts` (Andrew's monotone chain), counter-clockwise, no repeated
+/// vertex; fewer than 3 points or all collinear: the extreme points. The convex chain of
+/// an obstacle seen from everywhere it was passed (the navigator's memory of it).
+Points convexHull(Points pts);
+
+/// `p` strictly inside the counter-clockwise convex polygon `hull` (by more than `margin` m).
+bool insideConvex(const Points& hull, const Vec2& p, double margin = 0.0);
+
 }  // namespace vs_nav_obstacles
