@@ -68,7 +68,8 @@ def _pose_at(gt_path, t):
 
 
 def loop_measures(r, world_file, goal=None):
-    """Adds avoidance_episodes, max_episodes_one_obstacle, livelock and time_per_metre to `r`."""
+    """Adds avoidance_episodes, max_episodes_one_obstacle, livelock, time_per_metre and model_free_steps
+    (times the navigator stepped model-free out of a concavity) to `r`."""
     _, rects, circles, radius = load_geometry(world_file)
     groups = obstacle_groups(rects, circles, 2 * radius)
     counts = [0] * len(groups)
@@ -84,6 +85,7 @@ def loop_measures(r, world_file, goal=None):
         d = [distance_to_geometry(p[1], p[2], g[0], g[1]) for g in groups]
         counts[d.index(min(d))] += 1
     r["avoidance_episodes"] = episodes
+    r["model_free_steps"] = sum(1 for e in r.get("events") or [] if e.get("kind") == "model-free")
     r["max_episodes_one_obstacle"] = max(counts) if counts else 0
     r["livelock"] = r["max_episodes_one_obstacle"] > LIVELOCK_EPISODES
     goal = goal or r.get("goal")

@@ -39,7 +39,7 @@ COLUMNS = ["scenario", "run", "seed", "success", "collision", "timeout", "final_
            "image_latency_median_ms", "behaviour", "failure", "recovery_error_median_px", "poster_size_given",
            "size_source", "false_success", "not_found_but_visible", "detections_untracked", "untracked_time",
            "detection_ms_median", "max_detection_gap_s", "avoidance_episodes", "max_episodes_one_obstacle",
-           "livelock", "time_per_metre"]
+           "livelock", "time_per_metre", "model_free_steps"]
 
 
 def load_scenario(path):

@@ -69,6 +69,11 @@ avoidance:                  # thesis §2.4
   reid_gate: 0.4            # [m] re-identification of the followed obstacle across scans
   switch_margin: 0.15       # [m] a clearly closer obstacle takes over
   end_clearance: 0.0        # [m] the end needs the goal-driven motion predicted this clear; 0 = d0
+  end_horizon: 12.0         # [s] ... and clear of the obstacle being passed (all of it seen) over this long a roll-out
+  side_memory: 20.0         # [s] an avoidance beginning this soon after one on the same obstacle goes round the same side
+  same_obstacle_gate: 0.15  # [m] two models are of one obstacle when a point of one is this close to one of the other
+  max_hull_extent: 4.0      # [m] parts are one obstacle (their hull followed) only while that hull is at most this long
+  model_free_horizon: 2.0   # [s] inside a concavity (no way round by the convex model): dynamic-window samples rolled out this long
   handover_time: 1.0        # [s] lambda falls to 0 over this after the end
   max_speed: 0.5            # [m/s] no goal-driven command is faster (bounds the points the prediction looks at)
 safety:
