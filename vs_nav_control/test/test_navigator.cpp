@@ -123,9 +123,10 @@ std::size_t findFrom(const std::vector<Behaviour>& b, Behaviour x, std::size_t f
 TEST(BehaviourChain, AnObstacleHidesThePosterAndTheRobotStillArrives) {
   // a wall across the way, at 45°: going along it takes the poster out of view and the
   // avoidance ends with it still out of view; estimation, re-acquisition and re-detection
-  // bring the robot to the goal
+  // bring the robot to the goal. 3 m long: round a 2.5 m wall the avoidance now lasts until
+  // the poster is back in view (it ends only once the approach is clear of the wall)
   Scene s = room();
-  s.box({2.4, -0.4}, 2.5, 0.3, -M_PI / 4);
+  s.box({2.4, -0.4}, 3.0, 0.3, -M_PI / 4);
   harness::HarnessParams hp;
   hp.laser.noise = 0.005;
   hp.detection_delay = 0.8;
