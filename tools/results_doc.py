@@ -219,8 +219,32 @@ if any(rs for _, rs in bay_rows):
     out.append("")
 loop = os.path.join(ROOT, "results", "nav_loop", "summary.md")
 if os.path.exists(loop):
-    out += ["## The scenarios again, after the concave-obstacle work (`--runs 5 --out results/nav_loop`)", "",
+    after_runs = runs(os.path.join(ROOT, "results", "nav_loop", "runs.csv"))
+    n_loop = max((k[1] for k in after_runs), default=-1) + 1
+    out += ["## The scenarios again, after the concave-obstacle work", "",
+            "`./vsnav bench nav --runs %d --out results/nav_loop` on the build with the concave-obstacle work "
+            "(and the four steps deciding their step 1 once)." % n_loop, "",
             open(loop).read().split("\n", 1)[1]]
+    # before / after on the same (scenario, run) keys: same seeds, same worlds
+    common = sorted(k for k in after_runs if k in axis_runs)
+    if common:
+        out += ["Before (the scenario benchmark above) and after, on the same runs (seeds):", "",
+                "| scenario | runs | success before / after | episodes of one obstacle, median (max) before / after "
+                "| time median before / after (s) | slowest / median before / after |", "|---|---|---|---|---|---|"]
+        for name in sorted({k[0] for k in common}):
+            ks = [k for k in common if k[0] == name]
+            cols = []
+            for src in (axis_runs, after_runs):
+                R = [src[k] for k in ks]
+                ep = sorted(int(float(r.get("max_episodes_one_obstacle") or 0)) for r in R)
+                t = sorted(float(r["time"]) for r in R)
+                med = statistics.median(t)
+                cols.append((sum(1 for r in R if r["success"] == "True"), "%g (%d)" % (statistics.median(ep), ep[-1]),
+                             med, t[-1] / med if med > 0 else float("nan")))
+            out.append("| %s | %d | %d / %d | %s / %s | %.0f / %.0f | %.1f / %.1f |" % (
+                name, len(ks), cols[0][0], cols[1][0], cols[0][1], cols[1][1], cols[0][2], cols[1][2], cols[0][3],
+                cols[1][3]))
+        out.append("")
 vo = os.path.join(ROOT, "results", "vo", "summary.md")
 if os.path.exists(vo):
     text = open(vo).read().split("\n", 1)[1]

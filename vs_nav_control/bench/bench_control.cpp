@@ -59,6 +59,16 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     bool ok = true;
+    if (a == "--help" || a == "-h") {
+      std::printf(
+          "bench_control [--runs N (300)] [--seed S (1)] [--law IJP|...] [--method path_following|potential_field]\n"
+          "              [--switching smooth|direct] [--positioning axis|four_step|spherical|none]\n"
+          "              [--positioning-check S] [--force-distance M] [--csv FILE] [--trace RUN]\n"
+          "The navigator in the kinematic harness: random start poses 2.5-5.7 m from the goal with the\n"
+          "poster in view, 0-2 random boxes/cylinders between start and goal, a noisy laser; prints\n"
+          "success, errors, clearance, smoothness, avoidance episodes per obstacle and the cycle cost.\n");
+      return 0;
+    }
     if (a == "--runs") runs = std::max(1, std::atoi(next().c_str()));
     else if (a == "--seed") seed = static_cast<unsigned>(std::atoi(next().c_str()));
     else if (a == "--csv") csv = next();
