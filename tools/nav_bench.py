@@ -200,23 +200,50 @@ def run_one(s, k, seed, args, tmp, log_dir):
                 p.wait(timeout=10)
             except subprocess.TimeoutExpired:
                 os.killpg(p.pid, signal.SIGKILL) if p is master else p.kill()
+        # anything of the run still alive (a nodelet manager that did not stop on unload)
+        # would share the machine with every later run: killed, and said in the result
+        survivors = kill_survivors([launch.pid, master.pid])
+        if survivors:
+            log.write("nav_bench: still running after the launch ended, killed: %s\n" % ", ".join(survivors))
         log.close()
     wall = time.time() - t0
     if not os.path.exists(out):
         r = {"scenario": s["name"], "run": k, "seed": seed, "success": False, "collision": False, "timeout": False,
-             "behaviour": "NO_RESULT", "failure": "the monitor wrote nothing (see the log)", "wall": wall}
+             "behaviour": "NO_RESULT", "failure": "the monitor wrote nothing (see the log)", "wall": wall,
+             "survivors": survivors}
         json.dump(r, open(out, "w"), indent=1)
         return r
     r = json.load(open(out))
     r.update(scenario=s["name"], run=k, seed=seed, wall=wall, world_file=world,
              poster_size_given="%gx%g" % tuple(size) if size else "no")
     loop_measures(r, world)
+    r["survivors"] = survivors
     if died:
         r["success"] = False
         r["timeout"] = False
         r["failure"] = "a required node died (see %s)" % log.name
     json.dump(r, open(out, "w"), indent=1)
     return r
+
+
+def kill_survivors(groups):
+    """Kills what is left of the given process groups; returns 'name (pid)' for each."""
+    found = []
+    for g in groups:
+        try:
+            out = subprocess.run(["pgrep", "-g", str(g), "-l"], capture_output=True, text=True).stdout.split()
+        except OSError:
+            continue
+        for pid, name in zip(out[0::2], out[1::2]):
+            found.append("%s (%s)" % (name, pid))
+        if out:
+            try:
+                os.killpg(g, signal.SIGTERM)
+                time.sleep(2.0)
+                os.killpg(g, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+    return found
 
 
 def wilson(successes, n, z=1.96):
@@ -307,6 +334,11 @@ def summary(rows, args):
             lines.append("- %s run %d (seed %d): %d episodes of one obstacle, %d in all, %.0f s, %s" % (
                 r["scenario"], r["run"], r["seed"], r["max_episodes_one_obstacle"], r["avoidance_episodes"],
                 r.get("time", float("nan")), r.get("behaviour")))
+    left = [r for r in rows if r.get("survivors")]
+    if left:
+        lines += ["", "## Runs that left processes running (killed; the runs after them were not starved)", ""]
+        for r in left:
+            lines.append("- %s run %d (seed %d): %s" % (r["scenario"], r["run"], r["seed"], ", ".join(r["survivors"])))
     fails = [r for r in rows if not r.get("success")]
     if fails:
         lines += ["", "## Runs that did not succeed", ""]
@@ -405,6 +437,9 @@ def main():
                     s["name"], k, "ok" if r.get("success") else "FAILED", r.get("behaviour"),
                     r.get("final_position_error", float("nan")), r.get("final_heading_error_deg", float("nan")),
                     r.get("min_clearance", float("nan")), r.get("time", float("nan")), r["wall"]), flush=True)
+                if r.get("survivors"):
+                    print("nav_bench: %-14s run %2d left running (killed): %s" % (s["name"], k, ", ".join(r["survivors"])),
+                          flush=True)
                 # kept current, so that an interrupted benchmark still has its summary
                 open(os.path.join(args.out, "summary.md"), "w").write(summary(rows, args))
     md = summary(rows, args)
