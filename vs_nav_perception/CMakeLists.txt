@@ -10,7 +10,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib std_msgs sensor_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros tf2_eigen
-  tf2_msgs cv_bridge rosbag vs_nav_msgs vs_nav_sim vs_nav_obstacles)
+  tf2_msgs cv_bridge rosbag message_filters vs_nav_msgs vs_nav_sim vs_nav_obstacles)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d video)
 find_package(VISP REQUIRED COMPONENTS visp_core visp_tt)
@@ -110,4 +110,5 @@ if(CATKIN_ENABLE_TESTING)
 
   add_rostest(test/perception_sim.test)
   add_rostest(test/stereo_odometry.test DEPENDENCIES vs_nav_stereo_odometry_nodelet stereo_odometry_offline)
+  add_rostest(test/stereo_pair_offset.test DEPENDENCIES vs_nav_stereo_odometry_nodelet)
 endif()

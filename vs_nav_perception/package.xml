@@ -24,6 +24,7 @@
   <depend>tf2_eigen</depend>
   <depend>vs_nav_msgs</depend>
   <depend>cv_bridge</depend>
+  <depend>message_filters</depend>
   <depend>rosbag</depend>
   <depend>tf2_msgs</depend>
   <depend>libceres-dev</depend>

@@ -11,3 +11,4 @@ int32 circle_matches          # ... whose circle left_key -> right_key -> right 
 int32 inliers                 # ... that fit the motion (B.39)
 float64 rms                   # px: reprojection RMS over the inliers
 float64 processing_ms         # wall time spent on this pair
+float64 pair_offset             # s: the right image's stamp minus the left's (0 for a hardware-synchronised pair)

@@ -2,6 +2,7 @@
 odom_frame: vo_odom         # frame of vo/odom (the first pair's base_link)
 base_frame: base_link       # child frame; the left camera's mounting is looked up in tf
 publish_tf: false           # also odom_frame -> base_frame on tf (base_link has the wheel odometry's parent already)
+max_pair_offset: 0.015      # [s] left and right stamps at most this far apart make a pair (free-running cameras), in [0, 0.1]
 bridge_odom_topic: odom     # untrusted pairs are bridged by this wheel odometry's increments ("" = none: hold, then standstill)
 bridge_noise: 0.05          # [-] 1-sigma error of a bridging increment, fraction of it
 bridge_calibration:         # the wheel odometry's systematic errors learnt from the trusted VO, bridges corrected by them

@@ -48,6 +48,7 @@ stereo:
   cx: 319.5
   cy: 239.5
   baseline: 0.12            # [m]
+  right_stamp_offset: 0.0   # [s] added to the right view's stamp (two free-running cameras), within ±0.1
   x: 0.0                    # [m] the LEFT camera in base_link
   y: 0.06                   # [m] (default: baseline / 2, the pair centred on the axis)
   z: 0.9                    # [m]

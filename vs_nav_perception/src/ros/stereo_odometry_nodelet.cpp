@@ -13,6 +13,9 @@
 #include <optional>
 
 #include <cv_bridge/cv_bridge.h>
+#include <message_filters/subscriber.h>
+#include <message_filters/sync_policies/approximate_time.h>
+#include <message_filters/synchronizer.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
@@ -85,6 +88,7 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     odom_frame_ = r.str("odom_frame", "vo_odom");
     base_frame_ = r.str("base_frame", "base_link");
     publish_tf_ = r.flag("publish_tf", false);
+    max_pair_offset_ = r.num("max_pair_offset", max_pair_offset_);
     std::string errors = r.errors() + validate(params_) + validate(traj_params_.calibration);
     if (!(traj_params_.hold_time >= 0)) errors += "~hold_time must be >= 0 s; ";
     if (!(traj_params_.velocity_noise >= 0)) errors += "~velocity_noise must be >= 0 m/s; ";
@@ -95,6 +99,8 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     if (!heading_topic_.empty() && heading_topic_ == bridge_topic_)
       errors += "~heading_odom_topic must differ from ~bridge_odom_topic (the wheel odometry's heading is what it corrects); ";
     if (odom_frame_.empty() || base_frame_.empty()) errors += "~odom_frame and ~base_frame must not be empty; ";
+    if (!(max_pair_offset_ >= 0 && max_pair_offset_ <= 0.1))
+      errors += "~max_pair_offset must be in [0, 0.1] s (half a frame period at most, or pairs mix frames); ";
     if (!errors.empty()) {
       NODELET_FATAL("StereoOdometry: bad parameters, not started: %s", errors.c_str());
       return;
@@ -107,8 +113,16 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     info_pub_ = nh.advertise<vs_nav_msgs::StereoOdometryInfo>("vo/info", 20);
     left_info_sub_ = nh.subscribe("stereo/left/camera_info", 1, &StereoOdometryNodelet::onLeftInfo, this);
     right_info_sub_ = nh.subscribe("stereo/right/camera_info", 1, &StereoOdometryNodelet::onRightInfo, this);
-    left_sub_ = nh.subscribe("stereo/left/image_raw", 3, &StereoOdometryNodelet::onLeft, this);
-    right_sub_ = nh.subscribe("stereo/right/image_raw", 3, &StereoOdometryNodelet::onRight, this);
+    // pairs by stamp within ~max_pair_offset (two free-running cameras are a few ms apart)
+    left_sub_.subscribe(nh, "stereo/left/image_raw", 3);
+    right_sub_.subscribe(nh, "stereo/right/image_raw", 3);
+    PairPolicy policy(5);
+    policy.setMaxIntervalDuration(ros::Duration(max_pair_offset_));
+    sync_ = std::make_unique<message_filters::Synchronizer<PairPolicy>>(static_cast<const PairPolicy&>(policy), left_sub_,
+                                                                        right_sub_);
+    sync_->registerCallback(&StereoOdometryNodelet::onPair, this);
+    left_sub_.registerCallback(&StereoOdometryNodelet::onLeft, this);
+    right_sub_.registerCallback(&StereoOdometryNodelet::onRight, this);
     if (!bridge_topic_.empty()) odom_sub_ = nh.subscribe(bridge_topic_, 100, &StereoOdometryNodelet::onOdom, this);
     if (!heading_topic_.empty())
       heading_sub_ = nh.subscribe(heading_topic_, 100, &StereoOdometryNodelet::onHeadingOdom, this);
@@ -137,15 +151,16 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     history.add(m.header.stamp.toSec(), T);
   }
 
-  void onLeft(const sensor_msgs::Image::ConstPtr& m) {
+  // every image, paired or not: a side far apart from the other, twice in a row (once is a
+  // stream resuming), is a fault, said
+  void onLeft(const sensor_msgs::Image::ConstPtr& m) { checkApart(m->header.stamp, last_right_, last_left_); }
+  void onRight(const sensor_msgs::Image::ConstPtr& m) { checkApart(m->header.stamp, last_left_, last_right_); }
+  void checkApart(const ros::Time& stamp, const ros::Time& other, ros::Time& mine) {
     std::lock_guard<std::mutex> lock(mutex_);
-    left_ = m;
-    tryPair();
-  }
-  void onRight(const sensor_msgs::Image::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    right_ = m;
-    tryPair();
+    auto apart = [&](const ros::Time& t) { return !t.isZero() && std::abs((t - other).toSec()) > 0.5; };
+    if (!other.isZero() && apart(stamp) && apart(mine))
+      complain("left and right stamps differ (by more than 0.5 s): not a synchronised pair");
+    mine = stamp;
   }
 
   /// An error that stops the output: logged when it is new, then every 5 s while it lasts.
@@ -166,17 +181,11 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     return stereoCameraFromProjections(L.P.data(), R.P.data(), static_cast<int>(L.width), static_cast<int>(L.height), c);
   }
 
-  void tryPair() {
-    if (!left_ || !right_) return;
-    const double dt = (left_->header.stamp - right_->header.stamp).toSec();
-    if (dt != 0.0) {
-      // one side ahead of the other is normal for a moment; apart for long, it is a fault
-      if (std::abs(dt) > 0.5) complain("left and right stamps differ (by more than 0.5 s): not a synchronised pair");
-      return;
-    }
-    const auto left = left_, right = right_;
-    left_.reset();
-    right_.reset();
+  void onPair(const sensor_msgs::Image::ConstPtr& left, const sensor_msgs::Image::ConstPtr& right) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double offset = (right->header.stamp - left->header.stamp).toSec();
+    if (std::abs(offset) > max_pair_offset_) return;  // the policy's interval bounds the set, say it of the pair too
+    pair_offset_ = offset;
     if (!vo_) {
       StereoCamera c;
       const std::string why = cameraFromInfo(c);
@@ -262,6 +271,7 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     info.inliers = f.inliers;
     info.rms = f.rms;
     info.processing_ms = f.ms;
+    info.pair_offset = pair_offset_;
     info_pub_.publish(info);
     if (tf_broadcaster_) {
       geometry_msgs::TransformStamped t = tf2::eigenToTransform(s.T_odom_base);
@@ -285,9 +295,14 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
   ros::Publisher odom_pub_, info_pub_;
-  ros::Subscriber left_info_sub_, right_info_sub_, left_sub_, right_sub_, odom_sub_, heading_sub_;
+  using PairPolicy = message_filters::sync_policies::ApproximateTime<sensor_msgs::Image, sensor_msgs::Image>;
+  ros::Subscriber left_info_sub_, right_info_sub_, odom_sub_, heading_sub_;
+  message_filters::Subscriber<sensor_msgs::Image> left_sub_, right_sub_;
+  std::unique_ptr<message_filters::Synchronizer<PairPolicy>> sync_;
   sensor_msgs::CameraInfo::ConstPtr left_info_, right_info_;
-  sensor_msgs::Image::ConstPtr left_, right_;
+  ros::Time last_left_, last_right_;
+  double max_pair_offset_ = 0.015;  ///< s: left and right stamps at most this far apart make a pair
+  double pair_offset_ = 0.0;        ///< s: right - left stamp of the pair being processed
 };
 
 }  // namespace vs_nav_perception

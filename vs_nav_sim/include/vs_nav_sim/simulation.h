@@ -38,6 +38,7 @@ struct StereoSensor {
   Mount mount{0.0, 0.06, 0.9, 0.0};  ///< the *left* camera; the pair is centred on the axis
   double noise_stddev = 0.0;         ///< grey levels
   bool mono = true;                  ///< publish mono8 (true) or bgr8
+  double right_stamp_offset = 0.0;   ///< s added to the right view's stamp (free-running cameras; the views stay simultaneous)
 };
 
 struct LaserSensor {

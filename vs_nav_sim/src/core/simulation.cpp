@@ -61,6 +61,7 @@ std::string validate(const SimConfig& c) {
     checkMount(os, c.stereo.mount, "stereo");
   }
   if (!(c.stereo.noise_stddev >= 0 && c.stereo.noise_stddev < 100)) os << "stereo/noise_stddev must be in [0, 100); ";
+  if (!(std::abs(c.stereo.right_stamp_offset) <= 0.1)) os << "stereo/right_stamp_offset must be within ±0.1 s; ";
   if (c.laser.enabled) {
     checkRate(os, c.laser.rate, "laser/rate", 200);
     const auto l = validate(c.laser.model);

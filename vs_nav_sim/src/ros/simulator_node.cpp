@@ -108,6 +108,7 @@ SimConfig readConfig(Params& p) {
   c.stereo.noise_stddev = p.getD("stereo/noise_stddev", c.stereo.noise_stddev);
   c.stereo.baseline = p.getD("stereo/baseline", c.stereo.baseline);
   c.stereo.mono = p.get<bool>("stereo/mono", c.stereo.mono);
+  c.stereo.right_stamp_offset = p.getD("stereo/right_stamp_offset", c.stereo.right_stamp_offset);
   readIntrinsics(p, "stereo", c.stereo.K);
   c.stereo.mount.y = c.stereo.baseline / 2;  // default: the pair centred on the robot's axis
   readMount(p, "stereo", c.stereo.mount);
@@ -279,9 +280,10 @@ class SimulatorNode : public SensorSink {
     const auto st = stamp(t);
     const auto& s = sim_.config().stereo;
     left_pub_.publish(toImage(l, st, "stereo_left_optical"));
-    right_pub_.publish(toImage(r, st, "stereo_right_optical"));
+    const ros::Time st_right = st + ros::Duration(s.right_stamp_offset);
+    right_pub_.publish(toImage(r, st_right, "stereo_right_optical"));
     left_info_pub_.publish(cameraInfo(s.K, st, "stereo_left_optical"));
-    right_info_pub_.publish(cameraInfo(s.K, st, "stereo_right_optical", -s.K.fx * s.baseline));
+    right_info_pub_.publish(cameraInfo(s.K, st_right, "stereo_right_optical", -s.K.fx * s.baseline));
   }
 
   void onScan(std::int64_t t, const std::vector<float>& ranges) override {
