@@ -207,12 +207,14 @@ TEST(Simulation, OdometryDriftsFromTruth) {
 TEST(Simulation, BadConfigIsRefusedWithItsName) {
   SimConfig c;
   c.stereo.baseline = 0.0;
+  c.stereo.right_stamp_offset = 0.2;
   c.laser.model.beams = 0;
   try {
     Simulation sim(loadWorld(kWorlds + "/thesis_experiment.yaml"), c);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("stereo/baseline"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("stereo/right_stamp_offset"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("beams"), std::string::npos) << e.what();
   }
 }
