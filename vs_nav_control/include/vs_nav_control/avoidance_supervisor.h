@@ -171,7 +171,10 @@ class AvoidanceSupervisor {
   void setEpisodePoints(const vs_nav_obstacles::Points& pts);
   /// Some point of `pts` (every other one) is within same_obstacle_gate of the episode's (by cells).
   bool nearEpisode(const vs_nav_obstacles::Points& pts) const;
+  static long long cellKey(long long cx, long long cy);
   static long long cellOf(const Vec2& q);
+  /// the model whose spline passes nearest `q`, within reid_gate; -1 when none
+  int nearestModel(const std::vector<ObstacleModel>& obstacles, const Vec2& q) const;
   /// The followed obstacle as remembered: a spline round the convex hull of every point of
   /// it seen in the episode (the convex chain of §2.3.2.2 seen from all sides: a bay stays
   /// bridged however a close scan splits it).
@@ -204,7 +207,7 @@ class AvoidanceSupervisor {
   double clock_ = 0.0;                  ///< s: the sum of the updates' dt
   vs_nav_obstacles::Points episode_points_;  ///< every point of the followed obstacle seen in this episode, thinned
   std::unordered_set<long long> episode_cells_;  ///< their cells
-  Vec2 episode_lo_ = Vec2::Constant(1e18), episode_hi_ = Vec2::Constant(-1e18);  ///< their bounding box
+  vs_nav_obstacles::Box episode_box_;  ///< their bounding box
   bool hull_dirty_ = true;
   ObstacleModel hull_;                  ///< round the convex hull of episode_points_ (spline empty: none)
   vs_nav_obstacles::Points hull_vertices_;

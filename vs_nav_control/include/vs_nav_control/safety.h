@@ -32,6 +32,9 @@ Command limitCommand(const Command& desired, const Command& last, double dt, con
 /// disc, when moving towards the point).
 bool emergencyStop(const std::vector<Vec2>& points, const Command& c, const SafetyParams& p);
 
+/// (3.28): x_mc, the abscissa of the target's mass centre in the normalized image (0 without corners).
+double massCentreX(const std::vector<Vec2>& corners_normalized);
+
 /// (3.28)-(3.29): the target's mass centre in the normalized image and the bearing error
 /// Δθ = atan(-x_mc) (positive: the target is to the left).
 double targetBearing(const std::vector<Vec2>& corners_normalized);

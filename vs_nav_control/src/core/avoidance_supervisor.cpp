@@ -40,14 +40,6 @@ namespace {
 constexpr double kEpisodeCell = 0.05;  // m: the episode's points are thinned to one per cell
 constexpr double kHullKnotSpacing = 0.3;  // m between the hull spline's knots (as navigationExtractorParams)
 
-/// m: the diagonal of the points' bounding box
-double boxDiagonal(const vs_nav_obstacles::Points& pts) {
-  if (pts.empty()) return 0.0;
-  Vec2 lo = pts.front(), hi = pts.front();
-  for (const auto& q : pts) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
-  return (hi - lo).norm();
-}
-
 /// What a roll-out must not cross of a model: its laser points and, for an obstacle one can
 /// go round (at most `max_extent` m across), its spline — the convex chain's bridge across
 /// a bay (§2.3.2.2) has no point, and a goal-driven motion that drives between a bay's arms
@@ -55,7 +47,7 @@ double boxDiagonal(const vs_nav_obstacles::Points& pts) {
 /// corner are no obstacle there.
 vs_nav_obstacles::Points barrier(const ObstacleModel& m, double max_extent) {
   vs_nav_obstacles::Points b = m.points;
-  if (!m.spline.empty() && boxDiagonal(m.points) <= max_extent) {
+  if (!m.spline.empty() && vs_nav_obstacles::boundingBox(m.points).diagonal() <= max_extent) {
     const auto s = m.spline.sample(6);
     b.insert(b.end(), s.begin(), s.end());
   }
@@ -71,12 +63,7 @@ double extent(const vs_nav_obstacles::Points& v) {
 }
 
 bool near(const vs_nav_obstacles::Points& a, const vs_nav_obstacles::Points& b, double gate) {
-  if (a.empty() || b.empty()) return false;
-  Vec2 alo = a.front(), ahi = a.front(), blo = b.front(), bhi = b.front();
-  for (const auto& p : a) alo = alo.cwiseMin(p), ahi = ahi.cwiseMax(p);
-  for (const auto& q : b) blo = blo.cwiseMin(q), bhi = bhi.cwiseMax(q);
-  if (alo.x() > bhi.x() + gate || alo.y() > bhi.y() + gate || ahi.x() < blo.x() - gate || ahi.y() < blo.y() - gate)
-    return false;
+  if (vs_nav_obstacles::boundingBox(a).apart(vs_nav_obstacles::boundingBox(b), gate)) return false;
   for (std::size_t i = 0; i < a.size(); i += 2)
     for (const auto& q : b)
       if ((a[i] - q).squaredNorm() < gate * gate) return true;
@@ -85,16 +72,17 @@ bool near(const vs_nav_obstacles::Points& a, const vs_nav_obstacles::Points& b, 
 
 }  // namespace
 
+long long AvoidanceSupervisor::cellKey(long long cx, long long cy) { return (cx << 32) ^ (cy & 0xffffffffLL); }
+
 long long AvoidanceSupervisor::cellOf(const Vec2& q) {
-  return (static_cast<long long>(std::floor(q.x() / kEpisodeCell)) << 32) ^
-         (static_cast<long long>(std::floor(q.y() / kEpisodeCell)) & 0xffffffffLL);
+  return cellKey(static_cast<long long>(std::floor(q.x() / kEpisodeCell)),
+                 static_cast<long long>(std::floor(q.y() / kEpisodeCell)));
 }
 
 void AvoidanceSupervisor::setEpisodePoints(const vs_nav_obstacles::Points& pts) {
   episode_points_.clear();
   episode_cells_.clear();
-  episode_lo_ = Vec2::Constant(1e18);
-  episode_hi_ = Vec2::Constant(-1e18);
+  episode_box_ = vs_nav_obstacles::Box{};
   hull_dirty_ = true;
   accumulate(ObstacleModel{vs_nav_obstacles::BSpline{}, pts});
 }
@@ -103,21 +91,15 @@ void AvoidanceSupervisor::accumulate(const ObstacleModel& m) {
   for (const auto& q : barrier(m, p_.max_hull_extent))
     if (episode_cells_.insert(cellOf(q)).second) {
       episode_points_.push_back(q);
-      episode_lo_ = episode_lo_.cwiseMin(q);
-      episode_hi_ = episode_hi_.cwiseMax(q);
+      episode_box_.add(q);
       hull_dirty_ = true;
     }
 }
 
 bool AvoidanceSupervisor::nearEpisode(const vs_nav_obstacles::Points& pts) const {
   if (pts.empty() || episode_points_.empty()) return false;
-  // boxes apart: nothing near
-  Vec2 lo = pts.front(), hi = pts.front();
-  for (const auto& q : pts) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
   const double g = p_.same_obstacle_gate;
-  if (lo.x() > episode_hi_.x() + g || lo.y() > episode_hi_.y() + g || hi.x() < episode_lo_.x() - g ||
-      hi.y() < episode_lo_.y() - g)
-    return false;
+  if (vs_nav_obstacles::boundingBox(pts).apart(episode_box_, g)) return false;  // boxes apart: nothing near
   // cells within the gate (Chebyshev): a cell's points are within gate + a cell's diagonal
   const int r = static_cast<int>(std::ceil(g / kEpisodeCell));
   for (std::size_t i = 0; i < pts.size(); i += pts.size() > 1 ? 2 : 1) {
@@ -125,7 +107,7 @@ bool AvoidanceSupervisor::nearEpisode(const vs_nav_obstacles::Points& pts) const
     const long long cy = static_cast<long long>(std::floor(pts[i].y() / kEpisodeCell));
     for (int dx = -r; dx <= r; ++dx)
       for (int dy = -r; dy <= r; ++dy)
-        if (episode_cells_.count(((cx + dx) << 32) ^ ((cy + dy) & 0xffffffffLL))) return true;
+        if (episode_cells_.count(cellKey(cx + dx, cy + dy))) return true;
   }
   return false;
 }
@@ -207,15 +189,19 @@ void AvoidanceSupervisor::remember() {
   if (passed_.size() > 16) passed_.erase(passed_.begin());  // the oldest
 }
 
-int AvoidanceSupervisor::reidentify(const std::vector<ObstacleModel>& obstacles) const {
+int AvoidanceSupervisor::nearestModel(const std::vector<ObstacleModel>& obstacles, const Vec2& q) const {
   int best = -1;
   double best_d = p_.reid_gate;
   for (std::size_t j = 0; j < obstacles.size(); ++j) {
     if (obstacles[j].spline.empty()) continue;
-    const double d = obstacles[j].spline.project(last_closest_).distance;
+    const double d = obstacles[j].spline.project(q).distance;
     if (d < best_d) best_d = d, best = static_cast<int>(j);
   }
   return best;
+}
+
+int AvoidanceSupervisor::reidentify(const std::vector<ObstacleModel>& obstacles) const {
+  return nearestModel(obstacles, last_closest_);
 }
 
 SupervisorOutput AvoidanceSupervisor::update(const std::vector<ObstacleModel>& obstacles, const Pose2D& robot,
@@ -255,12 +241,7 @@ SupervisorOutput AvoidanceSupervisor::update(const std::vector<ObstacleModel>& o
     // passes nearest to them: odometry drift displaces what was seen earlier a few cm in
     // front of what is seen now, and the earlier points have no model to follow
     const Vec2 q = sets[static_cast<std::size_t>(out.prediction.obstacle)][static_cast<std::size_t>(out.prediction.point)];
-    double best = p_.reid_gate;
-    for (std::size_t j = 0; j < obstacles.size(); ++j) {
-      if (obstacles[j].spline.empty()) continue;
-      const double d = obstacles[j].spline.project(q).distance;
-      if (d < best) best = d, hit_obstacle = static_cast<int>(j);
-    }
+    hit_obstacle = nearestModel(obstacles, q);
   }
 
   // `episode`: a new episode begins (else the followed obstacle changes within one)
@@ -445,7 +426,7 @@ SupervisorOutput AvoidanceSupervisor::update(const std::vector<ObstacleModel>& o
     // (and in earlier ones on it), not only what this scan shows; no contact is the test
     // here (a goal beside the obstacle is reached closer than ξ0)
     bool leaves = true;
-    if (!free.collides && p_.end_horizon > 2 * p_.horizon && boxDiagonal(episode_points_) <= p_.max_hull_extent) {
+    if (!free.collides && p_.end_horizon > 2 * p_.horizon && episode_box_.diagonal() <= p_.max_hull_extent) {
       const auto ahead = vs_nav_obstacles::predictCollision(
           {pointsWithin(episode_points_, Vec2(robot.x, robot.y), reach)}, robot,
           [&](const Pose2D& q, double t, double& v, double& w) {

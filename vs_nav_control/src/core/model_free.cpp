@@ -33,8 +33,7 @@ ModelFreeStep modelFreeStep(const vs_nav_obstacles::Points& points, const Pose2D
           },
           p.horizon, p.dt, p.clearance);
       if (pred.collides) continue;
-      Pose2D end = robot;
-      for (double t = 0; t < p.horizon - 1e-9; t += p.dt) end = vs_nav_obstacles::unicycleStep(end, v, w, p.dt);
+      const Pose2D end = vs_nav_obstacles::unicycleStep(robot, v, w, p.horizon);  // an exact arc: one step
       double progress = start - (Vec2(end.x, end.y) - toward).norm();
       if (v == 0.0) {
         // in place: no progress, but a heading that faces the way out is worth turning to

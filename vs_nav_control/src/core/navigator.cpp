@@ -294,9 +294,7 @@ Command Navigator::approachCommand(const Pose2D& q) const {
     if (!target_point_) return Command{};
     return Command{0.0, p_.lambda_h * wrapAngle(targetBearing(q) - q.theta)};
   }
-  double x_mc = 0;
-  for (const auto& c : s.x) x_mc += c.x() / double(s.x.size());
-  if (std::abs(x_mc) >= p_.thr_hc) return Command{0.0, reacquisitionOmega(s.x, p_.lambda_h)};  // (3.27)
+  if (std::abs(massCentreX(s.x)) >= p_.thr_hc) return Command{0.0, reacquisitionOmega(s.x, p_.lambda_h)};  // (3.27)
   return servo_->compute(s);
 }
 
@@ -343,9 +341,7 @@ Command Navigator::reacquisition(const Pose2D& robot, double* error) const {
   Command c;
   if (haveCorners()) {
     // (3.28)-(3.29) on the estimated corners, (3.27) turning towards them
-    double x_mc = 0;
-    for (const auto& q : target_->corners) x_mc += q.x() / 4.0;
-    *error = std::abs(x_mc);
+    *error = std::abs(massCentreX(target_->corners));
     c.w = reacquisitionOmega(target_->corners, p_.lambda_h);
   } else if (target_point_) {
     // no corners (the estimate is behind the camera): the remembered direction

@@ -21,17 +21,10 @@ CollisionPrediction predictCollision(const std::vector<Points>& obstacles, const
     return out;
   }
   // bounding boxes inflated by the clearance: most points are never looked at
-  struct Box {
-    Vec2 lo, hi;
-  };
   std::vector<Box> boxes;
   boxes.reserve(obstacles.size());
   for (const auto& o : obstacles) {
-    Box b{Vec2::Constant(std::numeric_limits<double>::infinity()), Vec2::Constant(-std::numeric_limits<double>::infinity())};
-    for (const auto& p : o) {
-      b.lo = b.lo.cwiseMin(p);
-      b.hi = b.hi.cwiseMax(p);
-    }
+    Box b = boundingBox(o);
     b.lo.array() -= clearance;
     b.hi.array() += clearance;
     boxes.push_back(b);
