@@ -216,16 +216,43 @@ TEST(Supervisor, AHitOnRememberedPointsStartsTheAvoidanceOfTheModelSeenNow) {
   EXPECT_FALSE(none.started);
 }
 
+TEST(Supervisor, TheWayRoundAvoidsAnEndThatLeavesNoPassage) {
+  // a wall across the way; the robot heading slightly left would go round its upper end,
+  // but a room's wall runs 0.4 m beyond that end (less than ξ0 + the robot's clearance):
+  // the other way. With that end open (the room's wall 1.2 m off), the heading's way
+  SupervisorParams sp;
+  ObstacleModel wall;
+  for (int i = 0; i <= 40; ++i) wall.points.emplace_back(1.0, -2.0 + 0.1 * i);
+  wall.spline = BSpline::interpolate(Points{{1.0, -2.0}, {1.0, 2.0}});
+  auto go = [](const Pose2D&, double) { return Command{0.3, 0.0}; };
+  for (const double room_y : {2.4, 3.2}) {
+    ObstacleModel room;
+    for (int i = 0; i <= 60; ++i) room.points.emplace_back(-1.0 + 0.1 * i, room_y);
+    room.spline = BSpline::interpolate(Points{{-1.0, room_y}, {5.0, room_y}});
+    AvoidanceSupervisor sup(sp);
+    AvoidanceSupervisor alone(sp);
+    const auto out = sup.update({wall, room}, Pose2D{0, 0, 0.2}, Command{0.3, 0.0}, go, true, 0.0);
+    const auto ref = alone.update({wall}, Pose2D{0, 0, 0.2}, Command{0.3, 0.0}, go, true, 0.0);
+    ASSERT_TRUE(out.started);
+    ASSERT_TRUE(ref.started);
+    SCOPED_TRACE(room_y);
+    EXPECT_EQ(out.way_reversed, room_y < 3.0);
+    EXPECT_EQ(out.clockwise != ref.clockwise, room_y < 3.0);
+    EXPECT_FALSE(ref.way_reversed);
+  }
+}
+
 TEST(Supervisor, TheAvoidanceIsHandedOverToTheObstacleThatBlocksTheWayOut) {
   // following a wall on the robot's left (counter-clockwise) with the goal-driven command
   // turning right, away from it, (2.15) holds; a second wall ahead still blocks the
-  // goal-driven roll-out: that wall's avoidance begins
+  // goal-driven roll-out: that wall's avoidance begins. (The walls are 0.73 m apart, a
+  // passage: walls that meet, or leave no passage, are one obstacle, an L.)
   SupervisorParams sp;
   ObstacleModel first, second;
-  for (int i = 0; i <= 20; ++i) first.points.emplace_back(-1.0 + 0.1 * i, 0.6);
-  first.spline = BSpline::interpolate(Points{{-1.0, 0.6}, {1.0, 0.6}});
-  for (int i = 0; i <= 20; ++i) second.points.emplace_back(0.9, -1.0 + 0.1 * i);
-  second.spline = BSpline::interpolate(Points{{0.9, -1.0}, {0.9, 1.0}});
+  for (int i = 0; i <= 14; ++i) first.points.emplace_back(-1.0 + 0.1 * i, 0.6);
+  first.spline = BSpline::interpolate(Points{{-1.0, 0.6}, {0.4, 0.6}});
+  for (int i = 0; i <= 14; ++i) second.points.emplace_back(1.1, -1.0 + 0.1 * i);
+  second.spline = BSpline::interpolate(Points{{1.1, -1.0}, {1.1, 0.4}});
   auto go = [](const Pose2D&, double) { return Command{0.3, -0.05}; };
   AvoidanceSupervisor sup(sp);
   // begin on the first wall (the only one seen), then the second appears

@@ -132,6 +132,72 @@ TEST(ConcaveObstacle, OneWayRoundABayOrAU) {
   EXPECT_GE(one_episode, runs / 2) << one_episode << " of " << runs << " runs with one episode";
 }
 
+TEST(ConcaveObstacle, AFunnelWhoseArmsLeaveNoPassageIsGoneRoundAsOne) {
+  // a V of two boxes opening towards the robot, the goal behind its apex, where the arms
+  // leave a gap narrower than the robot: the scan shows two obstacles more than
+  // same_obstacle_gate apart, yet there is no way between them, so they are one obstacle
+  // (their hull) and the robot goes round it. (It drove into the apex and stood
+  // e-stopped there until "avoidance longer than 90 s".)
+  const NavigatorParams np = harness::defaultNavigatorParams();
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int runs = 0;
+  for (const double gap : {0.2, 0.35, 0.5})         // m between the arms' inner corners at the apex
+    for (const double half_angle : {30.0, 40.0}) {  // deg, each arm to the axis
+      const double a = half_angle * M_PI / 180, len = 1.6;
+      Scene s = hall();
+      for (const int side : {1, -1}) {
+        // the arm's inner face ends gap/2 off the axis at the apex (x = kBayBack)
+        const Vec2 inner_tip(kBayBack, side * gap / 2);
+        const Vec2 along(-std::cos(a), side * std::sin(a));  // from the apex towards the mouth
+        const Vec2 outward(side * std::sin(a), side * std::cos(a));
+        const Vec2 outward_n = Vec2(-along.y(), along.x()) * (Vec2(-along.y(), along.x()).dot(outward) > 0 ? 1 : -1);
+        const Vec2 c = inner_tip + along * (len / 2) + outward_n * (kThickness / 2);
+        s.box(c, len, kThickness, std::atan2(along.y(), along.x()));
+      }
+      const Pose2D start{0.2 * U(rng), 0.2 * U(rng), 5 * M_PI / 180 * U(rng)};
+      const auto r = run(s, start, unsigned(300 + runs++));
+      SCOPED_TRACE(testing::Message() << "gap " << gap << " m, arms at " << half_angle << " deg, start " << start.x << ","
+                                      << start.y << "," << start.theta << ":" << describe(r));
+      EXPECT_TRUE(r.reached);
+      EXPECT_FALSE(r.collided);
+      EXPECT_LE(r.max_episodes_one_obstacle, 2);
+      EXPECT_LE(r.time, 200.0);
+      std::printf("funnel gap %.2f m, %.0f deg: %s, %d episodes (%d of one obstacle), %.1f s, path %.2f m\n", gap,
+                  half_angle, r.reached ? "reached" : "NOT reached", r.avoidances, r.max_episodes_one_obstacle, r.time,
+                  r.path_length);
+    }
+}
+
+TEST(ConcaveObstacle, AWallLeavingNoPassageAtOneEndIsGoneRoundByTheOther) {
+  // a wall 3.5-4 m long across the thesis room at 45-60 deg, one end near the room's wall:
+  // the heading chose that end, where the passage is too narrow for the envelope (a dead
+  // end), and the robot stood e-stopped in the corner until "avoidance longer than 90 s"
+  // (16 of these 36 on the code before; the emergency stop's turn flip-flopping as well)
+  int n = 0, reversed = 0;
+  for (const double len : {3.5, 3.75, 4.0})
+    for (const double deg : {-45.0, -60.0, 45.0})
+      for (const double cy : {-0.6, -0.4, -0.2, 0.0}) {
+        Scene s = harness::thesisRoom();
+        s.box({2.4, deg > 0 ? -cy : cy}, len, 0.3, deg * M_PI / 180);
+        harness::HarnessParams hp;
+        hp.laser.noise = 0.005;
+        hp.laser.seed = unsigned(7 + n++);
+        hp.detection_delay = 0.8;
+        hp.max_time = 300;
+        Navigator nav(harness::defaultNavigatorParams());
+        harness::Harness h(s, harness::Poster{}, Pose2D{5.0, 0.0, 0.0}, nav.params().mount, 0.25, hp);
+        const auto r = h.run(nav, Pose2D{0, 0, 0});
+        SCOPED_TRACE(testing::Message() << "wall " << len << " m at " << deg << " deg, centre y " << (deg > 0 ? -cy : cy) << ":"
+                                        << describe(r));
+        EXPECT_TRUE(r.reached);
+        EXPECT_FALSE(r.collided);
+        EXPECT_LE(r.max_episodes_one_obstacle, 2);
+        for (const auto& t : r.transitions) reversed += t.cause.find("the other way round") != std::string::npos;
+      }
+  EXPECT_GT(reversed, 0);  // the geometry does exercise the choice
+}
+
 TEST(ConcaveObstacle, AnAvoidanceStartingAgainGoesRoundTheSameSide) {
   // a long wall across the way; the avoidance ends (forced: the navigator's reset, as when
   // another behaviour takes over) and a new one begins on the same wall seconds later with

@@ -76,6 +76,12 @@ inline double predictionReach(const SupervisorParams& p) {
   return std::max(2 * p.horizon, p.end_horizon) * p.max_speed + p.avoidance.d_plus + p.robot_radius;
 }
 
+/// m: two obstacles closer than this leave no passage for the robot (its disc with the
+/// prediction's margin on both sides), nor for the roll-outs: to the robot they are one
+inline double noPassageGap(const SupervisorParams& p) {
+  return std::max(p.same_obstacle_gate, 2 * (p.robot_radius + p.margin));
+}
+
 /// The points of `items` (each's point given by `pointOf`) within `reach` of `at` that `keep`
 /// accepts: what a roll-out about `at` can hit. Collision checks iterate only these.
 template <class Items, class PointOf, class Keep>
@@ -110,6 +116,7 @@ struct SupervisorOutput {
   int obstacle_id = -1;    ///< the followed obstacle's identity across episodes (-1: none)
   int obstacle_episodes = 0;  ///< avoidance episodes on that obstacle so far (side_memory apart at most)
   bool side_kept = false;  ///< began this cycle going round the way the last episode on it did
+  bool way_reversed = false;  ///< ... or against the robot's heading: that end of it leaves no passage
   bool end_blocked = false;///< the escape holds but the goal-driven motion would meet the obstacle being passed
   bool model_free = false; ///< inside the concave part of the obstacle: a model-free step (`command`) towards its opening
   bool model_free_started = false;  ///< ... since this cycle (`cause` says why)
@@ -169,8 +176,8 @@ class AvoidanceSupervisor {
   /// Adds a model's points to the episode's, thinned to one per cell.
   void accumulate(const ObstacleModel& m);
   void setEpisodePoints(const vs_nav_obstacles::Points& pts);
-  /// Some point of `pts` (every other one) is within same_obstacle_gate of the episode's (by cells).
-  bool nearEpisode(const vs_nav_obstacles::Points& pts) const;
+  /// Some point of `pts` (every other one) is within `gate` m of the episode's.
+  bool nearEpisode(const vs_nav_obstacles::Points& pts, double gate) const;
   static long long cellKey(long long cx, long long cy);
   static long long cellOf(const Vec2& q);
   /// the model whose spline passes nearest `q`, within reid_gate; -1 when none
@@ -184,8 +191,9 @@ class AvoidanceSupervisor {
   bool hullInUse(const Pose2D& robot) const;
   /// What path following follows: the remembered hull when in use, else this scan's model.
   const ObstacleModel& shape(const Pose2D& robot) const;
-  /// `m` is (a part of) the obstacle being passed: some point of it is within
-  /// same_obstacle_gate of the episode's points, and their hull leaves the robot outside.
+  /// `m` is (a part of) the obstacle being passed: some point of it is closer to the
+  /// episode's points than the robot can pass between (noPassageGap), and their hull leaves
+  /// the robot outside.
   bool partOfFollowed(const ObstacleModel& m, const Pose2D& robot) const;
 
   struct Passed {

@@ -248,6 +248,7 @@ class Navigator {
   Eigen::Isometry3d T_base_cam_;
 
   Command last_command_;
+  double recovery_side_ = 0.0;  ///< the emergency stop's turn (+1 left, -1 right) while it lasts; 0: none
   double last_update_ = -1.0;
   // search
   double search_turned_ = 0.0, search_phase_start_ = 0.0, search_last_theta_ = 0.0, search_step_turned_ = 0.0;

@@ -96,13 +96,23 @@ void AvoidanceSupervisor::accumulate(const ObstacleModel& m) {
     }
 }
 
-bool AvoidanceSupervisor::nearEpisode(const vs_nav_obstacles::Points& pts) const {
+bool AvoidanceSupervisor::nearEpisode(const vs_nav_obstacles::Points& pts, double gate) const {
   if (pts.empty() || episode_points_.empty()) return false;
-  const double g = p_.same_obstacle_gate;
-  if (vs_nav_obstacles::boundingBox(pts).apart(episode_box_, g)) return false;  // boxes apart: nothing near
+  if (vs_nav_obstacles::boundingBox(pts).apart(episode_box_, gate)) return false;  // boxes apart: nothing near
+  const std::size_t stride = pts.size() > 1 ? 2 : 1;
+  const int r = static_cast<int>(std::ceil(gate / kEpisodeCell));
+  if ((2 * r + 1) * (2 * r + 1) * (pts.size() / stride) > 4 * episode_points_.size()) {
+    // a wide gate: fewer distances than cell look-ups
+    vs_nav_obstacles::Box box = vs_nav_obstacles::boundingBox(pts);
+    for (const auto& q : episode_points_) {
+      if (box.apart(vs_nav_obstacles::boundingBox(vs_nav_obstacles::Points{q}), gate)) continue;
+      for (std::size_t i = 0; i < pts.size(); i += stride)
+        if ((pts[i] - q).squaredNorm() < gate * gate) return true;
+    }
+    return false;
+  }
   // cells within the gate (Chebyshev): a cell's points are within gate + a cell's diagonal
-  const int r = static_cast<int>(std::ceil(g / kEpisodeCell));
-  for (std::size_t i = 0; i < pts.size(); i += pts.size() > 1 ? 2 : 1) {
+  for (std::size_t i = 0; i < pts.size(); i += stride) {
     const long long cx = static_cast<long long>(std::floor(pts[i].x() / kEpisodeCell));
     const long long cy = static_cast<long long>(std::floor(pts[i].y() / kEpisodeCell));
     for (int dx = -r; dx <= r; ++dx)
@@ -145,14 +155,24 @@ const ObstacleModel& AvoidanceSupervisor::shape(const Pose2D& robot) const {
 }
 
 bool AvoidanceSupervisor::partOfFollowed(const ObstacleModel& m, const Pose2D& robot) const {
-  if (!nearEpisode(m.points)) return false;
-  // a part the robot stands among (the two walls of a corner it is in) is another
-  // obstacle: their hull would hold the robot
-  // nor is a wall that meets it: an obstacle is what the robot can go round
+  // nor is a wall that meets it: an obstacle is what the robot can go round (cheap first:
+  // a hull is at least as long as the box round it is wide or high)
+  vs_nav_obstacles::Box box = episode_box_;
+  for (const auto& q : m.points) box.add(q);
+  if (box.empty() || (box.hi - box.lo).maxCoeff() > p_.max_hull_extent) return false;
+  const bool touching = nearEpisode(m.points, p_.same_obstacle_gate);
+  if (!touching && !nearEpisode(m.points, noPassageGap(p_))) return false;
   vs_nav_obstacles::Points all = hull_vertices_.empty() ? episode_points_ : hull_vertices_;
   all.insert(all.end(), m.points.begin(), m.points.end());
   const vs_nav_obstacles::Points h = vs_nav_obstacles::convexHull(all);
-  return extent(h) <= p_.max_hull_extent && !vs_nav_obstacles::insideConvex(h, Vec2(robot.x, robot.y));
+  if (extent(h) > p_.max_hull_extent) return false;
+  // a part the robot stands among is another obstacle (the walls of a corner it is in,
+  // their hull holding the robot), unless the gap between them leaves no way through: then
+  // the robot stands in the concave part of one obstacle (a funnel's arms), whose way out is
+  // the opening. (Away from such a concavity a gap the robot cannot pass joins nothing: a
+  // wall seen in pieces beside a box would make a hull round the room's wall.)
+  const bool inside = vs_nav_obstacles::insideConvex(h, Vec2(robot.x, robot.y));
+  return touching ? !inside : inside;
 }
 
 std::optional<Vec2> AvoidanceSupervisor::openingOfHull() const {
@@ -169,7 +189,7 @@ std::optional<Vec2> AvoidanceSupervisor::openingOfHull() const {
     double run = 0;
     for (int j = 0; j <= k; ++j) {
       const Vec2 q = a + (b - a) * (double(j) / k);
-      const bool lined = nearEpisode(vs_nav_obstacles::Points{q});
+      const bool lined = nearEpisode(vs_nav_obstacles::Points{q}, p_.same_obstacle_gate);
       run = lined ? 0.0 : run + len / k;
       if (run > widest) widest = run, best = q - (b - a) / len * (run / 2);
     }
@@ -280,6 +300,29 @@ SupervisorOutput AvoidanceSupervisor::update(const std::vector<ObstacleModel>& o
     } else {
       id_ = next_id_++;
       id_episodes_ = 0;
+    }
+    // the way round leads to an end of the obstacle that leaves no passage (a wall, another
+    // obstacle closer to it than the envelope ξ0 round it plus the robot's clearance) while
+    // the other end does: the other way
+    if (!hullInUse(robot)) {
+      const double gap = p_.avoidance.d0 + p_.robot_radius + p_.margin;
+      const ObstacleModel& f = shape(robot);
+      const auto pr = f.spline.project(Vec2(robot.x, robot.y));
+      const int dir = clockwise_ ? (pr.side >= 0 ? 1 : -1) : (pr.side >= 0 ? -1 : 1);
+      const Vec2 ahead = f.spline.point(dir > 0 ? f.spline.segments() : 0.0);
+      const Vec2 behind = f.spline.point(dir > 0 ? 0.0 : f.spline.segments());
+      auto closed = [&](const Vec2& end) {
+        for (const auto& o : obstacles)
+          if (&o != &obstacles[static_cast<std::size_t>(j)] && !partOfFollowed(o, robot))
+            for (const auto& q : o.points)
+              if ((q - end).squaredNorm() < gap * gap) return true;
+        return false;
+      };
+      if (closed(ahead) && !closed(behind)) {
+        clockwise_ = !clockwise_;
+        out.way_reversed = true;
+        out.cause += ", the other way round (no passage at the end ahead)";
+      }
     }
     if (episode) {
       ++id_episodes_;

@@ -705,19 +705,21 @@ NavigatorOutput Navigator::update(double now) {
       // stop; turning in place moves nothing (a round robot), so the turn is kept and the
       // controllers can turn away from what blocks the way
       out.emergency_stop = true;
-      // the controllers' own turn, or — when it is too weak to clear the way — a turn away
-      // from the nearest point
+      // a turn away from the nearest point: the controllers' own if it is, and strong enough
+      // (turning towards it never clears the way); the side kept while the stop lasts (a
+      // point straight ahead changes sides as the robot turns)
+      double best = 1e18, side = 1.0;
+      for (const auto& q : near)
+        if (q.squaredNorm() < best) best = q.squaredNorm(), side = q.y() >= 0 ? -1.0 : 1.0;
+      if (recovery_side_ != 0) side = recovery_side_;
+      recovery_side_ = side;
       Command turn{0.0, cmd.w};
-      if (std::abs(turn.w) < p_.recovery_turn) {
-        double best = 1e18, side = 1.0;
-        for (const auto& q : near)
-          if (q.squaredNorm() < best) best = q.squaredNorm(), side = q.y() >= 0 ? -1.0 : 1.0;
-        turn.w = side * p_.recovery_turn;
-      }
+      if (std::abs(turn.w) < p_.recovery_turn || turn.w * side < 0) turn.w = side * p_.recovery_turn;
       cmd = emergencyStop(near, turn, p_.safety) ? Command{} : turn;
       last_command_ = Command{0.0, last_command_.w};
     }
   }
+  if (!out.emergency_stop) recovery_side_ = 0;
   cmd = limitCommand(cmd, last_command_, dt, p_.safety);
   last_command_ = cmd;
   out.command = cmd;
