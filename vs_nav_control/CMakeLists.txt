@@ -9,7 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp nodelet pluginlib std_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros
+  roscpp nodelet pluginlib std_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros actionlib
   vs_nav_msgs vs_nav_obstacles)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core calib3d)
@@ -18,7 +18,7 @@ find_package(VISP REQUIRED COMPONENTS visp_core visp_visual_features)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES vs_nav_control_core
-  CATKIN_DEPENDS roscpp nodelet nav_msgs geometry_msgs visualization_msgs vs_nav_msgs vs_nav_obstacles
+  CATKIN_DEPENDS roscpp nodelet nav_msgs geometry_msgs visualization_msgs actionlib vs_nav_msgs vs_nav_obstacles
 )
 
 # ---- ROS-free core -------------------------------------------------------------------
@@ -31,7 +31,8 @@ add_library(vs_nav_control_core
   src/core/avoidance_supervisor.cpp
   src/core/model_free.cpp
   src/core/safety.cpp
-  src/core/navigator.cpp)
+  src/core/navigator.cpp
+  src/core/goal_session.cpp)
 target_include_directories(vs_nav_control_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 # no ROS in the core: the obstacle core (same workspace) and OpenCV only
 target_link_libraries(vs_nav_control_core PUBLIC vs_nav_obstacles_core opencv_core opencv_calib3d)
@@ -58,7 +59,8 @@ install(TARGETS vs_nav_control_core vs_nav_control_harness vs_nav_control_nodele
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS scripts/send_goal DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests -----------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
@@ -70,7 +72,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_spherical.cpp
     test/test_navigator.cpp
     test/test_looking_for_the_poster.cpp
-    test/test_concave_obstacles.cpp)
+    test/test_concave_obstacles.cpp
+    test/test_goal_session.cpp)
   target_include_directories(test_control_core PRIVATE ${VISP_INCLUDE_DIRS})
   target_link_libraries(test_control_core vs_nav_control_harness ${VISP_LIBRARIES})
 

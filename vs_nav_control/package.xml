@@ -21,8 +21,11 @@
   <depend>visualization_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
+  <depend>actionlib</depend>
   <depend>vs_nav_msgs</depend>
   <depend>vs_nav_obstacles</depend>
+  <!-- vs_nav.launch brings up the perception nodelets too -->
+  <exec_depend>vs_nav_perception</exec_depend>
   <test_depend>rostest</test_depend>
 
   <export>

@@ -10,5 +10,6 @@
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>
+  <depend>actionlib_msgs</depend>
   <exec_depend>message_runtime</exec_depend>
 </package>

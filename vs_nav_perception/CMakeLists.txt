@@ -81,6 +81,7 @@ install(TARGETS vs_nav_perception_core vs_nav_perception_nodelets detect_landmar
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS scripts/capture_reference DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests -----------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)

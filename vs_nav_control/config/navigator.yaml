@@ -1,6 +1,8 @@
 # Defaults of the Navigator nodelet (private parameters). Units in brackets. Every value
 # equals the built-in default; README.md says what each one does.
 rate: 20.0                  # [Hz] control cycles
+wait_for_goal: true         # idle (no cmd_vel at all) until a goal comes through the action navigate_to_reference; false: drive to the launch's reference at once (the simulator's path)
+reference_timeout: 15.0     # [s] a goal fails when the detector has not answered on its reference within this
 odom_topic: odom            # odometry: odom (wheel) or vo/odom (visual)
 odom_frame: odom            # frame of the markers
 robot_radius: 0.25          # [m]

@@ -16,3 +16,4 @@ float64 ms_matching
 float64 ms_ransac
 float64 ms_total
 float64[2] poster_size     # m, the poster's printed width and height as the goal gives them; 0 0: not given (measured from the motion)
+uint32 goal_id             # the goal whose reference was used (GoalReference; 0: the launch's reference)

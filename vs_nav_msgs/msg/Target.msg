@@ -21,3 +21,4 @@ float64[2] poster_size     # m, width and height of the poster's model the estim
 string size_source         # unknown | given | measured | given, corrected by the measurement
 float64 scale_sigma        # relative 1-sigma of the poster's scale (every distance to it)
 time last_detection        # stamp of the image of the newest detection the tracker received, found or not (0: none)
+uint32 goal_id             # the goal whose poster this is (GoalReference; 0: the launch's reference)

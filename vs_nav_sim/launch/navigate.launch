@@ -1,6 +1,7 @@
 <launch>
-  <!-- The whole system in the simulator: one nodelet manager with the landmark detector,
-       the target tracker, the laser obstacles and the navigator.
+  <!-- The whole system in the simulator: the simulator plus vs_nav.launch (one nodelet
+       manager with the landmark detector, the target tracker, the laser obstacles and the
+       navigator), the reference rendered by the simulator at the goal.
        roslaunch vs_nav_sim navigate.launch [scenario:=FILE | world:=... goal:="[x, y, yaw]"] [gui:=true] [record:=true] -->
   <!-- a scenario file (vs_nav_sim/README.md, "Scenarios"): its world, start and goal replace world and goal -->
   <arg name="scenario" default=""/>
@@ -35,7 +36,8 @@
        with the VO's translation (vs_nav_perception/README.md, "StereoOdometry"); false: the
        VO's own heading -->
   <arg name="laser_heading" default="true"/>
-  <arg name="estimation_odom" default="$(eval 'vo/odom' if arg('stereo') else arg('odom_topic'))"/>
+  <!-- a yaml of parameter overrides, one section per node (vs_nav.launch's config) -->
+  <arg name="config" default=""/>
   <arg name="manager" default="vs_nav_manager"/>
   <arg name="bag" default="$(find vs_nav_sim)/../results/nav/navigate.bag"/>
 
@@ -49,37 +51,23 @@
     <arg name="stereo" value="$(arg stereo)"/>
   </include>
 
-  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="true"/>
-  <include file="$(find vs_nav_perception)/launch/perception.launch">
+  <!-- vs_nav itself, as on a robot (vs_nav_control/launch/vs_nav.launch): the simulator
+       publishes under vs_nav's own topic names; only the reference comes from the simulator -->
+  <include file="$(find vs_nav_control)/launch/vs_nav.launch">
     <arg name="manager" value="$(arg manager)"/>
-    <arg name="start_manager" value="false"/>
+    <arg name="odom" value="$(arg odom_topic)"/>
+    <arg name="reference_from_simulator" value="true"/>
+    <arg name="wait_for_goal" value="false"/>
     <arg name="goal" value="$(arg goal)"/>
     <arg name="poster_size" value="$(arg poster_size)"/>
-    <arg name="odom_topic" value="$(arg estimation_odom)"/>
-  </include>
-  <include if="$(arg stereo)" file="$(find vs_nav_perception)/launch/stereo_odometry.launch">
-    <arg name="manager" value="$(arg manager)"/>
-    <arg name="start_manager" value="false"/>
-    <arg name="heading_odom_topic" value="$(eval 'laser_odom' if arg('laser_heading') else '')"/>
-  </include>
-  <include if="$(eval arg('stereo') and arg('laser_heading'))" file="$(find vs_nav_obstacles)/launch/laser_odometry.launch">
-    <arg name="manager" value="$(arg manager)"/>
-    <arg name="start_manager" value="false"/>
-  </include>
-  <rosparam if="$(eval scenario != '')" command="load" file="$(arg scenario)" ns="landmark_detector/scenario"/>
-  <param name="target_tracker/estimation/method" value="$(arg estimation)"/>
-  <include file="$(find vs_nav_obstacles)/launch/laser_obstacles.launch">
-    <arg name="manager" value="$(arg manager)"/>
-    <arg name="start_manager" value="false"/>
-    <arg name="knot_spacing" value="0.3"/>
-  </include>
-  <include file="$(find vs_nav_control)/launch/navigator.launch">
-    <arg name="manager" value="$(arg manager)"/>
-    <arg name="start_manager" value="false"/>
+    <arg name="stereo" value="$(arg stereo)"/>
+    <arg name="laser_heading" value="$(arg laser_heading)"/>
     <arg name="law" value="$(arg law)"/>
     <arg name="positioning" value="$(arg positioning)"/>
-    <arg name="odom_topic" value="$(arg odom_topic)"/>
+    <arg name="estimation" value="$(arg estimation)"/>
+    <arg name="config" value="$(arg config)"/>
   </include>
+  <rosparam if="$(eval scenario != '')" command="load" file="$(arg scenario)" ns="landmark_detector/scenario"/>
 
-  <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="-d $(find vs_nav_sim)/rviz/navigate.rviz"/>
+  <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="--opengl 210 -d $(find vs_nav_sim)/rviz/navigate.rviz"/>
 </launch>

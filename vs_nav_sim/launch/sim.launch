@@ -25,5 +25,5 @@
     <arg name="stereo" value="$(arg stereo)"/>
   </include>
 
-  <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="-d $(find vs_nav_sim)/rviz/sim.rviz"/>
+  <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="--opengl 210 -d $(find vs_nav_sim)/rviz/sim.rviz"/>
 </launch>

@@ -4,8 +4,9 @@
 Private parameters: scenario (file), expect (success | failed | stop), fault (SENSOR@S,
 optional), need_avoidance, need_recovery (bool), stop_reason (text the navigator must give
 when expect is stop or failed), size_source (what the tracker must end up using for the
-poster's size: given | measured | "given, corrected by the measurement"; checked when set).
-  success: GOAL_REACHED within 10 cm and 5 deg by the truth, no collision, every behaviour
+poster's size: given | measured | "given, corrected by the measurement"; checked when set),
+max_position_error (m, 0.10) and max_heading_error_deg (5.0): a success's bounds.
+  success: GOAL_REACHED within those bounds by the truth, no collision, every behaviour
            change with a cause, the robot stopped at the end;
   stop:    after the fault the navigator commands zero within 0.5 s saying what is missing,
            and the robot stands still within 0.5 s plus its braking time;
@@ -62,8 +63,8 @@ class Scenario(unittest.TestCase):
         if expect == "success":
             self.assertEqual(r["behaviour"], "GOAL_REACHED", "%s\n%s\n%s\nthe navigator's last states:\n%s" % (
                 r["failure"], said, timeline, "\n".join(m.trace[-40:])))
-            self.assertLess(r["final_position_error"], 0.10, timeline)
-            self.assertLess(r["final_heading_error_deg"], 5.0, timeline)
+            self.assertLess(r["final_position_error"], rospy.get_param("~max_position_error", 0.10), timeline)
+            self.assertLess(r["final_heading_error_deg"], rospy.get_param("~max_heading_error_deg", 5.0), timeline)
             self.assertTrue(r["success"])
             self.assertEqual(last.cmd.linear.x, 0.0)
             size_source = rospy.get_param("~size_source", "")

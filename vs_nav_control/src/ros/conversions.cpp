@@ -170,7 +170,8 @@ visualization_msgs::MarkerArray toMarkers(const NavigatorOutput& o, const ros::T
   for (const auto& q : o.predicted) pred.points.push_back(pt(q.x, q.y));
   if (pred.points.size() < 2) pred.action = Marker::DELETE;
   a.markers.push_back(pred);
-  auto text = marker(stamp, st.frame, "decision", Marker::TEXT_VIEW_FACING, 1, 1, 1, 0.15);
+  // dark: the configured backgrounds are light (white text did not read)
+  auto text = marker(stamp, st.frame, "decision", Marker::TEXT_VIEW_FACING, 0.05, 0.1, 0.4, 0.15);
   text.pose.position = pt(o.robot.x, o.robot.y, 0.8);
   char buf[160];
   std::snprintf(buf, sizeof buf, "%s | %s | lambda %.2f%s%s", toString(o.behaviour), o.controller.c_str(), o.lambda,

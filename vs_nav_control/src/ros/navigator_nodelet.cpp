@@ -1,19 +1,28 @@
 // vs_nav_control/Navigator: target + obstacles + odometry -> cmd_vel (its only publisher),
-// navigator/state, navigator/markers, and detector/request while it looks for the poster. Parameters, conversions and the timer only; the
-// behaviour and the controllers are in the core (vs_nav_control::Navigator).
+// navigator/state, navigator/markers, and detector/request while it looks for the poster;
+// the action server navigate_to_reference (a goal's reference goes to the detector on
+// landmark/goal, its answer comes back on landmark/goal_status). Parameters, conversions,
+// the timer and the action's wiring only; the behaviour and the controllers are in the core
+// (vs_nav_control::Navigator), the goal's life in vs_nav_control::GoalSession.
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <mutex>
 #include <sstream>
 
+#include <actionlib/server/simple_action_server.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <std_msgs/Empty.h>
+#include <vs_nav_msgs/GoalReference.h>
+#include <vs_nav_msgs/GoalReferenceStatus.h>
+#include <vs_nav_msgs/NavigateToReferenceAction.h>
 
 #include "conversions.h"
+#include "vs_nav_control/goal_session.h"
 
 namespace vs_nav_control {
 
@@ -171,16 +180,20 @@ class NavigatorNodelet : public nodelet::Nodelet {
     r.num("memory_cell", p.memory_cell);
     r.num("recovery_turn", p.recovery_turn);
     r.num("rate", rate_);
+    r.flag("wait_for_goal", wait_for_goal_);
+    double reference_timeout = 15.0;
+    r.num("reference_timeout", reference_timeout);
     const std::string odom_topic = r.text("odom_topic", "odom");
     style_.frame = r.text("odom_frame", "odom");
     std::string errors = r.errors();
     if (!(rate_ >= 1 && rate_ <= 200)) errors += "~rate must be in 1..200 Hz; ";
+    if (!(reference_timeout > 0 && reference_timeout <= 120)) errors += "~reference_timeout must be in (0, 120] s; ";
     if (errors.empty()) errors = validate(p);
     if (!errors.empty()) {
       NODELET_FATAL("Navigator: bad parameters, not started (the robot will not move): %s", errors.c_str());
       return;
     }
-    navigator_ = std::make_unique<Navigator>(p);
+    params_ = p;
     style_.d0 = ap.d0;
     style_.d_plus = ap.d_plus;
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
@@ -191,10 +204,26 @@ class NavigatorNodelet : public nodelet::Nodelet {
     target_sub_ = nh.subscribe("target", 5, &NavigatorNodelet::onTarget, this);
     obstacles_sub_ = nh.subscribe("obstacles", 5, &NavigatorNodelet::onObstacles, this);
     info_sub_ = nh.subscribe("camera/camera_info", 1, &NavigatorNodelet::onInfo, this);
+    session_ = GoalSession(reference_timeout);
+    goal_pub_ = nh.advertise<vs_nav_msgs::GoalReference>("landmark/goal", 1, true);
+    goal_status_sub_ = nh.subscribe("landmark/goal_status", 5, &NavigatorNodelet::onGoalStatus, this);
+    server_ = std::make_unique<Server>(nh, "navigate_to_reference", false);
+    // actionlib calls these with its own lock held: they only flag, the cycle (holding ours,
+    // then actionlib's) does the work — one lock order, no deadlock
+    server_->registerGoalCallback([this] { goal_arrived_ = true; });
+    server_->registerPreemptCallback([this] { preempt_arrived_ = true; });
+    server_->start();
+    if (!wait_for_goal_) {
+      // the launch's reference (the detector's ~reference_image or the simulator's): at once
+      navigator_ = std::make_unique<Navigator>(params_);
+      session_.startLaunchReference(ros::Time::now().toSec());
+      goal_started_ = ros::Time::now().toSec();
+    }
     timer_ = nh.createTimer(ros::Duration(1.0 / rate_), &NavigatorNodelet::onTimer, this);
-    NODELET_INFO("Navigator: %s, positioning %s below %.1f m, avoidance %s/%s d0 %.2f d+ %.2f, %.0f Hz",
+    NODELET_INFO("Navigator: %s, positioning %s below %.1f m, avoidance %s/%s d0 %.2f d+ %.2f, %.0f Hz; %s",
                  toString(p.servo.law), toString(p.positioning), p.positioning_distance, method.c_str(),
-                 switching.c_str(), ap.d0, ap.d_plus, rate_);
+                 switching.c_str(), ap.d0, ap.d_plus, rate_,
+                 wait_for_goal_ ? "idle until a goal (action navigate_to_reference)" : "driving to the launch's reference");
   }
 
   void refused(const std::string& why) {
@@ -203,10 +232,13 @@ class NavigatorNodelet : public nodelet::Nodelet {
 
   void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    refused(navigator_->onOdometry(fromMsg(*m)));
+    if (navigator_) refused(navigator_->onOdometry(fromMsg(*m)));
   }
   void onTarget(const vs_nav_msgs::Target::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
+    target_status_ = m->status;
+    last_detection_ = m->last_detection;
+    if (!navigator_ || !session_.active() || m->goal_id != session_.goalId()) return;  // another goal's poster
     const std::string why = navigator_->onTarget(fromMsg(*m));
     refused(why);
     // a fresh image: command from it at once (image-to-command latency), the timer covers
@@ -222,16 +254,17 @@ class NavigatorNodelet : public nodelet::Nodelet {
       refused(why);  // a bad scan is no laser: the stamp is not refreshed, the robot stops
       return;
     }
-    refused(navigator_->onObstacles(o));
+    if (navigator_) refused(navigator_->onObstacles(o));
   }
   void onInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     const double fx = m->K[0], cx = m->K[2];
     if (!(fx > 0) || m->width == 0) return;
     const double half = std::atan(std::min(cx, m->width - 1.0 - cx) / fx);
-    if (navigator_->setHalfFov(half)) {
+    if (half > 0 && half < M_PI / 2) {
+      half_fov_ = half;
+      if (navigator_) navigator_->setHalfFov(half);
       NODELET_INFO_ONCE("Navigator: camera half angle of view %.3f rad from camera_info", half);
-      info_sub_.shutdown();
     }
   }
 
@@ -243,13 +276,155 @@ class NavigatorNodelet : public nodelet::Nodelet {
     cycle(now, -1.0);
   }
 
+  /// The action's events since the last cycle (mutex held).
+  void actionEvents() {
+    if (goal_arrived_.exchange(false) && server_->isNewGoalAvailable()) {
+      preempt_arrived_ = false;  // the new goal's acceptance preempts the old
+      acceptGoal();
+    } else if (preempt_arrived_.exchange(false) && server_->isActive() && server_->isPreemptRequested()) {
+      session_.cancel("cancelled by the client");
+      navigator_.reset();
+      step(ros::Time::now(), std::nullopt);  // the zero command, the result PREEMPTED
+    }
+  }
+
+  /// A goal from the action: checked, then its reference to the detector; the navigator
+  /// waits (no command) until the detector has it.
+  void acceptGoal() {
+    const auto goal = server_->acceptNewGoal();  // a goal running is set PREEMPTED by actionlib
+    const double now = ros::Time::now().toSec();
+    GoalRequest req;
+    req.image_width = static_cast<int>(goal->reference.width);
+    req.image_height = static_cast<int>(goal->reference.height);
+    req.region = goal->region;
+    req.poster_size = goal->poster_size;
+    req.position_tolerance = goal->position_tolerance;
+    req.heading_tolerance = goal->heading_tolerance;
+    std::optional<GoalEnd> preempted;
+    const std::string bad = validate(req);
+    if (!bad.empty()) {
+      session_.cancel("refused");  // whatever ran stops (actionlib has set it PREEMPTED)
+      if (session_.cycle(now).publish_stop) cmd_pub_.publish(geometry_msgs::Twist());
+      navigator_.reset();
+      finishAction(GoalEnd{GoalOutcome::kFailed, "goal refused: " + bad}, now, false);
+      return;
+    }
+    const std::uint32_t id = session_.begin(now, &preempted);
+    if (preempted) NODELET_INFO("Navigator: the goal running was preempted by a new one");
+    goal_params_ = paramsForGoal(params_, req);
+    navigator_.reset();  // no command until the detector has the new reference
+    vs_nav_msgs::GoalReference ref;
+    ref.header.stamp = ros::Time::now();
+    ref.goal_id = id;
+    ref.reference = goal->reference;
+    ref.region = goal->region;
+    ref.poster_size = goal->poster_size;
+    goal_pub_.publish(ref);
+    NODELET_INFO("Navigator: goal %u (%ux%u reference, %s region, poster size %s): waiting for the detector", id,
+                 goal->reference.width, goal->reference.height, goal->region.empty() ? "whole-image" : "given",
+                 goal->poster_size.empty() ? "not given" : "given");
+    step(ros::Time::now(), std::nullopt);  // a preempted goal's robot stops now
+  }
+
+  void onGoalStatus(const vs_nav_msgs::GoalReferenceStatus::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double now = ros::Time::now().toSec();
+    const bool was_waiting = session_.state() == GoalSession::State::kWaitingForReference && m->goal_id == session_.goalId();
+    session_.onReferenceStatus(m->goal_id, m->accepted, m->reason, now);
+    if (was_waiting && session_.active()) {
+      try {
+        navigator_ = std::make_unique<Navigator>(goal_params_);
+      } catch (const std::invalid_argument& e) {
+        session_.cancel(e.what());
+      }
+      if (navigator_ && half_fov_ > 0) navigator_->setHalfFov(half_fov_);
+      goal_started_ = now;
+      last_goal_pose_.reset();
+      last_state_.reset();
+      last_transition_.clear();
+      NODELET_INFO("Navigator: goal %u: the detector has the reference (%u features): driving", m->goal_id, m->features);
+    }
+    step(ros::Time::now(), std::nullopt);
+  }
+
+  /// The goal's session after a cycle: the owed stop, the action's result and feedback.
+  void step(const ros::Time& now, const std::optional<NavigatorOutput>& out) {
+    const auto c = session_.cycle(now.toSec(), out ? std::optional<Behaviour>(out->behaviour) : std::nullopt,
+                                  out ? out->failure : std::string());
+    if (c.publish_stop) cmd_pub_.publish(geometry_msgs::Twist());
+    if (c.ended) {
+      finishAction(*c.ended, now.toSec());
+      navigator_.reset();
+    }
+    if (out && server_->isActive() && (now - last_feedback_).toSec() >= 0.2) {
+      last_feedback_ = now;
+      vs_nav_msgs::NavigateToReferenceFeedback f;
+      f.behaviour = toString(out->behaviour);
+      f.target_status = targetStatusName(target_status_);
+      f.distance = out->goal_pose ? std::hypot(out->goal_pose->x, out->goal_pose->y) : -1.0;
+      f.heading_error = out->goal_pose ? out->goal_pose->theta : 0.0;
+      f.since_detection = last_detection_.isZero() ? -1.0 : (now - last_detection_).toSec();
+      server_->publishFeedback(f);
+    } else if (!out && server_->isActive() && session_.state() == GoalSession::State::kWaitingForReference &&
+               (now - last_feedback_).toSec() >= 0.5) {
+      last_feedback_ = now;
+      vs_nav_msgs::NavigateToReferenceFeedback f;
+      f.behaviour = "WAITING_FOR_REFERENCE";
+      f.target_status = "lost";
+      f.distance = -1.0;
+      f.since_detection = -1.0;
+      server_->publishFeedback(f);
+    }
+  }
+
+  /// `numbered`: the goal got an id (a refused one did not)
+  void finishAction(const GoalEnd& e, double now, bool numbered = true) {
+    const std::string which = numbered ? "goal " + std::to_string(session_.goalId()) : std::string("a new goal");
+    if (e.outcome == GoalOutcome::kFailed) NODELET_ERROR("Navigator: %s FAILED: %s", which.c_str(), e.reason.c_str());
+    else NODELET_INFO("Navigator: %s %s: %s", which.c_str(), toString(e.outcome), e.reason.c_str());
+    if (!server_->isActive()) return;  // the launch's reference: no action goal to answer
+    vs_nav_msgs::NavigateToReferenceResult r;
+    r.outcome = static_cast<std::uint8_t>(e.outcome);
+    r.reason = e.reason;
+    r.position_error = last_goal_pose_ ? std::hypot(last_goal_pose_->x, last_goal_pose_->y) : -1.0;
+    r.heading_error = last_goal_pose_ ? last_goal_pose_->theta : 0.0;
+    r.duration = now - goal_started_;
+    if (e.outcome == GoalOutcome::kGoalReached) server_->setSucceeded(r, e.reason);
+    else if (e.outcome == GoalOutcome::kFailed) server_->setAborted(r, e.reason);
+    else server_->setPreempted(r, e.reason);
+  }
+
+  static std::string targetStatusName(std::uint8_t s) {
+    switch (s) {
+      case vs_nav_msgs::Target::TRACKING: return "tracking";
+      case vs_nav_msgs::Target::ESTIMATED: return "estimated";
+      case vs_nav_msgs::Target::BEHIND_CAMERA: return "behind_camera";
+      default: return "lost";
+    }
+  }
+
   /// one control cycle (mutex held); image_latency < 0: not triggered by an image
   void cycle(const ros::Time& now, double image_latency) {
     last_cycle_ = now;
+    actionEvents();
+    if (!session_.active() || !navigator_) {
+      // idle (no goal, or its reference not yet with the detector): no cmd_vel at all
+      step(now, std::nullopt);
+      vs_nav_msgs::NavigatorState idle;
+      if (last_state_) idle = *last_state_;  // the last goal's end, as it was
+      else idle.behaviour = session_.state() == GoalSession::State::kWaitingForReference ? "WAITING_FOR_REFERENCE" : "IDLE";
+      if (session_.state() == GoalSession::State::kWaitingForReference) idle.behaviour = "WAITING_FOR_REFERENCE";
+      idle.header.stamp = now;
+      idle.header.frame_id = style_.frame;
+      idle.cmd = geometry_msgs::Twist();
+      state_pub_.publish(idle);
+      return;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const NavigatorOutput out = navigator_->update(now.toSec());
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     cmd_pub_.publish(toTwist(out.command));
+    if (out.goal_pose) last_goal_pose_ = out.goal_pose;
     if (out.request_detection) request_pub_.publish(std_msgs::Empty());
     if (out.transition) {
       std::ostringstream os;
@@ -264,11 +439,27 @@ class NavigatorNodelet : public nodelet::Nodelet {
     auto state = toStateMsg(out, last_transition_, last_transition_time_, us);
     state.image_latency = image_latency;
     state_pub_.publish(state);
+    last_state_ = state;
     if (markers_pub_.getNumSubscribers() > 0) markers_pub_.publish(toMarkers(out, now, style_));
+    step(now, out);
   }
 
+  using Server = actionlib::SimpleActionServer<vs_nav_msgs::NavigateToReferenceAction>;
   std::mutex mutex_;
-  std::unique_ptr<Navigator> navigator_;
+  NavigatorParams params_, goal_params_;
+  bool wait_for_goal_ = true;
+  GoalSession session_;
+  std::unique_ptr<Navigator> navigator_;  ///< the running goal's (none while idle)
+  std::unique_ptr<Server> server_;
+  std::atomic<bool> goal_arrived_{false}, preempt_arrived_{false};
+  double half_fov_ = -1.0;                ///< rad, from camera_info (-1: not yet)
+  std::uint8_t target_status_ = vs_nav_msgs::Target::LOST;
+  ros::Time last_detection_, last_feedback_;
+  std::optional<Pose2D> last_goal_pose_;
+  double goal_started_ = 0.0;
+  std::optional<vs_nav_msgs::NavigatorState> last_state_;
+  ros::Publisher goal_pub_;
+  ros::Subscriber goal_status_sub_;
   double rate_ = 20.0;
   MarkerStyle style_;
   std::string last_transition_;

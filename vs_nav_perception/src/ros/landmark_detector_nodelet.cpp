@@ -1,7 +1,9 @@
 // vs_nav_perception/LandmarkDetector: detects the poster when asked (at start, and whenever
 // the tracker or the navigator publishes on detector/request), on a worker thread so that
 // the image callback never waits; publishes vs_nav_msgs/Detection on `detection`, with the
-// goal's poster size when it is given.
+// goal's poster size when it is given. The reference is the launch's (~reference_image, or
+// the simulator's render) or a goal's (landmark/goal from the navigator's action, answered
+// on landmark/goal_status); without either it waits for a goal.
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +18,8 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_msgs/Empty.h>
+#include <vs_nav_msgs/GoalReference.h>
+#include <vs_nav_msgs/GoalReferenceStatus.h>
 #include <vs_nav_msgs/RenderCamera.h>
 
 #include "conversions.h"
@@ -72,7 +76,6 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     params_.min_area = p.num("min_area", params_.min_area);
     continuous_ = p.flag("continuous", false);
     std::string errors = p.errors() + validate(params_);
-    if (!from_sim_ && reference_file_.empty()) errors += "~reference_image is required unless ~reference_from_simulator; ";
     if (!errors.empty()) {
       NODELET_FATAL("LandmarkDetector: bad parameters, not started: %s", errors.c_str());
       return;
@@ -83,8 +86,68 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     info_sub_ = nh.subscribe("camera/camera_info", 1, &LandmarkDetectorNodelet::onInfo, this);
     image_sub_ = nh.subscribe("camera/image_raw", 1, &LandmarkDetectorNodelet::onImage, this);
     request_sub_ = nh.subscribe("detector/request", 5, &LandmarkDetectorNodelet::onRequest, this);
+    goal_status_pub_ = nh.advertise<vs_nav_msgs::GoalReferenceStatus>("landmark/goal_status", 5, true);
+    goal_sub_ = nh.subscribe("landmark/goal", 2, &LandmarkDetectorNodelet::onGoal, this);
+    if (!from_sim_ && reference_file_.empty())
+      NODELET_INFO("LandmarkDetector: no reference at start: waiting for a goal (landmark/goal)");
     requested_ = true;  // at start
     worker_ = std::thread([this] { run(); });
+  }
+
+  /// The reference of a goal (worker thread): the detector rebuilt on it, or the reason not.
+  void useGoal(const vs_nav_msgs::GoalReference& g) {
+    vs_nav_msgs::GoalReferenceStatus st;
+    st.header.stamp = ros::Time::now();
+    st.goal_id = g.goal_id;
+    std::string why;
+    const cv::Mat ref = toMat(g.reference, &why);
+    Quad region;
+    for (std::size_t k = 0; k + 1 < g.region.size(); k += 2) region.emplace_back(g.region[k], g.region[k + 1]);
+    std::unique_ptr<LandmarkDetector> det;
+    if (ref.empty()) {
+      st.reason = "the reference image is unusable: " + why;
+    } else if (!(g.region.empty() || g.region.size() == 8)) {
+      st.reason = "the region must be 8 numbers (u0 v0 .. u3 v3) or empty";
+    } else if (!(g.poster_size.empty() || (g.poster_size.size() == 2 && g.poster_size[0] > 0 && g.poster_size[1] > 0 &&
+                                            std::isfinite(g.poster_size[0]) && std::isfinite(g.poster_size[1])))) {
+      st.reason = "the poster size must be [width, height] in m, both > 0, or empty";
+    } else {
+      try {
+        det = std::make_unique<LandmarkDetector>(ref, region, params_);
+      } catch (const std::invalid_argument& e) {
+        st.reason = e.what();
+      }
+    }
+    if (!det) {
+      st.accepted = false;
+      NODELET_ERROR("LandmarkDetector: goal %u's reference refused: %s", g.goal_id, st.reason.c_str());
+      goal_status_pub_.publish(st);
+      return;
+    }
+    st.accepted = true;
+    st.features = static_cast<std::uint32_t>(det->referenceKeypoints());
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      detector_ = std::move(det);
+      region_ = detector_->region();
+      poster_size_.reset();
+      if (g.poster_size.size() == 2) poster_size_ = Vec2(g.poster_size[0], g.poster_size[1]);
+      goal_id_ = g.goal_id;
+      requested_ = true;  // look at once
+    }
+    NODELET_INFO("LandmarkDetector: goal %u: reference %dx%d with %u SIFT features in its region", g.goal_id, ref.cols,
+                 ref.rows, st.features);
+    std_msgs::Header h;
+    h.stamp = ros::Time::now();
+    h.frame_id = "reference";
+    reference_pub_.publish(toImageMsg(ref, h));
+    goal_status_pub_.publish(st);
+  }
+
+  void onGoal(const vs_nav_msgs::GoalReference::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_goal_ = m;
+    cv_.notify_all();
   }
 
   bool loadReference() {
@@ -163,18 +226,30 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
   }
 
   void run() {
-    if (!loadReference()) return;
+    // the launch's reference, if it has one (a failure leaves the detector waiting for a goal)
+    if ((from_sim_ || !reference_file_.empty()) && !loadReference())
+      NODELET_ERROR("LandmarkDetector: no usable reference at start: waiting for a goal (landmark/goal)");
     ros::Time last;
     while (!stop_ && ros::ok()) {
       sensor_msgs::Image::ConstPtr img;
       Intrinsics K;
+      vs_nav_msgs::GoalReference::ConstPtr goal;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         cv_.wait_for(lock, std::chrono::milliseconds(100), [&] {
-          return stop_ || ((requested_ || continuous_) && latest_ && latest_->header.stamp != last);
+          return stop_ || pending_goal_ ||
+                 (detector_ && (requested_ || continuous_) && latest_ && latest_->header.stamp != last);
         });
         if (stop_) return;
-        if (!((requested_ || continuous_) && latest_ && latest_->header.stamp != last)) continue;
+        goal.swap(pending_goal_);
+      }
+      if (goal) {
+        useGoal(*goal);
+        continue;
+      }
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        if (!(detector_ && (requested_ || continuous_) && latest_ && latest_->header.stamp != last)) continue;
         img = latest_;
         K = K_;
         if (!have_K_) {
@@ -192,8 +267,10 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
         requested_ = true;  // try the next one
         continue;
       }
-      const Detection d = detector_->detect(frame, K);
-      pub_.publish(toMsg(d, detector_->region(), img->header, method_name_, poster_size_));
+      const Detection d = detector_->detect(frame, K);  // (only this thread replaces detector_)
+      auto msg = toMsg(d, detector_->region(), img->header, method_name_, poster_size_);
+      msg.goal_id = goal_id_;
+      pub_.publish(msg);
       if (d.found)
         NODELET_INFO("LandmarkDetector: found, %d inliers of %d matches, %.0f ms", d.inliers, d.matches, d.ms_total);
       else
@@ -208,8 +285,10 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
   std::optional<Vec2> poster_size_;
   DetectorParams params_;
   std::unique_ptr<LandmarkDetector> detector_;
-  ros::Publisher pub_, reference_pub_;
-  ros::Subscriber info_sub_, image_sub_, request_sub_;
+  ros::Publisher pub_, reference_pub_, goal_status_pub_;
+  ros::Subscriber info_sub_, image_sub_, request_sub_, goal_sub_;
+  vs_nav_msgs::GoalReference::ConstPtr pending_goal_;  ///< a goal's reference not yet used
+  std::uint32_t goal_id_ = 0;                          ///< the reference's goal (0: the launch's)
   std::mutex mutex_;
   std::condition_variable cv_;
   sensor_msgs::Image::ConstPtr latest_;

@@ -13,6 +13,7 @@
 #include <ros/ros.h>
 #include <std_msgs/Empty.h>
 #include <tf2_eigen/tf2_eigen.h>
+#include <vs_nav_msgs/GoalReferenceStatus.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -97,6 +98,7 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
     odom_sub_ = nh.subscribe(odom_topic_, 50, &TargetTrackerNodelet::onOdom, this);
     image_sub_ = nh.subscribe("camera/image_raw", 2, &TargetTrackerNodelet::onImage, this);
     reference_sub_ = nh.subscribe("landmark/reference_image", 1, &TargetTrackerNodelet::onReference, this);
+    goal_status_sub_ = nh.subscribe("landmark/goal_status", 5, &TargetTrackerNodelet::onGoalStatus, this);
     NODELET_INFO("TargetTracker: estimation by %s from %s", method.c_str(), odom_topic_.c_str());
   }
 
@@ -126,8 +128,18 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
     if (manager_) manager_->setReference(reference_);
   }
 
+  /// a goal's reference accepted by the detector: a new poster, tracked afresh
+  void onGoalStatus(const vs_nav_msgs::GoalReferenceStatus::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!m->accepted || m->goal_id == goal_id_) return;
+    goal_id_ = m->goal_id;
+    manager_.reset();
+    NODELET_INFO("TargetTracker: goal %u: a new reference, tracking afresh", goal_id_);
+  }
+
   void onDetection(const vs_nav_msgs::Detection::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (m->goal_id != goal_id_) return;  // another goal's reference
     Quad region;
     std::optional<Vec2> size;
     const Detection d = fromMsg(*m, &region, &size);
@@ -218,7 +230,9 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
     }
     for (const auto& e : out.events) NODELET_WARN("TargetTracker: %s", e.c_str());
     std_msgs::Header h = m->header;
-    target_pub_.publish(toMsg(out, h));
+    auto target = toMsg(out, h);
+    target.goal_id = goal_id_;
+    target_pub_.publish(target);
     if (out.status != last_status_) {
       NODELET_INFO("TargetTracker: %s%s%s", toString(out.status), out.reason.empty() ? "" : ": ", out.reason.c_str());
       last_status_ = out.status;
@@ -237,7 +251,8 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   std::optional<Pose3> T_base_cam_;
   std::deque<nav_msgs::Odometry::ConstPtr> odom_;
   ros::Publisher target_pub_, overlay_pub_, request_pub_;
-  ros::Subscriber info_sub_, detection_sub_, odom_sub_, image_sub_, reference_sub_;
+  ros::Subscriber info_sub_, detection_sub_, odom_sub_, image_sub_, reference_sub_, goal_status_sub_;
+  std::uint32_t goal_id_ = 0;  ///< the goal whose poster is tracked (0: the launch's reference)
   cv::Mat reference_;
   std::mutex mutex_;
   Intrinsics K_;

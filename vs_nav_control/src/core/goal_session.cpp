@@ -1,0 +1,106 @@
+#include "vs_nav_control/goal_session.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace vs_nav_control {
+
+const char* toString(GoalOutcome o) {
+  switch (o) {
+    case GoalOutcome::kGoalReached: return "GOAL_REACHED";
+    case GoalOutcome::kFailed: return "FAILED";
+    case GoalOutcome::kPreempted: return "PREEMPTED";
+  }
+  return "?";
+}
+
+namespace {
+
+bool finite(const std::vector<double>& v) {
+  for (double x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+}  // namespace
+
+std::string validate(const GoalRequest& g) {
+  std::ostringstream os;
+  if (g.image_width < 64 || g.image_height < 48)
+    os << "the reference image is " << g.image_width << "x" << g.image_height << " px: too small (at least 64x48); ";
+  if (!(g.region.empty() || g.region.size() == 8) || !finite(g.region))
+    os << "region must be 8 finite numbers (u0 v0 .. u3 v3, px) or empty, got " << g.region.size() << "; ";
+  if (!(g.poster_size.empty() || (g.poster_size.size() == 2 && finite(g.poster_size) && g.poster_size[0] > 0 &&
+                                  g.poster_size[1] > 0)))
+    os << "poster_size must be [width, height] in m, both > 0, or empty; ";
+  if (!(g.position_tolerance >= 0 && g.position_tolerance <= 0.5)) os << "position_tolerance must be in [0, 0.5] m; ";
+  if (!(g.heading_tolerance >= 0 && g.heading_tolerance <= 0.5)) os << "heading_tolerance must be in [0, 0.5] rad; ";
+  return os.str();
+}
+
+NavigatorParams paramsForGoal(const NavigatorParams& defaults, const GoalRequest& g) {
+  NavigatorParams p = defaults;
+  if (g.position_tolerance > 0) p.positioning_params.position_tolerance = g.position_tolerance;
+  if (g.heading_tolerance > 0) p.positioning_params.heading_tolerance = g.heading_tolerance;
+  return p;
+}
+
+GoalSession::GoalSession(double reference_timeout) : timeout_(reference_timeout) {}
+
+std::uint32_t GoalSession::begin(double now, std::optional<GoalEnd>* preempted) {
+  if (state_ != State::kIdle) {
+    if (preempted) *preempted = GoalEnd{GoalOutcome::kPreempted, "preempted by a new goal"};
+    stop_owed_ = stop_owed_ || state_ == State::kActive;
+  }
+  pending_end_.reset();
+  state_ = State::kWaitingForReference;
+  sent_at_ = now;
+  return ++id_;
+}
+
+void GoalSession::startLaunchReference(double now) {
+  state_ = State::kActive;
+  active_since_ = now;
+}
+
+void GoalSession::onReferenceStatus(std::uint32_t id, bool accepted, const std::string& reason, double now) {
+  if (state_ != State::kWaitingForReference || id != id_) return;
+  if (accepted) {
+    state_ = State::kActive;
+    active_since_ = now;
+  } else {
+    state_ = State::kIdle;
+    pending_end_ = GoalEnd{GoalOutcome::kFailed, "the detector refused the reference: " + reason};
+  }
+}
+
+void GoalSession::cancel(const std::string& why) {
+  if (state_ == State::kIdle) return;
+  stop_owed_ = stop_owed_ || state_ == State::kActive;
+  state_ = State::kIdle;
+  pending_end_ = GoalEnd{GoalOutcome::kPreempted, why};
+}
+
+GoalSession::Cycle GoalSession::cycle(double now, std::optional<Behaviour> behaviour, const std::string& failure) {
+  Cycle c;
+  if (state_ == State::kWaitingForReference && now - sent_at_ > timeout_) {
+    state_ = State::kIdle;
+    std::ostringstream os;
+    os << "the detector did not answer on the reference within " << timeout_ << " s (is it running?)";
+    pending_end_ = GoalEnd{GoalOutcome::kFailed, os.str()};
+  }
+  if (state_ == State::kActive && behaviour &&
+      (*behaviour == Behaviour::kGoalReached || *behaviour == Behaviour::kFailed)) {
+    // the navigator's command this cycle was zero: its last
+    pending_end_ = GoalEnd{*behaviour == Behaviour::kGoalReached ? GoalOutcome::kGoalReached : GoalOutcome::kFailed,
+                           *behaviour == Behaviour::kGoalReached ? "goal reached" : failure};
+    state_ = State::kIdle;
+  }
+  c.ended = pending_end_;
+  pending_end_.reset();
+  c.publish_stop = stop_owed_;
+  stop_owed_ = false;
+  return c;
+}
+
+}  // namespace vs_nav_control
