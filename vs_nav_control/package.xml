@@ -21,6 +21,7 @@
   <depend>visualization_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
+  <depend>tf2_eigen</depend>
   <depend>actionlib</depend>
   <depend>vs_nav_msgs</depend>
   <depend>vs_nav_obstacles</depend>

@@ -22,6 +22,7 @@ catkin_package(
 # ---- ROS-free core -------------------------------------------------------------------
 set(CORE_SOURCES
   src/core/scan.cpp
+  src/core/laser_mounting.cpp
   src/core/segmentation.cpp
   src/core/chains.cpp
   src/core/bspline.cpp
@@ -64,6 +65,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_obstacles_core
     test/main.cpp
     test/test_scan.cpp
+    test/test_laser_mounting.cpp
     test/test_chains.cpp
     test/test_bspline.cpp
     test/test_collision.cpp

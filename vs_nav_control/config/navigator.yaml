@@ -6,7 +6,10 @@ reference_timeout: 15.0     # [s] a goal fails when the detector has not answere
 odom_topic: odom            # odometry: odom (wheel) or vo/odom (visual)
 odom_frame: odom            # frame of the markers
 robot_radius: 0.25          # [m]
+base_frame: base_link       # the robot's frame: tf from it to the camera's frame gives the mounting
 camera:                     # the camera's optical centre in base_link (optical axis along x)
+  from_tf: true             # the mounting from tf (base_frame -> the camera_info's frame); false: t_x, t_y, height below
+  max_misalignment: 0.035   # [rad] the optical axis may be this far off straight ahead and level (beyond: refused)
   t_x: 0.0                  # [m] ahead of the wheel axis
   t_y: 0.0                  # [m] to the left
   height: 0.9               # [m]

@@ -105,6 +105,7 @@
       <arg name="odom_topic" value="odom"/>
     </include>
     <param name="navigator/odom_frame" value="$(arg odom_frame)"/>
+    <param name="navigator/base_frame" value="$(arg base_frame)"/>
     <param name="navigator/wait_for_goal" value="$(arg wait_for_goal)"/>
     <!-- last: the user's overrides win over every default above -->
     <rosparam if="$(eval config != '')" command="load" file="$(arg config)"/>

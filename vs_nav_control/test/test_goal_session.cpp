@@ -90,6 +90,15 @@ TEST(GoalSession, CancelAndPreemptionStopTheRobotAtOnce) {
   EXPECT_FALSE(s.active());
   s.onReferenceStatus(id2, true, "", 2.2);
   EXPECT_TRUE(s.active());
+  // a goal that cannot go on fails with the reason, the robot stopped
+  const auto id3 = s.begin(3.0);
+  s.onReferenceStatus(id3, true, "", 3.1);
+  s.fail("the camera's mounting is unknown");
+  c = s.cycle(3.2);
+  ASSERT_TRUE(c.ended);
+  EXPECT_EQ(c.ended->outcome, GoalOutcome::kFailed);
+  EXPECT_EQ(c.ended->reason, "the camera's mounting is unknown");
+  EXPECT_TRUE(c.publish_stop);
   // cancelling while idle does nothing
   GoalSession idle;
   idle.cancel("x");

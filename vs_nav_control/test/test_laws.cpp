@@ -385,3 +385,34 @@ TEST(Validation, BadParametersAreNamed) {
   parsePositioning("polar", &ok);
   EXPECT_FALSE(ok);
 }
+
+TEST(RobotModel, TheCameraMountingComesFromItsPoseAndOnlyAForwardLevelOneIsTaken) {
+  // the optical frame as the simulator's tf gives it (base_link -> camera_link -> camera_optical)
+  Eigen::Matrix3d R;
+  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  std::string why;
+  const auto m = cameraMountFromPose(R, Eigen::Vector3d(0.15, -0.02, 0.55), 0.035, &why);
+  ASSERT_TRUE(m) << why;
+  EXPECT_DOUBLE_EQ(m->t_x, 0.15);
+  EXPECT_DOUBLE_EQ(m->t_y, -0.02);
+  EXPECT_DOUBLE_EQ(m->height, 0.55);
+  // a pose that agrees: cameraPose with that mounting gives the same rotation
+  EXPECT_LT((cameraPose(Pose2D{}, *m).linear() - R).norm(), 1e-12);
+  // within the tolerance: a degree of pitch
+  const Eigen::Matrix3d pitch1 = Eigen::AngleAxisd(1.0 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix() * R;
+  EXPECT_TRUE(cameraMountFromPose(pitch1, Eigen::Vector3d(0, 0, 0.9), 0.035, &why));
+  // refused with the angle: pitched 10 deg down, looking sideways, the body frame given for
+  // the optical one (z up), a camera upside down
+  const std::vector<Eigen::Matrix3d> bad{
+      Eigen::AngleAxisd(10.0 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix() * R,
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R, Eigen::Matrix3d::Identity(),
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix() * R};
+  for (const auto& B : bad) {
+    why.clear();
+    EXPECT_FALSE(cameraMountFromPose(B, Eigen::Vector3d(0, 0, 0.9), 0.035, &why));
+    EXPECT_NE(why.find("deg off"), std::string::npos) << why;
+  }
+  Eigen::Matrix3d nan = R;
+  nan(0, 0) = std::nan("");
+  EXPECT_FALSE(cameraMountFromPose(nan, Eigen::Vector3d(0, 0, 0.9), 0.035, &why));
+}

@@ -70,3 +70,4 @@ laser:
   y: 0.0
   z: 0.3
   yaw: 0.0
+  upside_down: false        # mounted upside down (roll pi): the scan as such a laser gives it, the roll in tf

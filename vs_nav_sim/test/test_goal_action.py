@@ -63,9 +63,11 @@ class GoalAction(unittest.TestCase):
         while not rospy.is_shutdown() and rospy.get_time() - t < s:
             rospy.sleep(0.05)
 
-    def commands(self, after=-1.0):
+    def commands(self, since=-1.0):
+        """The commands received at `since` or later (sim time: one /clock tick can hold both
+        a request and its answer)."""
         with self.lock:
-            return [(t, m) for t, m in self.cmds if t > after]
+            return [(t, m) for t, m in self.cmds if t >= since]
 
     def wait_driving(self, timeout=60.0):
         t = rospy.get_time()
@@ -108,7 +110,9 @@ class GoalAction(unittest.TestCase):
         self.wait(3.0)
         after = self.commands(t_cancel)
         zeros = [t for t, m in after if m.linear.x == 0.0 and m.angular.z == 0.0]
-        self.assertTrue(zeros, "no zero command after the cancel")
+        around = [("%+.3f" % (t - t_cancel), round(m.linear.x, 3), round(m.angular.z, 3))
+                  for t, m in self.commands(t_cancel - 0.5)][:20]
+        self.assertTrue(zeros, "no zero command after the cancel; commands from 0.5 s before it: %s" % around)
         self.assertLessEqual(zeros[0] - t_cancel, 0.2, "the stop came %.3f s after the cancel" % (zeros[0] - t_cancel))
         moving = [t for t, m in after if t < zeros[0] and abs(m.linear.x) > 0.0]
         late = [t for t, _ in after if t > zeros[0] + 0.1]

@@ -54,6 +54,8 @@ class GoalSession {
   void onReferenceStatus(std::uint32_t id, bool accepted, const std::string& reason, double now);
   /// The goal is cancelled (or preempted without a new one): it ends PREEMPTED.
   void cancel(const std::string& why);
+  /// The goal cannot go on (a prerequisite is missing): it ends FAILED with `why`.
+  void fail(const std::string& why);
 
   /// The navigator runs (is updated, its command published) only while this holds.
   bool active() const { return state_ == State::kActive; }

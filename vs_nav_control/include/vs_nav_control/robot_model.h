@@ -3,6 +3,9 @@
 // No ROS.
 #pragma once
 
+#include <optional>
+#include <string>
+
 #include <Eigen/Geometry>
 
 #include "vs_nav_control/types.h"
@@ -20,6 +23,11 @@ struct CameraMount {
 /// (3.2): v_c = J [v w]ᵀ with J = [0 0 1 0 0 0; -t_x 0 -t_y 0 -1 0]ᵀ, the camera screw in
 /// the optical frame (z forward, x right, y down).
 Eigen::Matrix<double, 6, 2> robotJacobian(const CameraMount& m);
+
+/// The mounting from the optical frame's pose in base_link (tf: rotation `R`, translation
+/// `t`): the optical axis must look straight ahead and level, the image's x to the right
+/// (the model of (3.2)), within `max_angle` rad; else nullopt and `why` says by how much.
+std::optional<CameraMount> cameraMountFromPose(const Mat3& R, const Vec3& t, double max_angle, std::string* why);
 
 /// The optical frame's pose in the world for a robot at `robot` (world z up).
 Eigen::Isometry3d cameraPose(const Pose2D& robot, const CameraMount& m);

@@ -81,6 +81,13 @@ void GoalSession::cancel(const std::string& why) {
   pending_end_ = GoalEnd{GoalOutcome::kPreempted, why};
 }
 
+void GoalSession::fail(const std::string& why) {
+  if (state_ == State::kIdle) return;
+  stop_owed_ = stop_owed_ || state_ == State::kActive;
+  state_ = State::kIdle;
+  pending_end_ = GoalEnd{GoalOutcome::kFailed, why};
+}
+
 GoalSession::Cycle GoalSession::cycle(double now, std::optional<Behaviour> behaviour, const std::string& failure) {
   Cycle c;
   if (state_ == State::kWaitingForReference && now - sent_at_ > timeout_) {

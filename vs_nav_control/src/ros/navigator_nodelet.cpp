@@ -17,6 +17,9 @@
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <std_msgs/Empty.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 #include <vs_nav_msgs/GoalReference.h>
 #include <vs_nav_msgs/GoalReferenceStatus.h>
 #include <vs_nav_msgs/NavigateToReferenceAction.h>
@@ -70,6 +73,9 @@ class NavigatorNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     NavigatorParams p;
     ParamReader r(pnh);
+    r.flag("camera/from_tf", camera_from_tf_);
+    r.num("camera/max_misalignment", camera_max_misalignment_);
+    base_frame_ = r.text("base_frame", "base_link");
     r.num("camera/t_x", p.mount.t_x);
     r.num("camera/t_y", p.mount.t_y);
     r.num("camera/height", p.mount.height);
@@ -188,6 +194,8 @@ class NavigatorNodelet : public nodelet::Nodelet {
     std::string errors = r.errors();
     if (!(rate_ >= 1 && rate_ <= 200)) errors += "~rate must be in 1..200 Hz; ";
     if (!(reference_timeout > 0 && reference_timeout <= 120)) errors += "~reference_timeout must be in (0, 120] s; ";
+    if (!(camera_max_misalignment_ >= 0 && camera_max_misalignment_ <= 0.3))
+      errors += "~camera/max_misalignment must be in [0, 0.3] rad; ";
     if (errors.empty()) errors = validate(p);
     if (!errors.empty()) {
       NODELET_FATAL("Navigator: bad parameters, not started (the robot will not move): %s", errors.c_str());
@@ -213,11 +221,16 @@ class NavigatorNodelet : public nodelet::Nodelet {
     server_->registerGoalCallback([this] { goal_arrived_ = true; });
     server_->registerPreemptCallback([this] { preempt_arrived_ = true; });
     server_->start();
+    if (camera_from_tf_) {
+      tf_ = std::make_unique<tf2_ros::Buffer>();
+      tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh);
+    }
     if (!wait_for_goal_) {
       // the launch's reference (the detector's ~reference_image or the simulator's): at once
-      navigator_ = std::make_unique<Navigator>(params_);
+      // (the navigator itself once the camera's mounting is known)
       session_.startLaunchReference(ros::Time::now().toSec());
       goal_started_ = ros::Time::now().toSec();
+      makeNavigator(params_);
     }
     timer_ = nh.createTimer(ros::Duration(1.0 / rate_), &NavigatorNodelet::onTimer, this);
     NODELET_INFO("Navigator: %s, positioning %s below %.1f m, avoidance %s/%s d0 %.2f d+ %.2f, %.0f Hz; %s",
@@ -256,8 +269,40 @@ class NavigatorNodelet : public nodelet::Nodelet {
     }
     if (navigator_) refused(navigator_->onObstacles(o));
   }
+  /// A navigator for `p` with the camera's mounting (tf's when camera/from_tf); false while
+  /// that mounting is unknown.
+  bool makeNavigator(const NavigatorParams& p) {
+    NavigatorParams q = p;
+    if (camera_from_tf_) {
+      if (!mount_) return false;
+      q.mount = *mount_;
+    }
+    navigator_ = std::make_unique<Navigator>(q);
+    if (half_fov_ > 0) navigator_->setHalfFov(half_fov_);
+    return true;
+  }
+
+  /// The camera's mounting from tf: base_frame -> the camera_info's frame (once).
+  void lookupMount(const std::string& camera_frame) {
+    if (!camera_from_tf_ || mount_ || camera_frame.empty()) return;
+    std::string why;
+    try {
+      const auto T = tf_->lookupTransform(base_frame_, camera_frame, ros::Time(0));
+      const Eigen::Isometry3d X = tf2::transformToEigen(T);
+      mount_ = cameraMountFromPose(X.linear(), X.translation(), camera_max_misalignment_, &why);
+    } catch (const tf2::TransformException& e) {
+      why = std::string("no tf from '") + base_frame_ + "' to the camera's frame '" + camera_frame + "' (" + e.what() + ")";
+    }
+    if (mount_)
+      NODELET_INFO("Navigator: camera mounting from tf (%s -> %s): %.3f m ahead, %.3f m left, %.3f m up",
+                   base_frame_.c_str(), camera_frame.c_str(), mount_->t_x, mount_->t_y, mount_->height);
+    else
+      mount_problem_ = why;
+  }
+
   void onInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
+    lookupMount(m->header.frame_id);
     const double fx = m->K[0], cx = m->K[2];
     if (!(fx > 0) || m->width == 0) return;
     const double half = std::atan(std::min(cx, m->width - 1.0 - cx) / fx);
@@ -333,16 +378,18 @@ class NavigatorNodelet : public nodelet::Nodelet {
     session_.onReferenceStatus(m->goal_id, m->accepted, m->reason, now);
     if (was_waiting && session_.active()) {
       try {
-        navigator_ = std::make_unique<Navigator>(goal_params_);
+        if (!makeNavigator(goal_params_))
+          session_.fail("the camera's mounting is unknown: " +
+                        (mount_problem_.empty() ? std::string("no camera_info with a frame yet") : mount_problem_));
       } catch (const std::invalid_argument& e) {
-        session_.cancel(e.what());
+        session_.fail(e.what());
       }
-      if (navigator_ && half_fov_ > 0) navigator_->setHalfFov(half_fov_);
       goal_started_ = now;
       last_goal_pose_.reset();
       last_state_.reset();
       last_transition_.clear();
-      NODELET_INFO("Navigator: goal %u: the detector has the reference (%u features): driving", m->goal_id, m->features);
+      if (navigator_)
+        NODELET_INFO("Navigator: goal %u: the detector has the reference (%u features): driving", m->goal_id, m->features);
     }
     step(ros::Time::now(), std::nullopt);
   }
@@ -407,6 +454,9 @@ class NavigatorNodelet : public nodelet::Nodelet {
   void cycle(const ros::Time& now, double image_latency) {
     last_cycle_ = now;
     actionEvents();
+    if (session_.active() && !navigator_ && session_.goalId() == 0 && !makeNavigator(params_))
+      NODELET_WARN_THROTTLE(5.0, "Navigator: waiting for the camera's mounting: %s",
+                            mount_problem_.empty() ? "no camera_info with a frame yet" : mount_problem_.c_str());
     if (!session_.active() || !navigator_) {
       // idle (no goal, or its reference not yet with the detector): no cmd_vel at all
       step(now, std::nullopt);
@@ -452,6 +502,13 @@ class NavigatorNodelet : public nodelet::Nodelet {
   std::unique_ptr<Navigator> navigator_;  ///< the running goal's (none while idle)
   std::unique_ptr<Server> server_;
   std::atomic<bool> goal_arrived_{false}, preempt_arrived_{false};
+  bool camera_from_tf_ = true;
+  double camera_max_misalignment_ = 0.035;
+  std::string base_frame_ = "base_link";
+  std::optional<CameraMount> mount_;  ///< from tf (camera/from_tf), once known
+  std::string mount_problem_;         ///< why it is not known
+  std::unique_ptr<tf2_ros::Buffer> tf_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   double half_fov_ = -1.0;                ///< rad, from camera_info (-1: not yet)
   std::uint8_t target_status_ = vs_nav_msgs::Target::LOST;
   ros::Time last_detection_, last_feedback_;

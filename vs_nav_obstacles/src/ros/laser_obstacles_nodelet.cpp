@@ -66,22 +66,19 @@ class LaserObstaclesNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     std_msgs::Header header = scan->header;
     header.frame_id = base_frame_;
-    Pose2D laser;
-    if (!laserPose(*scan, laser)) {
-      publishEmpty(header, "scan in frame '" + scan->header.frame_id + "' with no transform to '" + base_frame_ + "'");
+    LaserMounting mount;
+    std::string why;
+    if (!mount_.lookup(*tf_, base_frame_, *scan, tf_timeout_, mount, &why)) {
+      publishEmpty(header, "scan in frame '" + scan->header.frame_id + "': " + why);
       return;
     }
-    const Extraction ex = extractor_->extract(toScanInput(*scan), laser);
+    const Extraction ex = extractor_->extract(upright(toScanInput(*scan), mount), mount.pose);
     if (ex.status != ScanStatus::kOk) {
       publishEmpty(header, statusText(ex.status, ex.message));
       return;
     }
     obstacles_pub_.publish(toMsg(ex, header, style_.curve_samples));
     if (markers_pub_.getNumSubscribers() > 0) markers_pub_.publish(toMarkers(ex, header, style_));
-  }
-
-  bool laserPose(const sensor_msgs::LaserScan& scan, Pose2D& out) {
-    return mount_.lookup(*tf_, base_frame_, scan, tf_timeout_, out);
   }
 
   void publishEmpty(const std_msgs::Header& header, const std::string& why) {

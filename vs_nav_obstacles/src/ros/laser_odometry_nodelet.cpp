@@ -132,7 +132,7 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
     const auto scan = pending_;
     pending_.reset();
     std::string why;
-    const ScanInput in = toScanInput(*scan);
+    ScanInput in = toScanInput(*scan);
     if (validateScan(in, &why) != ScanStatus::kOk) {
       NODELET_WARN_THROTTLE(2.0, "LaserOdometry: scan refused: %s", why.c_str());
       scan_matched_ = false;  // the heading is no longer the scans'
@@ -143,13 +143,14 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
       scan_matched_ = false;  // the heading is no longer the scans'
       return;
     }
-    Pose2D laser;
-    if (!mount_.lookup(*tf_, base_frame_, *scan, tf_timeout_, laser)) {
-      NODELET_WARN_THROTTLE(2.0, "LaserOdometry: no transform from '%s' to '%s': scan dropped", scan->header.frame_id.c_str(),
-                            base_frame_.c_str());
+    LaserMounting mount;
+    if (!mount_.lookup(*tf_, base_frame_, *scan, tf_timeout_, mount, &why)) {
+      NODELET_WARN_THROTTLE(2.0, "LaserOdometry: scan dropped: %s", why.c_str());
       scan_matched_ = false;  // the heading is no longer the scans'
       return;
     }
+    in = upright(in, mount);
+    const Pose2D laser = mount.pose;
     if (!odometry_) {
       try {
         odometry_.emplace(params_, laser);

@@ -11,6 +11,9 @@
 #include <tf2/utils.h>
 #include <tf2_ros/buffer.h>
 
+#include <Eigen/Geometry>
+
+#include "vs_nav_obstacles/laser_mounting.h"
 #include "vs_nav_obstacles/types.h"
 
 namespace vs_nav_obstacles {
@@ -41,34 +44,42 @@ class ParamReader {
   std::ostringstream err_;
 };
 
-/// The laser's pose in the base frame (static: looked up once per scan frame and cached).
+/// The laser's mounting in the base frame from tf (static: looked up once per scan frame and
+/// cached): its full 3-D rotation (an upside-down laser turned back, a tilted one refused).
 class LaserMount {
  public:
+  /// false: no transform (`why` says so) or a mounting vs_nav cannot use (`out.error`)
   bool lookup(tf2_ros::Buffer& tf, const std::string& base_frame, const sensor_msgs::LaserScan& scan, double timeout,
-              Pose2D& out) {
+              LaserMounting& out, std::string* why = nullptr) {
     if (scan.header.frame_id == base_frame) {
-      out = Pose2D{};
+      out = laserMounting(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
       return true;
     }
     if (scan.header.frame_id == frame_ && base_frame == base_) {
-      out = pose_;
-      return true;
+      out = mounting_;
+      if (!out.ok && why) *why = out.error;
+      return out.ok;
     }
     try {
       const auto T = tf.lookupTransform(base_frame, scan.header.frame_id, ros::Time(0), ros::Duration(timeout));
-      pose_ = Pose2D{T.transform.translation.x, T.transform.translation.y, tf2::getYaw(T.transform.rotation)};
+      const auto& q = T.transform.rotation;
+      const Eigen::Matrix3d R = Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized().toRotationMatrix();
+      const auto& p = T.transform.translation;
+      mounting_ = laserMounting(R, Eigen::Vector3d(p.x, p.y, p.z));
       frame_ = scan.header.frame_id;
       base_ = base_frame;
-      out = pose_;
-      return true;
+      out = mounting_;
+      if (!out.ok && why) *why = out.error;
+      return out.ok;
     } catch (const tf2::TransformException&) {
+      if (why) *why = "no transform from '" + scan.header.frame_id + "' to '" + base_frame + "'";
       return false;
     }
   }
 
  private:
   std::string frame_, base_;
-  Pose2D pose_;
+  LaserMounting mounting_;
 };
 
 }  // namespace vs_nav_obstacles

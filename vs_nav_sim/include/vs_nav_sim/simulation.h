@@ -45,6 +45,10 @@ struct LaserSensor {
   bool enabled = true;
   double rate = 10.0;  ///< Hz
   LaserModel model;
+  /// the laser mounted upside down (roll π, as on a ceiling-less robot's underside): the scan
+  /// is published as such a laser measures it (beams clockwise seen from above) and the tf
+  /// base_link → laser carries the roll
+  bool upside_down = false;
 };
 
 struct SimConfig {

@@ -1,6 +1,7 @@
 // ROS node around vs_nav_sim::Simulation: reads parameters, publishes the sensors, /clock,
 // odometry, tf and ground truth, takes /cmd_vel, offers reset / set_pose / render_camera.
 // All maths lives in the core library; this file only converts and schedules.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -123,6 +124,7 @@ SimConfig readConfig(Params& p) {
   L.range_noise = p.getD("laser/range_noise", L.range_noise);
   L.outlier_rate = p.getD("laser/outlier_rate", L.outlier_rate);
   readMount(p, "laser", L.mount);
+  c.laser.upside_down = p.get<bool>("laser/upside_down", c.laser.upside_down);
   return c;
 }
 
@@ -295,11 +297,17 @@ class SimulatorNode : public SensorSink {
     s.angle_min = static_cast<float>(L.angle_min);
     s.angle_increment = static_cast<float>(L.angle_increment);
     s.angle_max = static_cast<float>(L.angleMax());
+    s.ranges = ranges;
+    if (sim_.config().laser.upside_down) {
+      // its beam at φ looks along −φ of the upright laser: the same ranges in reverse order
+      s.angle_min = static_cast<float>(-L.angleMax());
+      s.angle_max = static_cast<float>(-L.angle_min);
+      std::reverse(s.ranges.begin(), s.ranges.end());
+    }
     s.time_increment = 0.0f;  // the whole scan is taken at its stamp
     s.scan_time = static_cast<float>(1.0 / sim_.config().laser.rate);
     s.range_min = static_cast<float>(L.range_min);
     s.range_max = static_cast<float>(L.range_max);
-    s.ranges = ranges;
     scan_pub_.publish(s);
   }
 
@@ -454,7 +462,9 @@ class SimulatorNode : public SensorSink {
     const ros::Time t0 = stamp(0);
     st.push_back(transform(t0, "base_link", "camera_link", mountTransform(c.camera.mount)));
     st.push_back(transform(t0, "camera_link", "camera_optical", bodyToOptical()));
-    st.push_back(transform(t0, "base_link", "laser", mountTransform(c.laser.model.mount)));
+    Eigen::Isometry3d laser = mountTransform(c.laser.model.mount);
+    if (c.laser.upside_down) laser.rotate(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+    st.push_back(transform(t0, "base_link", "laser", laser));
     st.push_back(transform(t0, "base_link", "stereo_left_optical", mountTransform(c.stereo.mount) * bodyToOptical()));
     Eigen::Isometry3d right = Eigen::Isometry3d::Identity();
     right.translation().x() = c.stereo.baseline;
