@@ -201,7 +201,14 @@ class NavigatorNodelet : public nodelet::Nodelet {
       NODELET_FATAL("Navigator: bad parameters, not started (the robot will not move): %s", errors.c_str());
       return;
     }
+    // everything the callbacks use exists before the first subscription: the manager's
+    // threads may call them while onInit still runs
+    std::lock_guard<std::mutex> lock(mutex_);
     params_ = p;
+    if (camera_from_tf_) {
+      tf_ = std::make_unique<tf2_ros::Buffer>();
+      tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh);
+    }
     style_.d0 = ap.d0;
     style_.d_plus = ap.d_plus;
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
@@ -221,10 +228,6 @@ class NavigatorNodelet : public nodelet::Nodelet {
     server_->registerGoalCallback([this] { goal_arrived_ = true; });
     server_->registerPreemptCallback([this] { preempt_arrived_ = true; });
     server_->start();
-    if (camera_from_tf_) {
-      tf_ = std::make_unique<tf2_ros::Buffer>();
-      tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh);
-    }
     if (!wait_for_goal_) {
       // the launch's reference (the detector's ~reference_image or the simulator's): at once
       // (the navigator itself once the camera's mounting is known)
@@ -284,7 +287,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
 
   /// The camera's mounting from tf: base_frame -> the camera_info's frame (once).
   void lookupMount(const std::string& camera_frame) {
-    if (!camera_from_tf_ || mount_ || camera_frame.empty()) return;
+    if (!camera_from_tf_ || !tf_ || mount_ || camera_frame.empty()) return;
     std::string why;
     try {
       const auto T = tf_->lookupTransform(base_frame_, camera_frame, ros::Time(0));
