@@ -154,17 +154,22 @@ class GoalAction(unittest.TestCase):
         self.assertEqual(doc["poster_size"], [0.558, 0.735])
         self.assertTrue(set_pose(Pose2D(1.0, -0.6, 0.25)).success)
         self.wait(1.0)
-        p = subprocess.run(["rosrun", "vs_nav_control", "send_goal", "--reference", out, "--quiet"],
-                           capture_output=True, text=True, timeout=200)
-        self.assertEqual(p.returncode, 0, "send_goal:\n%s%s" % (p.stdout, p.stderr))
-        self.assertIn("GOAL_REACHED", p.stdout)
+        # the captured folder as send_goal reads it (send_goal itself is robot_bringup's client)
+        g = NavigateToReferenceGoal()
+        g.reference = CvBridge().cv2_to_imgmsg(cv2.imread(os.path.join(out, doc["image"]), cv2.IMREAD_COLOR), "bgr8")
+        g.region = [float(v) for v in doc["region"]]
+        g.poster_size = [float(v) for v in doc["poster_size"]]
+        a.send_goal(g)
+        self.assertTrue(a.wait_for_result(rospy.Duration(200)), "the captured goal did not end")
+        r = a.get_result()
+        self.assertEqual(r.outcome, R.GOAL_REACHED, r.reason)
         self.wait(0.5)
         x, y, th = self.truth
         err = math.hypot(x - place[0], y - place[1])
         dth = abs(math.degrees(math.atan2(math.sin(th - place[2]), math.cos(th - place[2]))))
-        rospy.loginfo("captured place reached: %.3f m, %.2f deg by the truth\n%s", err, dth, p.stdout)
-        self.assertLess(err, 0.05, p.stdout)
-        self.assertLess(dth, 2.0, p.stdout)
+        rospy.loginfo("captured place reached: %.3f m, %.2f deg by the truth (%s)", err, dth, r.reason)
+        self.assertLess(err, 0.05)
+        self.assertLess(dth, 2.0)
 
 
 if __name__ == "__main__":
