@@ -25,6 +25,7 @@ catkin_package(
 # ---- ROS-free core -------------------------------------------------------------------
 add_library(vs_nav_perception_core
   src/core/camera.cpp
+  src/core/rectifier.cpp
   src/core/homography.cpp
   src/core/detector.cpp
   src/core/tracker.cpp
@@ -95,6 +96,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_estimation.cpp
     test/test_target.cpp
     test/test_poster_size.cpp
+    test/test_rectifier.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_compile_definitions(test_perception_core PRIVATE
     VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds"
@@ -110,6 +112,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_stereo_odometry vs_nav_stereo_odometry_core ${catkin_LIBRARIES})
 
   add_rostest(test/perception_sim.test)
+  add_rostest(test/detector_inputs.test)
   add_rostest(test/stereo_odometry.test DEPENDENCIES vs_nav_stereo_odometry_nodelet stereo_odometry_offline)
   add_rostest(test/stereo_pair_offset.test DEPENDENCIES vs_nav_stereo_odometry_nodelet)
 endif()

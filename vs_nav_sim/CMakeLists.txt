@@ -12,7 +12,7 @@ find_package(catkin REQUIRED COMPONENTS
   roscpp rosgraph_msgs std_msgs std_srvs sensor_msgs nav_msgs geometry_msgs
   tf2 tf2_ros tf2_msgs visualization_msgs vs_nav_msgs)
 find_package(Eigen3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
 find_package(Bullet REQUIRED)
 find_package(mrpt-opengl REQUIRED)
@@ -31,6 +31,7 @@ add_library(vs_nav_sim_core
   src/core/scenario.cpp
   src/core/geometry.cpp
   src/core/camera.cpp
+  src/core/lens_distortion.cpp
   src/core/unicycle.cpp
   src/core/odometry.cpp
   src/core/physics.cpp
@@ -67,6 +68,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_unicycle.cpp
     test/test_laser.cpp
     test/test_camera.cpp
+    test/test_lens_distortion.cpp
     test/test_odometry.cpp
     test/test_simulation.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)

@@ -17,6 +17,10 @@
   <arg name="scan" default="scan"/>                          <!-- sensor_msgs/LaserScan -->
   <arg name="odom" default="odom"/>                          <!-- nav_msgs/Odometry, the base's wheel odometry -->
   <arg name="cmd_vel" default="cmd_vel"/>                    <!-- geometry_msgs/Twist, to the base -->
+  <!-- camera_rectified:=true when camera_image is image_rect (image_proc upstream): its
+       camera_info's P is used as it comes; false: a raw image, its distortion (camera_info D)
+       undone by the detector and the tracker -->
+  <arg name="camera_rectified" default="false"/>
   <arg name="stereo_left_image" default="stereo/left/image_raw"/>
   <arg name="stereo_left_info" default="stereo/left/camera_info"/>
   <arg name="stereo_right_image" default="stereo/right/image_raw"/>
@@ -80,6 +84,8 @@
     <rosparam param="landmark_detector/region" subst_value="true">$(arg region)</rosparam>
     <param name="target_tracker/estimation/method" value="$(arg estimation)"/>
     <param name="target_tracker/base_frame" value="$(arg base_frame)"/>
+    <param name="landmark_detector/camera_rectified" value="$(arg camera_rectified)"/>
+    <param name="target_tracker/camera_rectified" value="$(arg camera_rectified)"/>
     <include if="$(arg stereo)" file="$(find vs_nav_perception)/launch/stereo_odometry.launch">
       <arg name="manager" value="$(arg manager)"/>
       <arg name="start_manager" value="false"/>

@@ -2,6 +2,7 @@
 odom_topic: odom                # odometry for the estimation: odom (wheel) or vo/odom (visual)
 base_frame: base_link
 max_odom_age: 0.2               # [s] odometry farther from an image's stamp is not used
+camera_rectified: false         # the camera topic is image_rect (image_proc): P used as it comes; false: a raw image with distortion is undistorted (maps computed once)
 frame_buffer: 2.0               # [s] of frames kept to catch up after a detection
 redetect_margin: 20.0           # [px] the estimated poster is "in view" this far inside the image
 blind_detection_period: 1.0     # [s] between detections while the estimate says out of view or behind (else: every frame while not tracking)

@@ -37,6 +37,7 @@ camera:
   z: 0.9                    # [m]
   yaw: 0.0                  # [rad]; pitch and roll are zero by construction
   noise_stddev: 0.0         # [grey levels] Gaussian pixel noise
+  distortion: [0.0, 0.0, 0.0, 0.0, 0.0]  # [-] plumb_bob k1 k2 p1 p2 k3 applied to the image and in camera_info (zeros: a pinhole)
 
 stereo:
   enabled: true

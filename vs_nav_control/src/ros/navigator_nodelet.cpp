@@ -306,7 +306,9 @@ class NavigatorNodelet : public nodelet::Nodelet {
   void onInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     lookupMount(m->header.frame_id);
-    const double fx = m->K[0], cx = m->K[2];
+    // the perception's rectified view: P's (K's when P is not given)
+    const bool from_P = m->P[0] > 0;
+    const double fx = from_P ? m->P[0] : m->K[0], cx = from_P ? m->P[2] : m->K[2];
     if (!(fx > 0) || m->width == 0) return;
     const double half = std::atan(std::min(cx, m->width - 1.0 - cx) / fx);
     if (half > 0 && half < M_PI / 2) {

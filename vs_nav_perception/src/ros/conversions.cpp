@@ -1,5 +1,6 @@
 #include "conversions.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -20,15 +21,16 @@ sensor_msgs::Image toImageMsg(const cv::Mat& image, const std_msgs::Header& h) {
   return img;
 }
 
-Intrinsics toIntrinsics(const sensor_msgs::CameraInfo& ci) {
-  Intrinsics K;
-  K.fx = ci.K[0];
-  K.fy = ci.K[4];
-  K.cx = ci.K[2];
-  K.cy = ci.K[5];
-  K.width = static_cast<int>(ci.width);
-  K.height = static_cast<int>(ci.height);
-  return K;
+CameraCalibration toCalibration(const sensor_msgs::CameraInfo& ci) {
+  CameraCalibration c;
+  c.width = static_cast<int>(ci.width);
+  c.height = static_cast<int>(ci.height);
+  c.distortion_model = ci.distortion_model;
+  c.D = ci.D;
+  std::copy(ci.K.begin(), ci.K.end(), c.K.begin());
+  std::copy(ci.R.begin(), ci.R.end(), c.R.begin());
+  std::copy(ci.P.begin(), ci.P.end(), c.P.begin());
+  return c;
 }
 
 cv::Mat toMat(const sensor_msgs::Image& img, std::string* why) {

@@ -12,11 +12,12 @@
 #include <vs_nav_msgs/Target.h>
 
 #include "vs_nav_perception/detector.h"
+#include "vs_nav_perception/rectifier.h"
 #include "vs_nav_perception/target.h"
 
 namespace vs_nav_perception {
 
-Intrinsics toIntrinsics(const sensor_msgs::CameraInfo& ci);
+CameraCalibration toCalibration(const sensor_msgs::CameraInfo& ci);
 
 /// An 8-bit grey (mono8) or BGR (rgb8, bgr8) copy of the image; empty with `why` for any
 /// other encoding or a malformed message.

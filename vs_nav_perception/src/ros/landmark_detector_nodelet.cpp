@@ -75,12 +75,17 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     params_.min_inliers = p.integer("min_inliers", params_.min_inliers);
     params_.min_area = p.num("min_area", params_.min_area);
     continuous_ = p.flag("continuous", false);
+    camera_rectified_ = p.flag("camera_rectified", false);
     std::string errors = p.errors() + validate(params_);
+    ros::NodeHandle& nh = getNodeHandle();
     if (!errors.empty()) {
       NODELET_FATAL("LandmarkDetector: bad parameters, not started: %s", errors.c_str());
+      // every goal is answered with why, so that it fails at once instead of searching
+      start_problem_ = "the landmark detector did not start (bad parameters: " + errors + ")";
+      goal_status_pub_ = nh.advertise<vs_nav_msgs::GoalReferenceStatus>("landmark/goal_status", 5, true);
+      goal_sub_ = nh.subscribe("landmark/goal", 2, &LandmarkDetectorNodelet::onGoal, this);
       return;
     }
-    ros::NodeHandle& nh = getNodeHandle();
     pub_ = nh.advertise<vs_nav_msgs::Detection>("detection", 5);
     reference_pub_ = nh.advertise<sensor_msgs::Image>("landmark/reference_image", 1, true);
     info_sub_ = nh.subscribe("camera/camera_info", 1, &LandmarkDetectorNodelet::onInfo, this);
@@ -94,6 +99,16 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     worker_ = std::thread([this] { run(); });
   }
 
+  void refuse(std::uint32_t goal_id, const std::string& reason) {
+    vs_nav_msgs::GoalReferenceStatus st;
+    st.header.stamp = ros::Time::now();
+    st.goal_id = goal_id;
+    st.accepted = false;
+    st.reason = reason;
+    NODELET_ERROR("LandmarkDetector: goal %u refused: %s", goal_id, reason.c_str());
+    goal_status_pub_.publish(st);
+  }
+
   /// The reference of a goal (worker thread): the detector rebuilt on it, or the reason not.
   void useGoal(const vs_nav_msgs::GoalReference& g) {
     vs_nav_msgs::GoalReferenceStatus st;
@@ -104,7 +119,14 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     Quad region;
     for (std::size_t k = 0; k + 1 < g.region.size(); k += 2) region.emplace_back(g.region[k], g.region[k + 1]);
     std::unique_ptr<LandmarkDetector> det;
-    if (ref.empty()) {
+    std::string camera_problem;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!rectifier_) camera_problem = camera_problem_;  // a camera_info was refused
+    }
+    if (!camera_problem.empty()) {
+      st.reason = "the camera is unusable: " + camera_problem;
+    } else if (ref.empty()) {
       st.reason = "the reference image is unusable: " + why;
     } else if (!(g.region.empty() || g.region.size() == 8)) {
       st.reason = "the region must be 8 numbers (u0 v0 .. u3 v3) or empty";
@@ -119,9 +141,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
       }
     }
     if (!det) {
-      st.accepted = false;
-      NODELET_ERROR("LandmarkDetector: goal %u's reference refused: %s", g.goal_id, st.reason.c_str());
-      goal_status_pub_.publish(st);
+      refuse(g.goal_id, st.reason);
       return;
     }
     st.accepted = true;
@@ -146,6 +166,10 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
 
   void onGoal(const vs_nav_msgs::GoalReference::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (!start_problem_.empty()) {
+      refuse(m->goal_id, start_problem_);
+      return;
+    }
     pending_goal_ = m;
     cv_.notify_all();
   }
@@ -209,8 +233,12 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
 
   void onInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    K_ = toIntrinsics(*m);
-    have_K_ = true;
+    const auto before = rectifier_;
+    rectifier_ = updateRectifier(rectifier_, toCalibration(*m), camera_rectified_, &camera_problem_);
+    if (!rectifier_)
+      NODELET_ERROR_THROTTLE(10.0, "LandmarkDetector: camera_info refused, no detection: %s", camera_problem_.c_str());
+    else if (rectifier_ != before)
+      NODELET_INFO("LandmarkDetector: camera %s", rectifier_->describe().c_str());
   }
 
   void onImage(const sensor_msgs::Image::ConstPtr& m) {
@@ -232,7 +260,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     ros::Time last;
     while (!stop_ && ros::ok()) {
       sensor_msgs::Image::ConstPtr img;
-      Intrinsics K;
+      std::shared_ptr<const Rectifier> rectifier;
       vs_nav_msgs::GoalReference::ConstPtr goal;
       {
         std::unique_lock<std::mutex> lock(mutex_);
@@ -251,23 +279,32 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
         std::unique_lock<std::mutex> lock(mutex_);
         if (!(detector_ && (requested_ || continuous_) && latest_ && latest_->header.stamp != last)) continue;
         img = latest_;
-        K = K_;
-        if (!have_K_) {
-          NODELET_WARN_THROTTLE(5.0, "LandmarkDetector: waiting for camera_info");
+        rectifier = rectifier_;
+        if (!rectifier) {
+          NODELET_WARN_THROTTLE(5.0, "LandmarkDetector: %s",
+                                camera_problem_.empty() ? "waiting for camera_info" : camera_problem_.c_str());
           continue;
         }
         requested_ = false;
       }
       last = img->header.stamp;
       std::string why;
-      const cv::Mat frame = toMat(*img, &why);
+      cv::Mat frame = toMat(*img, &why);
+      if (!frame.empty()) {
+        try {
+          frame = rectifier->rectify(frame);
+        } catch (const std::invalid_argument& e) {
+          why = e.what();
+          frame = cv::Mat();
+        }
+      }
       if (frame.empty()) {
         NODELET_WARN_THROTTLE(2.0, "LandmarkDetector: image skipped: %s", why.c_str());
         std::lock_guard<std::mutex> lock(mutex_);
         requested_ = true;  // try the next one
         continue;
       }
-      const Detection d = detector_->detect(frame, K);  // (only this thread replaces detector_)
+      const Detection d = detector_->detect(frame, rectifier->intrinsics());  // (only this thread replaces detector_)
       auto msg = toMsg(d, detector_->region(), img->header, method_name_, poster_size_);
       msg.goal_id = goal_id_;
       pub_.publish(msg);
@@ -292,8 +329,11 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   std::condition_variable cv_;
   sensor_msgs::Image::ConstPtr latest_;
-  Intrinsics K_;
-  bool have_K_ = false, requested_ = false;
+  std::shared_ptr<const Rectifier> rectifier_;  ///< from camera_info (null: none usable yet)
+  std::string camera_problem_;                 ///< why the last camera_info was refused
+  std::string start_problem_;                  ///< why the detector did not start ("" = it did)
+  bool camera_rectified_ = false;              ///< the camera topic is image_rect (P used as it comes)
+  bool requested_ = false;
   std::atomic<bool> stop_{false};
   std::thread worker_;
 };

@@ -78,6 +78,7 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
     odom_topic_ = p.str("odom_topic", "odom");
     base_frame_ = p.str("base_frame", "base_link");
     max_odom_age_ = p.num("max_odom_age", 0.2);
+    camera_rectified_ = p.flag("camera_rectified", false);
     if (pnh.hasParam("request_period") || pnh.hasParam("estimation/target_width"))
       p.error("~request_period and ~estimation/target_width, target_height are gone: the detection's rate is "
               "~blind_detection_period's, the poster's size comes with the goal");
@@ -104,15 +105,13 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
 
   void onInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    K_ = toIntrinsics(*m);
-    const std::string err = validate(K_);
-    if (!err.empty()) {
-      NODELET_WARN_THROTTLE(5.0, "TargetTracker: camera_info refused: %s", err.c_str());
-      have_K_ = false;
+    const auto before = rectifier_;
+    rectifier_ = updateRectifier(rectifier_, toCalibration(*m), camera_rectified_, &camera_problem_);
+    if (!rectifier_) {
+      NODELET_ERROR_THROTTLE(10.0, "TargetTracker: camera_info refused, no tracking: %s", camera_problem_.c_str());
       return;
     }
-    have_K_ = true;
-    if (manager_) manager_->setIntrinsics(K_);
+    if (rectifier_ != before && manager_) manager_->setIntrinsics(rectifier_->intrinsics());
   }
 
   /// the detector's reference image (latched): anchors the template in the final approach
@@ -150,7 +149,7 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
         NODELET_WARN_THROTTLE(5.0, "TargetTracker: detection with an unusable goal ignored: %s", e.what());
         return;
       }
-      if (have_K_) manager_->setIntrinsics(K_);
+      if (rectifier_) manager_->setIntrinsics(rectifier_->intrinsics());
       if (!reference_.empty()) manager_->setReference(reference_);
       if (size) NODELET_INFO("TargetTracker: the goal gives the poster's size, %.3f x %.3f m", size->x(), size->y());
       else NODELET_INFO("TargetTracker: the goal gives no poster size: it is measured from the motion");
@@ -213,7 +212,18 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   void onImage(const sensor_msgs::Image::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     std::string why;
-    const cv::Mat frame = toMat(*m, &why);
+    cv::Mat frame = toMat(*m, &why);
+    if (!rectifier_) {
+      why = camera_problem_.empty() ? "no camera_info yet" : camera_problem_;
+      frame = cv::Mat();
+    } else if (!frame.empty()) {
+      try {
+        frame = rectifier_->rectify(frame);
+      } catch (const std::invalid_argument& e) {
+        why = e.what();
+        frame = cv::Mat();
+      }
+    }
     if (frame.empty()) {
       NODELET_WARN_THROTTLE(2.0, "TargetTracker: image skipped: %s", why.c_str());
       return;
@@ -255,8 +265,9 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   std::uint32_t goal_id_ = 0;  ///< the goal whose poster is tracked (0: the launch's reference)
   cv::Mat reference_;
   std::mutex mutex_;
-  Intrinsics K_;
-  bool have_K_ = false;
+  std::shared_ptr<const Rectifier> rectifier_;  ///< from camera_info (null: none usable yet)
+  std::string camera_problem_;                 ///< why the last camera_info was refused
+  bool camera_rectified_ = false;              ///< the camera topic is image_rect (P used as it comes)
   std::string odom_topic_, base_frame_;
   double max_odom_age_ = 0.2;
   TargetStatus last_status_ = TargetStatus::kLost;

@@ -8,11 +8,13 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "vs_nav_sim/camera.h"
+#include "vs_nav_sim/lens_distortion.h"
 #include "vs_nav_sim/geometry.h"
 #include "vs_nav_sim/odometry.h"
 #include "vs_nav_sim/physics.h"
@@ -28,6 +30,8 @@ struct CameraSensor {
   PinholeIntrinsics K;
   Mount mount{0.0, 0.0, 0.9, 0.0};  ///< on the robot's axis, 0.9 m up, looking forward
   double noise_stddev = 0.0;        ///< Gaussian pixel noise, grey levels (0 = off)
+  /// plumb_bob k1 k2 p1 p2 k3 applied to the image and published in camera_info (all zero: a pinhole)
+  std::vector<double> distortion{0, 0, 0, 0, 0};
 };
 
 struct StereoSensor {
@@ -133,7 +137,8 @@ class Simulation {
   std::uint32_t collisions() const { return collisions_; }
   const SimTiming& timing() const { return timing_; }
 
-  /// Renders the forward camera for a robot at `robot` without touching the state.
+  /// Renders the forward camera for a robot at `robot` without touching the state: the
+  /// pinhole view (no lens distortion), as a rectified camera gives it.
   cv::Mat renderCamera(const Pose2D& robot);
 
   /// The corners (TL, TR, BR, BL of the printed image, pixels) of every poster wholly in
@@ -149,6 +154,7 @@ class Simulation {
   SimConfig config_;
   SceneGeometry geometry_;
   std::unique_ptr<PhysicsWorld> physics_;
+  std::optional<LensDistortion> lens_;  ///< the forward camera's, when it has distortion
   std::unique_ptr<SceneRenderer> renderer_;
   std::uint64_t seed_ = 0;
 

@@ -53,6 +53,15 @@ std::string validate(const SimConfig& c) {
     checkMount(os, c.camera.mount, "camera");
   }
   if (!(c.camera.noise_stddev >= 0 && c.camera.noise_stddev < 100)) os << "camera/noise_stddev must be in [0, 100); ";
+  if (c.camera.enabled && hasDistortion(c.camera.distortion) && validate(c.camera.K).empty()) {
+    try {
+      LensDistortion(c.camera.K, c.camera.distortion);
+    } catch (const std::invalid_argument& e) {
+      os << e.what() << "; ";
+    }
+  } else if (c.camera.distortion.size() != 5) {
+    os << "camera/distortion must be 5 numbers (plumb_bob k1 k2 p1 p2 k3); ";
+  }
   if (c.stereo.enabled) {
     checkRate(os, c.stereo.rate, "stereo/rate", 200);
     const auto k = validate(c.stereo.K);
@@ -81,6 +90,7 @@ Simulation::Simulation(World world, SimConfig config)
   if (!err.empty()) throw std::invalid_argument(err);
   geometry_ = buildGeometry(world_);
   physics_ = std::make_unique<PhysicsWorld>(geometry_, world_.robot.radius, world_.robot.height);
+  if (hasDistortion(config_.camera.distortion)) lens_.emplace(config_.camera.K, config_.camera.distortion);
   physics_stream_.rate = config_.physics_rate;
   odom_stream_.rate = config_.odom_rate;
   camera_stream_ = Stream{config_.camera.rate, config_.camera.enabled};
@@ -246,8 +256,9 @@ void Simulation::processNextEvent(SensorSink& sink) {
   }
   if (camera_stream_.next == t) {
     const auto t0 = std::chrono::steady_clock::now();
-    const cv::Mat im = renderView(config_.camera.K, opticalInWorld(pose, config_.camera.mount),
-                                  config_.camera.noise_stddev, camera_rng_);
+    cv::Mat im = renderView(config_.camera.K, opticalInWorld(pose, config_.camera.mount),
+                            config_.camera.noise_stddev, camera_rng_);
+    if (lens_) im = lens_->apply(im);
     timing_.render_ms += ms(std::chrono::steady_clock::now() - t0);
     ++timing_.images;
     sink.onCamera(t, im);

@@ -102,6 +102,7 @@ SimConfig readConfig(Params& p) {
   c.camera.enabled = p.get<bool>("camera/enabled", c.camera.enabled);
   c.camera.rate = p.getD("camera/rate", c.camera.rate);
   c.camera.noise_stddev = p.getD("camera/noise_stddev", c.camera.noise_stddev);
+  c.camera.distortion = p.get<std::vector<double>>("camera/distortion", c.camera.distortion);
   readIntrinsics(p, "camera", c.camera.K);
   readMount(p, "camera", c.camera.mount);
   c.stereo.enabled = p.get<bool>("stereo/enabled", c.stereo.enabled);
@@ -159,15 +160,16 @@ Eigen::Isometry3d planar(const Pose2D& p) {
   return T;
 }
 
+/// `D`: plumb_bob coefficients (the image's lens; zeros for a pinhole view).
 sensor_msgs::CameraInfo cameraInfo(const PinholeIntrinsics& K, const ros::Time& t, const std::string& frame,
-                                   double tx = 0.0) {
+                                   double tx = 0.0, const std::vector<double>& D = {0, 0, 0, 0, 0}) {
   sensor_msgs::CameraInfo ci;
   ci.header.stamp = t;
   ci.header.frame_id = frame;
   ci.width = static_cast<uint32_t>(K.width);
   ci.height = static_cast<uint32_t>(K.height);
   ci.distortion_model = "plumb_bob";
-  ci.D = {0, 0, 0, 0, 0};
+  ci.D = D;
   ci.K = {K.fx, 0, K.cx, 0, K.fy, K.cy, 0, 0, 1};
   ci.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   ci.P = {K.fx, 0, K.cx, tx, 0, K.fy, K.cy, 0, 0, 0, 1, 0};
@@ -274,7 +276,7 @@ class SimulatorNode : public SensorSink {
     if (muted_camera_) return;
     const auto st = stamp(t);
     cam_pub_.publish(toImage(im, st, "camera_optical"));
-    cam_info_pub_.publish(cameraInfo(sim_.config().camera.K, st, "camera_optical"));
+    cam_info_pub_.publish(cameraInfo(sim_.config().camera.K, st, "camera_optical", 0.0, sim_.config().camera.distortion));
   }
 
   void onStereo(std::int64_t t, const cv::Mat& l, const cv::Mat& r) override {
