@@ -10,7 +10,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib std_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros tf2_eigen actionlib
-  vs_nav_msgs vs_nav_obstacles)
+  vs_nav_msgs vs_nav_common vs_nav_obstacles)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core calib3d)
 find_package(VISP REQUIRED COMPONENTS visp_core visp_visual_features)

@@ -24,6 +24,7 @@
   <depend>tf2_eigen</depend>
   <depend>actionlib</depend>
   <depend>vs_nav_msgs</depend>
+  <depend>vs_nav_common</depend>
   <depend>vs_nav_obstacles</depend>
   <!-- vs_nav.launch brings up the perception nodelets too -->
   <exec_depend>vs_nav_perception</exec_depend>

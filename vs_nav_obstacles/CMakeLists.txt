@@ -9,7 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp nodelet pluginlib sensor_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros rosbag vs_nav_msgs vs_nav_sim)
+  roscpp nodelet pluginlib sensor_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros rosbag vs_nav_msgs vs_nav_common vs_nav_sim)
 find_package(Eigen3 REQUIRED)
 find_package(mrpt-obs REQUIRED)  # rawlog_to_scans only: real scans from Debian's mrpt-common
 

@@ -23,6 +23,7 @@
   <depend>tf2_ros</depend>
   <depend>rosbag</depend>
   <depend>vs_nav_msgs</depend>
+  <depend>vs_nav_common</depend>
   <!-- benchmark and tests cast realistic scans with the simulator's core -->
   <build_depend>vs_nav_sim</build_depend>
   <test_depend>rostest</test_depend>

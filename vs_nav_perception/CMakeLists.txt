@@ -10,7 +10,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib std_msgs sensor_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros tf2_eigen
-  tf2_msgs cv_bridge rosbag message_filters vs_nav_msgs vs_nav_sim vs_nav_obstacles)
+  tf2_msgs cv_bridge image_transport rosbag message_filters vs_nav_msgs vs_nav_common vs_nav_sim vs_nav_obstacles)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d video)
 find_package(VISP REQUIRED COMPONENTS visp_core visp_tt)
@@ -50,6 +50,15 @@ target_include_directories(vs_nav_perception_nodelets PRIVATE ${catkin_INCLUDE_D
 target_link_libraries(vs_nav_perception_nodelets vs_nav_perception_core ${catkin_LIBRARIES})
 add_dependencies(vs_nav_perception_nodelets ${catkin_EXPORTED_TARGETS})
 
+# the "compressed" image transport (Debian has no compressed_image_transport): light, as
+# every image_transport publisher on the machine (a camera driver) loads it
+add_library(vs_nav_image_codec src/core/image_codec.cpp)
+target_include_directories(vs_nav_image_codec PUBLIC include)
+target_link_libraries(vs_nav_image_codec PUBLIC opencv_core opencv_imgproc opencv_imgcodecs)
+add_library(vs_nav_image_transport_plugins src/ros/compressed_transport.cpp)
+target_include_directories(vs_nav_image_transport_plugins PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(vs_nav_image_transport_plugins vs_nav_image_codec ${catkin_LIBRARIES})
+
 add_library(vs_nav_stereo_odometry_nodelet src/ros/stereo_odometry_nodelet.cpp)
 target_include_directories(vs_nav_stereo_odometry_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(vs_nav_stereo_odometry_nodelet vs_nav_stereo_odometry_core ${catkin_LIBRARIES})
@@ -74,12 +83,12 @@ target_compile_definitions(bench_vo PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_S
 target_include_directories(bench_vo PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(bench_vo vs_nav_stereo_odometry_core ${catkin_LIBRARIES})
 
-install(TARGETS vs_nav_perception_core vs_nav_perception_nodelets detect_landmark track_sequence
+install(TARGETS vs_nav_perception_core vs_nav_perception_nodelets vs_nav_image_codec vs_nav_image_transport_plugins detect_landmark track_sequence
   vs_nav_stereo_odometry_core vs_nav_stereo_odometry_nodelet stereo_odometry_offline
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml image_transport_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS scripts/capture_reference DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -97,12 +106,13 @@ if(CATKIN_ENABLE_TESTING)
     test/test_target.cpp
     test/test_poster_size.cpp
     test/test_rectifier.cpp
+    test/test_image_codec.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_compile_definitions(test_perception_core PRIVATE
     VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds"
     VS_NAV_PERCEPTION_BIN="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}")
   target_include_directories(test_perception_core PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_perception_core vs_nav_perception_core ${catkin_LIBRARIES})
+  target_link_libraries(test_perception_core vs_nav_perception_core vs_nav_image_codec ${catkin_LIBRARIES})
   add_dependencies(test_perception_core detect_landmark track_sequence)
 
   catkin_add_gtest(test_stereo_odometry test/main.cpp test/test_stereo_odometry.cpp
@@ -113,6 +123,7 @@ if(CATKIN_ENABLE_TESTING)
 
   add_rostest(test/perception_sim.test)
   add_rostest(test/detector_inputs.test)
+  add_rostest(test/capture_clicks.test)
   add_rostest(test/stereo_odometry.test DEPENDENCIES vs_nav_stereo_odometry_nodelet stereo_odometry_offline)
   add_rostest(test/stereo_pair_offset.test DEPENDENCIES vs_nav_stereo_odometry_nodelet)
 endif()

@@ -23,7 +23,9 @@
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
   <depend>vs_nav_msgs</depend>
+  <depend>vs_nav_common</depend>
   <depend>cv_bridge</depend>
+  <depend>image_transport</depend>
   <depend>message_filters</depend>
   <depend>rosbag</depend>
   <depend>tf2_msgs</depend>
@@ -37,5 +39,6 @@
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+    <image_transport plugin="${prefix}/image_transport_plugins.xml"/>
   </export>
 </package>

@@ -10,7 +10,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp rosgraph_msgs std_msgs std_srvs sensor_msgs nav_msgs geometry_msgs
-  tf2 tf2_ros tf2_msgs visualization_msgs vs_nav_msgs)
+  tf2 tf2_ros tf2_msgs visualization_msgs image_transport vs_nav_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)

@@ -21,8 +21,10 @@
   <depend>tf2_ros</depend>
   <depend>tf2_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>image_transport</depend>
   <depend>vs_nav_msgs</depend>
   <exec_depend>rospy</exec_depend>
+  <exec_depend>vs_nav_common</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rviz</exec_depend>
   <test_depend>rostest</test_depend>

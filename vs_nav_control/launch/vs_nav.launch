@@ -21,6 +21,9 @@
        camera_info's P is used as it comes; false: a raw image, its distortion (camera_info D)
        undone by the detector and the tracker -->
   <arg name="camera_rectified" default="false"/>
+  <!-- image_transport:=compressed: the camera's JPEG/PNG stream (camera_image/compressed), as
+       from a camera on another machine; raw: the images as they are -->
+  <arg name="image_transport" default="raw"/>
   <arg name="stereo_left_image" default="stereo/left/image_raw"/>
   <arg name="stereo_left_info" default="stereo/left/camera_info"/>
   <arg name="stereo_right_image" default="stereo/right/image_raw"/>
@@ -86,6 +89,8 @@
     <param name="target_tracker/base_frame" value="$(arg base_frame)"/>
     <param name="landmark_detector/camera_rectified" value="$(arg camera_rectified)"/>
     <param name="target_tracker/camera_rectified" value="$(arg camera_rectified)"/>
+    <param name="landmark_detector/image_transport" value="$(arg image_transport)"/>
+    <param name="target_tracker/image_transport" value="$(arg image_transport)"/>
     <include if="$(arg stereo)" file="$(find vs_nav_perception)/launch/stereo_odometry.launch">
       <arg name="manager" value="$(arg manager)"/>
       <arg name="start_manager" value="false"/>

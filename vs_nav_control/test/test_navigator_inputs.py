@@ -6,6 +6,7 @@ import unittest
 
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import Point, Twist
 from nav_msgs.msg import Odometry
 from vs_nav_msgs.msg import NavigatorState, Obstacle, ObstacleArray, Target
@@ -73,6 +74,19 @@ class NavigatorInputs(unittest.TestCase):
         rospy.Subscriber("/bad/navigator/state", NavigatorState, cls.bad_states.append)
         rospy.Subscriber("/cmd_vel", Twist, cls.cmds.append)
         rospy.Subscriber("/bad/cmd_vel", Twist, cls.bad_cmds.append)
+        cls.diagnostics = {}  # status name -> its newest DiagnosticStatus
+        rospy.Subscriber("/diagnostics", DiagnosticArray,
+                         lambda m: cls.diagnostics.update({s.name: s for s in m.status}))
+
+    def wait_for_diagnostic(self, name, pred, timeout, what):
+        end = rospy.Time.now() + rospy.Duration(timeout)
+        while rospy.Time.now() < end and not rospy.is_shutdown():
+            s = self.diagnostics.get(name)
+            if s is not None and pred(s):
+                return s
+            rospy.sleep(0.05)
+        s = self.diagnostics.get(name)
+        self.fail("%s: not within %.0f s (%s: %s)" % (what, timeout, name, s and (s.level, s.message)))
 
     def wait_for(self, pred, timeout, what):
         end = rospy.Time.now() + rospy.Duration(timeout)
@@ -101,13 +115,20 @@ class NavigatorInputs(unittest.TestCase):
             s = self.wait_for(lambda s: which in s.missing and s.cmd.linear.x == 0.0 and s.cmd.angular.z == 0.0, 5,
                               "stop on missing " + which)
             self.assertEqual(s.controller, "stop (missing input)")
+            if which == "odometry":  # and /diagnostics says so: the input stale, the navigator stopped
+                self.wait_for_diagnostic("navigator: inputs", lambda d: d.level == DiagnosticStatus.WARN and
+                                         "odometry" in d.message, 3, "the stale odometry in /diagnostics")
+                self.wait_for_diagnostic("navigator: state", lambda d: d.level == DiagnosticStatus.WARN and
+                                         "missing input" in d.message, 3, "the stop in /diagnostics")
             feeder.send[which] = True
             self.wait_for(lambda s: s.missing == "" and s.cmd.linear.x > 0.1, 5, "moving again after " + which)
         # something right ahead: the emergency stop
         feeder.blocker = [(0.33, 0.03 * i) for i in range(-3, 4)]
         s = self.wait_for(lambda s: s.emergency_stop and s.cmd.linear.x == 0.0, 5, "emergency stop")
         feeder.stop = True
-        # the instance with bad parameters never started: no state, no command
+        # the instance with bad parameters never started: no state, no command, an ERROR saying why
+        self.wait_for_diagnostic("navigator_bad: state", lambda d: d.level == DiagnosticStatus.ERROR and
+                                 "d0" in d.message, 3, "the bad parameters in /diagnostics")
         self.assertEqual(len(self.bad_states), 0)
         self.assertEqual(len(self.bad_cmds), 0)
 

@@ -16,3 +16,4 @@ min_inliers: 8                  # [-]
 min_area: 400.0                 # [px^2] smallest accepted image of the poster
 continuous: false               # detect every frame (true) or when asked (false)
 camera_rectified: false         # the camera topic is image_rect (image_proc): P used as it comes; false: a raw image with distortion is undistorted (maps computed once)
+image_transport: raw            # raw or compressed (camera/image_raw/compressed, JPEG/PNG: a camera on another machine)

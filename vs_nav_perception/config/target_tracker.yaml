@@ -3,6 +3,7 @@ odom_topic: odom                # odometry for the estimation: odom (wheel) or v
 base_frame: base_link
 max_odom_age: 0.2               # [s] odometry farther from an image's stamp is not used
 camera_rectified: false         # the camera topic is image_rect (image_proc): P used as it comes; false: a raw image with distortion is undistorted (maps computed once)
+image_transport: raw            # raw or compressed (camera/image_raw/compressed, JPEG/PNG: a camera on another machine)
 frame_buffer: 2.0               # [s] of frames kept to catch up after a detection
 redetect_margin: 20.0           # [px] the estimated poster is "in view" this far inside the image
 blind_detection_period: 1.0     # [s] between detections while the estimate says out of view or behind (else: every frame while not tracking)

@@ -5,6 +5,7 @@ import threading
 import unittest
 
 import cv2
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 import numpy as np
 import rospy
 import rostest
@@ -44,6 +45,9 @@ class DetectorInputs(unittest.TestCase):
         rospy.Subscriber("/landmark/goal_status", GoalReferenceStatus, lambda m: cls.keep(cls.statuses, m))
         rospy.Subscriber("/bad/landmark/goal_status", GoalReferenceStatus, lambda m: cls.keep(cls.statuses, m))
         rospy.Subscriber("/detection", Detection, lambda m: cls.keep(cls.detections, m))
+        cls.diagnostics = {}  # status name -> its newest DiagnosticStatus
+        rospy.Subscriber("/diagnostics", DiagnosticArray,
+                         lambda m: cls.diagnostics.update({s.name: s for s in m.status}))
         poster = cv2.resize(cv2.imread(GRAF), (320, 256))
         cls.frame = np.full((480, 640, 3), 90, np.uint8)
         cls.frame[112:368, 160:480] = poster
@@ -63,6 +67,16 @@ class DetectorInputs(unittest.TestCase):
                         return s
             rospy.sleep(0.05)
         return None
+
+    def diagnostic(self, name, pred, timeout=4.0):
+        end = rospy.Time.now() + rospy.Duration(timeout)
+        while rospy.Time.now() < end and not rospy.is_shutdown():
+            s = self.diagnostics.get(name)
+            if s is not None and pred(s):
+                return s
+            rospy.sleep(0.05)
+        s = self.diagnostics.get(name)
+        self.fail("%s: %s" % (name, s and (s.level, s.message)))
 
     def goal(self, goal_id, image, pub=None):
         g = GoalReference()
@@ -89,6 +103,7 @@ class DetectorInputs(unittest.TestCase):
         self.assertFalse(s.accepted)
         self.assertIn("did not start", s.reason)
         self.assertIn("3pt", s.reason)
+        self.diagnostic("detector_bad: state", lambda d: d.level == DiagnosticStatus.ERROR and "did not start" in d.message)
 
     def test_2_a_camera_info_with_K_zero_refuses_goals_and_detects_nothing(self):
         self.feed(camera_info([0] * 9), self.bridge.cv2_to_imgmsg(self.frame, "bgr8"), 1.0)
@@ -97,6 +112,8 @@ class DetectorInputs(unittest.TestCase):
         self.assertIsNotNone(s)
         self.assertFalse(s.accepted)
         self.assertIn("K is all zero", s.reason)
+        self.diagnostic("detector: state", lambda d: d.level == DiagnosticStatus.ERROR and "K is all zero" in d.message)
+        self.diagnostic("detector: inputs", lambda d: "Hz" in [v.value for v in d.values if v.key == "camera image"][0])
         with self.lock:
             self.assertEqual([d for d in self.detections if d.goal_id == 21], [])
 

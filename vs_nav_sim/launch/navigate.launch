@@ -1,7 +1,8 @@
 <launch>
   <!-- The whole system in the simulator: the simulator plus vs_nav.launch (one nodelet
        manager with the landmark detector, the target tracker, the laser obstacles and the
-       navigator), the reference rendered by the simulator at the goal.
+       navigator), the goal sent through vs_nav's action with the reference the simulator
+       renders at the goal pose (render_reference.py send, as a user's send_goal).
        roslaunch vs_nav_sim navigate.launch [scenario:=FILE | world:=... goal:="[x, y, yaw]"] [gui:=true] [record:=true] -->
   <!-- a scenario file (vs_nav_sim/README.md, "Scenarios"): its world, start and goal replace world and goal -->
   <arg name="scenario" default=""/>
@@ -52,14 +53,10 @@
   </include>
 
   <!-- vs_nav itself, as on a robot (vs_nav_control/launch/vs_nav.launch): the simulator
-       publishes under vs_nav's own topic names; only the reference comes from the simulator -->
+       publishes under vs_nav's own topic names; vs_nav waits for the goal -->
   <include file="$(find vs_nav_control)/launch/vs_nav.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="odom" value="$(arg odom_topic)"/>
-    <arg name="reference_from_simulator" value="true"/>
-    <arg name="wait_for_goal" value="false"/>
-    <arg name="goal" value="$(arg goal)"/>
-    <arg name="poster_size" value="$(arg poster_size)"/>
     <arg name="stereo" value="$(arg stereo)"/>
     <arg name="laser_heading" value="$(arg laser_heading)"/>
     <arg name="law" value="$(arg law)"/>
@@ -67,7 +64,13 @@
     <arg name="estimation" value="$(arg estimation)"/>
     <arg name="config" value="$(arg config)"/>
   </include>
-  <rosparam if="$(eval scenario != '')" command="load" file="$(arg scenario)" ns="landmark_detector/scenario"/>
+  <!-- the goal: the reference rendered at the goal pose (a scenario's goal and poster size
+       when one is given), sent through the action navigate_to_reference -->
+  <node pkg="vs_nav_sim" type="render_reference.py" name="simulator_goal" output="screen" args="--send">
+    <rosparam param="pose" subst_value="true">$(arg goal)</rosparam>
+    <rosparam param="poster_size" subst_value="true">$(arg poster_size)</rosparam>
+    <rosparam if="$(eval scenario != '')" command="load" file="$(arg scenario)" ns="scenario"/>
+  </node>
 
   <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="--opengl 210 -d $(find vs_nav_sim)/rviz/navigate.rviz"/>
 </launch>

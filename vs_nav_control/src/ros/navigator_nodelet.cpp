@@ -20,6 +20,7 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <vs_nav_common/ros/node_health.h>
 #include <vs_nav_msgs/GoalReference.h>
 #include <vs_nav_msgs/GoalReferenceStatus.h>
 #include <vs_nav_msgs/NavigateToReferenceAction.h>
@@ -197,12 +198,23 @@ class NavigatorNodelet : public nodelet::Nodelet {
     if (!(camera_max_misalignment_ >= 0 && camera_max_misalignment_ <= 0.3))
       errors += "~camera/max_misalignment must be in [0, 0.3] rad; ";
     if (errors.empty()) errors = validate(p);
+    health_ = std::make_unique<vs_nav_common::NodeHealth>(nh, getPrivateNodeHandle(), getName());
     if (!errors.empty()) {
       NODELET_FATAL("Navigator: bad parameters, not started (the robot will not move): %s", errors.c_str());
+      start_problem_ = "bad parameters, not started (the robot will not move): " + errors;
+      health_->setState([this](vs_nav_common::NodeHealth::Status& s) {
+        s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, start_problem_);
+      });
       return;
     }
+    health_->addInput("odometry", 0.5);
+    health_->addInput("target", 1.0);
+    health_->addInput("obstacles", 1.0);
+    health_->addInput("camera_info", 0.0);
+    health_->setState([this](vs_nav_common::NodeHealth::Status& s) { state(s); });
     // everything the callbacks use exists before the first subscription: the manager's
-    // threads may call them while onInit still runs
+    // threads may call them while onInit still runs (health_ first: its updater's lock is
+    // taken before ours when it publishes)
     std::lock_guard<std::mutex> lock(mutex_);
     params_ = p;
     if (camera_from_tf_) {
@@ -242,15 +254,50 @@ class NavigatorNodelet : public nodelet::Nodelet {
                  wait_for_goal_ ? "idle until a goal (action navigate_to_reference)" : "driving to the launch's reference");
   }
 
+  /// /diagnostics: the goal, the behaviour and why the robot does not move.
+  void state(vs_nav_common::NodeHealth::Status& s) {
+    using diagnostic_msgs::DiagnosticStatus;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const char* goal = session_.state() == GoalSession::State::kIdle                  ? "idle (no goal)"
+                       : session_.state() == GoalSession::State::kWaitingForReference ? "waiting for the detector"
+                                                                                      : "running";
+    s.add("goal", goal);
+    s.add("goal id", session_.goalId());
+    s.add("camera mounting", mount_ ? "known (tf)" : mount_problem_.empty() ? "not yet" : mount_problem_);
+    const std::string behaviour = last_state_ ? last_state_->behaviour : "IDLE";
+    s.add("behaviour", behaviour);
+    s.add("last transition", last_transition_);
+    if (last_state_) {
+      s.add("missing inputs", last_state_->missing);
+      s.add("last input refused", last_state_->rejected);
+      s.add("emergency stop", last_state_->emergency_stop ? "yes" : "no");
+    }
+    const bool running = session_.state() == GoalSession::State::kActive;
+    if (running && !navigator_ && !mount_problem_.empty())
+      s.summary(DiagnosticStatus::ERROR, "a goal, but the camera's mounting is unknown: " + mount_problem_);
+    else if (running && !navigator_)
+      s.summary(DiagnosticStatus::WARN, "a goal, waiting for the camera's mounting (no camera_info yet)");
+    else if (running && last_state_ && !last_state_->missing.empty())
+      s.summary(DiagnosticStatus::WARN, "stopped, missing input: " + last_state_->missing);
+    else if (running && last_state_ && last_state_->emergency_stop)
+      s.summary(DiagnosticStatus::WARN, "emergency stop: something in the robot's way");
+    else if (behaviour == "FAILED" && last_state_)
+      s.summary(DiagnosticStatus::WARN, "the last goal failed: " + last_state_->failure);
+    else
+      s.summaryf(DiagnosticStatus::OK, "%s, %s", goal, behaviour.c_str());
+  }
+
   void refused(const std::string& why) {
     if (!why.empty()) NODELET_WARN_THROTTLE(2.0, "Navigator: input refused: %s", why.c_str());
   }
 
   void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    health_->tick("odometry");
     std::lock_guard<std::mutex> lock(mutex_);
     if (navigator_) refused(navigator_->onOdometry(fromMsg(*m)));
   }
   void onTarget(const vs_nav_msgs::Target::ConstPtr& m) {
+    health_->tick("target");
     std::lock_guard<std::mutex> lock(mutex_);
     target_status_ = m->status;
     last_detection_ = m->last_detection;
@@ -263,6 +310,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
     if (why.empty() && !now.isZero() && !m->header.stamp.isZero()) cycle(now, (now - m->header.stamp).toSec());
   }
   void onObstacles(const vs_nav_msgs::ObstacleArray::ConstPtr& m) {
+    health_->tick("obstacles");
     std::lock_guard<std::mutex> lock(mutex_);
     std::string why;
     const ObstacleObservation o = fromMsg(*m, &why);
@@ -304,6 +352,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
   }
 
   void onInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    health_->tick("camera_info");
     std::lock_guard<std::mutex> lock(mutex_);
     lookupMount(m->header.frame_id);
     // the perception's rectified view: P's (K's when P is not given)
@@ -528,6 +577,8 @@ class NavigatorNodelet : public nodelet::Nodelet {
   double last_transition_time_ = 0.0;
   ros::Time last_cycle_;
   ros::Publisher cmd_pub_, state_pub_, markers_pub_, request_pub_;
+  std::string start_problem_;  ///< why it did not start ("" = it did)
+  std::unique_ptr<vs_nav_common::NodeHealth> health_;
   ros::Subscriber odom_sub_, target_sub_, obstacles_sub_, info_sub_;
   ros::Timer timer_;
 };

@@ -11,6 +11,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <vs_nav_common/ros/node_health.h>
 #include "conversions.h"
 #include "ros_helpers.h"
 
@@ -48,10 +49,22 @@ class LaserObstaclesNodelet : public nodelet::Nodelet {
     if (!(style_.d0 > 0) || !(style_.d_plus > style_.d0)) errors += "need 0 < envelope/d0 < envelope/d_plus; ";
     if (style_.curve_samples < 1 || style_.curve_samples > 100) errors += "curve_samples must be in 1..100; ";
     if (!(tf_timeout_ >= 0)) errors += "transform_timeout must be >= 0 s; ";
+    health_ = std::make_unique<vs_nav_common::NodeHealth>(nh, pnh, getName());
     if (!errors.empty()) {
       NODELET_FATAL("LaserObstacles: bad parameters, not started: %s", errors.c_str());
+      problem_ = "bad parameters, not started: " + errors;
+      health_->setState([this](vs_nav_common::NodeHealth::Status& s) {
+        s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, problem_);
+      });
       return;  // nothing subscribed: no garbage published
     }
+    health_->addInput("scan", 0.5);
+    health_->setState([this](vs_nav_common::NodeHealth::Status& s) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      s.add("obstacles", obstacles_);
+      if (!problem_.empty()) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, problem_ + ": no obstacles published");
+      else s.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "%d obstacles", obstacles_);
+    });
     extractor_ = std::make_unique<ObstacleExtractor>(p);
     tf_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh);
@@ -63,6 +76,7 @@ class LaserObstaclesNodelet : public nodelet::Nodelet {
   }
 
   void onScan(const sensor_msgs::LaserScan::ConstPtr& scan) {
+    health_->tick("scan");
     std::lock_guard<std::mutex> lock(mutex_);
     std_msgs::Header header = scan->header;
     header.frame_id = base_frame_;
@@ -77,12 +91,16 @@ class LaserObstaclesNodelet : public nodelet::Nodelet {
       publishEmpty(header, statusText(ex.status, ex.message));
       return;
     }
+    problem_.clear();
+    obstacles_ = static_cast<int>(ex.obstacles.size());
     obstacles_pub_.publish(toMsg(ex, header, style_.curve_samples));
     if (markers_pub_.getNumSubscribers() > 0) markers_pub_.publish(toMarkers(ex, header, style_));
   }
 
   void publishEmpty(const std_msgs::Header& header, const std::string& why) {
     NODELET_WARN_THROTTLE(2.0, "LaserObstacles: %s: publishing no obstacles", why.c_str());
+    problem_ = why;
+    obstacles_ = 0;
     vs_nav_msgs::ObstacleArray empty;
     empty.header = header;
     empty.status = why;
@@ -100,6 +118,9 @@ class LaserObstaclesNodelet : public nodelet::Nodelet {
   std::string base_frame_ = "base_link";
   double tf_timeout_ = 0.1;
   LaserMount mount_;
+  std::string problem_;  ///< why the last scan gave no obstacles ("" = it did)
+  int obstacles_ = 0;
+  std::unique_ptr<vs_nav_common::NodeHealth> health_;
 };
 
 }  // namespace vs_nav_obstacles

@@ -22,6 +22,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <vs_nav_common/ros/node_health.h>
 #include "conversions.h"
 #include "ros_helpers.h"
 #include "vs_nav_obstacles/laser_odometry.h"
@@ -56,10 +57,23 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
     if (!(tf_timeout_ >= 0)) errors += "transform_timeout must be >= 0 s; ";
     if (!(max_scan_age_ > 0)) errors += "max_scan_age must be > 0 s; ";
     if (base_frame_.empty() || odom_frame_.empty()) errors += "base_frame and odom_frame must not be empty; ";
+    health_ = std::make_unique<vs_nav_common::NodeHealth>(nh, pnh, getName());
     if (!errors.empty()) {
       NODELET_FATAL("LaserOdometry: bad parameters, not started: %s", errors.c_str());
+      const std::string why = "bad parameters, not started: " + errors;
+      health_->setState([why](vs_nav_common::NodeHealth::Status& s) {
+        s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, why);
+      });
       return;  // nothing subscribed: nothing published
     }
+    health_->addInput("scan", max_scan_age_);
+    health_->addInput("odometry", 0.5);
+    health_->setState([this](vs_nav_common::NodeHealth::Status& s) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!odometry_) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no scan matched yet");
+      else if (scan_matched_) s.summary(diagnostic_msgs::DiagnosticStatus::OK, "the heading from the scans");
+      else s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "the last scan did not match: the wheel odometry's heading");
+    });
     params_ = p;
     tf_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh);
@@ -75,6 +89,7 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
   }
 
   void onScan(const sensor_msgs::LaserScan::ConstPtr& scan) {
+    health_->tick("scan");
     std::lock_guard<std::mutex> lock(mutex_);
     if (pending_) NODELET_WARN_THROTTLE(2.0, "LaserOdometry: a scan dropped: no wheel odometry past its stamp yet");
     pending_ = scan;
@@ -82,6 +97,7 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
   }
 
   void onOdom(const nav_msgs::Odometry::ConstPtr& odom) {
+    health_->tick("odometry");
     std::lock_guard<std::mutex> lock(mutex_);
     const Pose2D w = poseOf(*odom);
     if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.theta)) {
@@ -183,6 +199,7 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
   bool publish_unmatched_ = false;
   bool scan_matched_ = false;     ///< the last scan's heading came from its match (or it was the first)
   double last_scan_stamp_ = -1e9;
+  std::unique_ptr<vs_nav_common::NodeHealth> health_;
 };
 
 }  // namespace vs_nav_obstacles

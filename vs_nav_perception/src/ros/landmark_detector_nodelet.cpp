@@ -13,6 +13,7 @@
 #include <mutex>
 #include <thread>
 
+#include <image_transport/image_transport.h>
 #include <nodelet/nodelet.h>
 #include <opencv2/imgcodecs.hpp>
 #include <pluginlib/class_list_macros.hpp>
@@ -20,6 +21,7 @@
 #include <std_msgs/Empty.h>
 #include <vs_nav_msgs/GoalReference.h>
 #include <vs_nav_msgs/GoalReferenceStatus.h>
+#include <vs_nav_common/ros/node_health.h>
 #include <vs_nav_msgs/RenderCamera.h>
 
 #include "conversions.h"
@@ -42,18 +44,8 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     reference_file_ = p.str("reference_image", "");
     from_sim_ = p.flag("reference_from_simulator", reference_file_.empty());
     goal_ = p.list("reference_pose", 3, {0, 0, 0});
-    if (pnh.hasParam("scenario/goal")) {
-      // navigate.launch scenario:=FILE loads the scenario here: its goal is [x, y, yaw_deg]
-      goal_ = p.list("scenario/goal", 3, {0, 0, 0});
-      if (goal_.size() == 3) goal_[2] *= M_PI / 180.0;
-    }
-    // the poster's printed size is the goal's: ~poster_size, or the scenario's
-    auto size = p.list("poster_size", 2, {});
-    if (size.empty() && pnh.hasParam("scenario/poster_size")) {
-      XmlRpc::XmlRpcValue v;
-      pnh.getParam("scenario/poster_size", v);
-      if (v.getType() == XmlRpc::XmlRpcValue::TypeArray) size = p.list("scenario/poster_size", 2, {});
-    }
+    // the launch's reference's printed size (a goal's comes with the goal)
+    const auto size = p.list("poster_size", 2, {});
     if (size.size() == 2) {
       if (size[0] > 0 && size[1] > 0 && std::isfinite(size[0]) && std::isfinite(size[1]))
         poster_size_ = Vec2(size[0], size[1]);
@@ -78,9 +70,14 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     camera_rectified_ = p.flag("camera_rectified", false);
     std::string errors = p.errors() + validate(params_);
     ros::NodeHandle& nh = getNodeHandle();
+    health_ = std::make_unique<vs_nav_common::NodeHealth>(nh, pnh, getName());
+    health_->addInput("camera image", 1.0);
+    health_->addInput("camera_info", 1.0);
+    health_->setState([this](vs_nav_common::NodeHealth::Status& s) { state(s); });
     if (!errors.empty()) {
       NODELET_FATAL("LandmarkDetector: bad parameters, not started: %s", errors.c_str());
       // every goal is answered with why, so that it fails at once instead of searching
+      std::lock_guard<std::mutex> lock(mutex_);
       start_problem_ = "the landmark detector did not start (bad parameters: " + errors + ")";
       goal_status_pub_ = nh.advertise<vs_nav_msgs::GoalReferenceStatus>("landmark/goal_status", 5, true);
       goal_sub_ = nh.subscribe("landmark/goal", 2, &LandmarkDetectorNodelet::onGoal, this);
@@ -89,7 +86,17 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     pub_ = nh.advertise<vs_nav_msgs::Detection>("detection", 5);
     reference_pub_ = nh.advertise<sensor_msgs::Image>("landmark/reference_image", 1, true);
     info_sub_ = nh.subscribe("camera/camera_info", 1, &LandmarkDetectorNodelet::onInfo, this);
-    image_sub_ = nh.subscribe("camera/image_raw", 1, &LandmarkDetectorNodelet::onImage, this);
+    image_transport_ = std::make_unique<image_transport::ImageTransport>(nh);
+    // ~image_transport: raw (default) or compressed; the base name resolved here, so that a
+    // remapping of it holds for TOPIC/compressed too (image_transport 1.12 does not apply it)
+    try {
+      image_sub_ = image_transport_->subscribe(nh.resolveName("camera/image_raw"), 1, &LandmarkDetectorNodelet::onImage, this,
+                                               image_transport::TransportHints("raw", ros::TransportHints(), pnh));
+    } catch (const image_transport::TransportLoadException& e) {
+      NODELET_FATAL("LandmarkDetector: ~image_transport: %s (raw or compressed)", e.what());
+      std::lock_guard<std::mutex> lock(mutex_);  // no images: every goal is refused with why
+      start_problem_ = std::string("the landmark detector has no camera (~image_transport: ") + e.what() + ")";
+    }
     request_sub_ = nh.subscribe("detector/request", 5, &LandmarkDetectorNodelet::onRequest, this);
     goal_status_pub_ = nh.advertise<vs_nav_msgs::GoalReferenceStatus>("landmark/goal_status", 5, true);
     goal_sub_ = nh.subscribe("landmark/goal", 2, &LandmarkDetectorNodelet::onGoal, this);
@@ -99,6 +106,23 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     worker_ = std::thread([this] { run(); });
   }
 
+  /// /diagnostics: what the detector can do now, and why not.
+  void state(vs_nav_common::NodeHealth::Status& s) {
+    using diagnostic_msgs::DiagnosticStatus;
+    std::lock_guard<std::mutex> lock(mutex_);
+    s.add("goal", goal_id_);
+    s.add("camera", rectifier_ ? rectifier_->describe() : camera_problem_.empty() ? "no camera_info yet" : camera_problem_);
+    s.add("reference features", detector_ ? detector_->referenceKeypoints() : 0);
+    s.add("last detection", last_result_);
+    s.add("last refusal", last_refusal_);
+    if (!start_problem_.empty()) s.summary(DiagnosticStatus::ERROR, start_problem_);
+    else if (!rectifier_ && !camera_problem_.empty()) s.summary(DiagnosticStatus::ERROR, "camera_info refused: " + camera_problem_);
+    else if (!detector_ && !reference_problem_.empty()) s.summary(DiagnosticStatus::ERROR, reference_problem_);
+    else if (!detector_) s.summary(DiagnosticStatus::OK, "waiting for a goal");
+    else s.summaryf(DiagnosticStatus::OK, "goal %u: %s", goal_id_, last_result_.empty() ? "no image yet" : last_result_.c_str());
+  }
+
+  /// (mutex held)
   void refuse(std::uint32_t goal_id, const std::string& reason) {
     vs_nav_msgs::GoalReferenceStatus st;
     st.header.stamp = ros::Time::now();
@@ -106,6 +130,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     st.accepted = false;
     st.reason = reason;
     NODELET_ERROR("LandmarkDetector: goal %u refused: %s", goal_id, reason.c_str());
+    last_refusal_ = "goal " + std::to_string(goal_id) + ": " + reason;
     goal_status_pub_.publish(st);
   }
 
@@ -141,6 +166,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
       }
     }
     if (!det) {
+      std::lock_guard<std::mutex> lock(mutex_);
       refuse(g.goal_id, st.reason);
       return;
     }
@@ -149,6 +175,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       detector_ = std::move(det);
+      reference_problem_.clear();
       region_ = detector_->region();
       poster_size_.reset();
       if (g.poster_size.size() == 2) poster_size_ = Vec2(g.poster_size[0], g.poster_size[1]);
@@ -214,16 +241,22 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
         }
       }
     }
+    std::unique_ptr<LandmarkDetector> det;
     try {
-      detector_ = std::make_unique<LandmarkDetector>(ref, region_, params_);
+      det = std::make_unique<LandmarkDetector>(ref, region_, params_);
     } catch (const std::invalid_argument& e) {
       NODELET_FATAL("LandmarkDetector: bad reference: %s", e.what());
       return false;
     }
+    const int features = det->referenceKeypoints();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);  // (/diagnostics reads it)
+      detector_ = std::move(det);
+    }
     char size[64] = "not given (measured from the motion)";
     if (poster_size_) std::snprintf(size, sizeof size, "%.3f x %.3f m", poster_size_->x(), poster_size_->y());
     NODELET_INFO("LandmarkDetector: reference %dx%d with %d SIFT features in its region, method %s, poster size %s",
-                 ref.cols, ref.rows, detector_->referenceKeypoints(), method_name_.c_str(), size);
+                 ref.cols, ref.rows, features, method_name_.c_str(), size);
     std_msgs::Header h;
     h.stamp = ros::Time::now();
     h.frame_id = "reference";
@@ -232,6 +265,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
   }
 
   void onInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    health_->tick("camera_info");
     std::lock_guard<std::mutex> lock(mutex_);
     const auto before = rectifier_;
     rectifier_ = updateRectifier(rectifier_, toCalibration(*m), camera_rectified_, &camera_problem_);
@@ -242,6 +276,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
   }
 
   void onImage(const sensor_msgs::Image::ConstPtr& m) {
+    health_->tick("camera image");
     std::lock_guard<std::mutex> lock(mutex_);
     latest_ = m;
     cv_.notify_all();
@@ -255,8 +290,11 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
 
   void run() {
     // the launch's reference, if it has one (a failure leaves the detector waiting for a goal)
-    if ((from_sim_ || !reference_file_.empty()) && !loadReference())
+    if ((from_sim_ || !reference_file_.empty()) && !loadReference()) {
       NODELET_ERROR("LandmarkDetector: no usable reference at start: waiting for a goal (landmark/goal)");
+      std::lock_guard<std::mutex> lock(mutex_);
+      reference_problem_ = "the launch's reference is unusable (see the log): waiting for a goal";
+    }
     ros::Time last;
     while (!stop_ && ros::ok()) {
       sensor_msgs::Image::ConstPtr img;
@@ -301,6 +339,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
       if (frame.empty()) {
         NODELET_WARN_THROTTLE(2.0, "LandmarkDetector: image skipped: %s", why.c_str());
         std::lock_guard<std::mutex> lock(mutex_);
+        last_result_ = "image skipped: " + why;
         requested_ = true;  // try the next one
         continue;
       }
@@ -308,6 +347,13 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
       auto msg = toMsg(d, detector_->region(), img->header, method_name_, poster_size_);
       msg.goal_id = goal_id_;
       pub_.publish(msg);
+      {
+        char r[160];
+        if (d.found) std::snprintf(r, sizeof r, "found, %d inliers of %d matches, %.0f ms", d.inliers, d.matches, d.ms_total);
+        else std::snprintf(r, sizeof r, "not found: %.120s", d.reason.c_str());
+        std::lock_guard<std::mutex> lock(mutex_);
+        last_result_ = r;
+      }
       if (d.found)
         NODELET_INFO("LandmarkDetector: found, %d inliers of %d matches, %.0f ms", d.inliers, d.matches, d.ms_total);
       else
@@ -323,7 +369,9 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
   DetectorParams params_;
   std::unique_ptr<LandmarkDetector> detector_;
   ros::Publisher pub_, reference_pub_, goal_status_pub_;
-  ros::Subscriber info_sub_, image_sub_, request_sub_, goal_sub_;
+  std::unique_ptr<image_transport::ImageTransport> image_transport_;
+  image_transport::Subscriber image_sub_;
+  ros::Subscriber info_sub_, request_sub_, goal_sub_;
   vs_nav_msgs::GoalReference::ConstPtr pending_goal_;  ///< a goal's reference not yet used
   std::uint32_t goal_id_ = 0;                          ///< the reference's goal (0: the launch's)
   std::mutex mutex_;
@@ -332,6 +380,9 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
   std::shared_ptr<const Rectifier> rectifier_;  ///< from camera_info (null: none usable yet)
   std::string camera_problem_;                 ///< why the last camera_info was refused
   std::string start_problem_;                  ///< why the detector did not start ("" = it did)
+  std::string last_result_, last_refusal_;     ///< for /diagnostics
+  std::string reference_problem_;              ///< why the launch's reference was not usable
+  std::unique_ptr<vs_nav_common::NodeHealth> health_;
   bool camera_rectified_ = false;              ///< the camera topic is image_rect (P used as it comes)
   bool requested_ = false;
   std::atomic<bool> stop_{false};

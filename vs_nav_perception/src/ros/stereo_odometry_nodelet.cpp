@@ -28,6 +28,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
+#include <vs_nav_common/ros/node_health.h>
 #include <vs_nav_msgs/StereoOdometryInfo.h>
 
 #include "params.h"
@@ -101,11 +102,22 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     if (odom_frame_.empty() || base_frame_.empty()) errors += "~odom_frame and ~base_frame must not be empty; ";
     if (!(max_pair_offset_ >= 0 && max_pair_offset_ <= 0.1))
       errors += "~max_pair_offset must be in [0, 0.1] s (half a frame period at most, or pairs mix frames); ";
+    ros::NodeHandle& nh = getNodeHandle();
+    health_ = std::make_unique<vs_nav_common::NodeHealth>(nh, pnh, getName());
     if (!errors.empty()) {
       NODELET_FATAL("StereoOdometry: bad parameters, not started: %s", errors.c_str());
+      const std::string why = "bad parameters, not started: " + errors;
+      health_->setState([why](vs_nav_common::NodeHealth::Status& s) {
+        s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, why);
+      });
       return;
     }
-    ros::NodeHandle& nh = getNodeHandle();
+    health_->addInput("left image", 1.0);
+    health_->addInput("right image", 1.0);
+    health_->addInput("pairs", 1.0);
+    if (!bridge_topic_.empty()) health_->addInput("wheel odometry", 0.5);
+    if (!heading_topic_.empty()) health_->addInput("heading odometry", 1.0);
+    health_->setState([this](vs_nav_common::NodeHealth::Status& s) { state(s); });
     tf_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh);
     if (publish_tf_) tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
@@ -142,8 +154,28 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     right_info_ = m;
   }
-  void onOdom(const nav_msgs::Odometry::ConstPtr& m) { addPose(wheel_, *m); }
-  void onHeadingOdom(const nav_msgs::Odometry::ConstPtr& m) { addPose(heading_, *m); }
+  void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    health_->tick("wheel odometry");
+    addPose(wheel_, *m);
+  }
+  void onHeadingOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    health_->tick("heading odometry");
+    addPose(heading_, *m);
+  }
+
+  /// /diagnostics: trusted or not, and why; an error that stops the output.
+  void state(vs_nav_common::NodeHealth::Status& s) {
+    using diagnostic_msgs::DiagnosticStatus;
+    std::lock_guard<std::mutex> lock(mutex_);
+    s.addf("pair offset", "%.4f s", pair_offset_);
+    s.add("trusted", trusted_ ? "yes" : "no");
+    s.add("reason", reason_);
+    if (!last_complaint_.empty() && (ros::WallTime::now() - last_complaint_time_).toSec() < 5.0)
+      s.summary(DiagnosticStatus::ERROR, last_complaint_ + ": nothing published");
+    else if (!vo_) s.summary(DiagnosticStatus::WARN, "no pair yet");
+    else if (!trusted_) s.summary(DiagnosticStatus::WARN, "not trusted: " + reason_);
+    else s.summary(DiagnosticStatus::OK, "trusted");
+  }
   void addPose(PoseHistory& history, const nav_msgs::Odometry& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     Pose3 T;
@@ -153,8 +185,14 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
 
   // every image, paired or not: a side far apart from the other, twice in a row (once is a
   // stream resuming), is a fault, said
-  void onLeft(const sensor_msgs::Image::ConstPtr& m) { checkApart(m->header.stamp, last_right_, last_left_); }
-  void onRight(const sensor_msgs::Image::ConstPtr& m) { checkApart(m->header.stamp, last_left_, last_right_); }
+  void onLeft(const sensor_msgs::Image::ConstPtr& m) {
+    health_->tick("left image");
+    checkApart(m->header.stamp, last_right_, last_left_);
+  }
+  void onRight(const sensor_msgs::Image::ConstPtr& m) {
+    health_->tick("right image");
+    checkApart(m->header.stamp, last_left_, last_right_);
+  }
   void checkApart(const ros::Time& stamp, const ros::Time& other, ros::Time& mine) {
     std::lock_guard<std::mutex> lock(mutex_);
     auto apart = [&](const ros::Time& t) { return !t.isZero() && std::abs((t - other).toSec()) > 0.5; };
@@ -182,6 +220,7 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
   }
 
   void onPair(const sensor_msgs::Image::ConstPtr& left, const sensor_msgs::Image::ConstPtr& right) {
+    health_->tick("pairs");
     std::lock_guard<std::mutex> lock(mutex_);
     const double offset = (right->header.stamp - left->header.stamp).toSec();
     if (std::abs(offset) > max_pair_offset_) return;  // the policy's interval bounds the set, say it of the pair too
@@ -237,6 +276,8 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
                             !fix ? ("no recent pose on " + heading_topic_).c_str()
                             : s.reason.empty() ? "the heading source anchored to the VO's pose"
                                                : s.reason.c_str());
+    trusted_ = f.trusted;
+    reason_ = f.trusted ? "" : s.reason;
     publish(left->header.stamp, f, s);
   }
 
@@ -286,6 +327,9 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
   StereoTrajectory::Params traj_params_;
   std::string odom_frame_, base_frame_, bridge_topic_, heading_topic_;
   std::string last_complaint_;
+  bool trusted_ = false;
+  std::string reason_;
+  std::unique_ptr<vs_nav_common::NodeHealth> health_;
   ros::WallTime last_complaint_time_;
   PoseHistory wheel_, heading_;
   bool publish_tf_ = false;

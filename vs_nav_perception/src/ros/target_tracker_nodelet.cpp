@@ -8,11 +8,13 @@
 #include <mutex>
 
 #include <nav_msgs/Odometry.h>
+#include <image_transport/image_transport.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_msgs/Empty.h>
 #include <tf2_eigen/tf2_eigen.h>
+#include <vs_nav_common/ros/node_health.h>
 #include <vs_nav_msgs/GoalReferenceStatus.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -84,11 +86,25 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
               "~blind_detection_period's, the poster's size comes with the goal");
     std::string errors = p.errors() + validate(params_);
     if (!(max_odom_age_ > 0)) errors += "~max_odom_age must be > 0 s; ";
+    ros::NodeHandle& nh = getNodeHandle();
+    health_ = std::make_unique<vs_nav_common::NodeHealth>(nh, pnh, getName());
     if (!errors.empty()) {
       NODELET_FATAL("TargetTracker: bad parameters, not started: %s", errors.c_str());
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        start_problem_ = "bad parameters, not started: " + errors;
+      }
+      health_->setState([this](vs_nav_common::NodeHealth::Status& s) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, start_problem_);
+      });
       return;
     }
-    ros::NodeHandle& nh = getNodeHandle();
+    health_->addInput("camera image", 1.0);
+    health_->addInput("camera_info", 1.0);
+    health_->addInput("odometry", max_odom_age_);
+    health_->addInput("detection", 0.0);
+    health_->setState([this](vs_nav_common::NodeHealth::Status& s) { state(s); });
     tf_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh);
     target_pub_ = nh.advertise<vs_nav_msgs::Target>("target", 5);
@@ -97,13 +113,38 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
     info_sub_ = nh.subscribe("camera/camera_info", 1, &TargetTrackerNodelet::onInfo, this);
     detection_sub_ = nh.subscribe("detection", 5, &TargetTrackerNodelet::onDetection, this);
     odom_sub_ = nh.subscribe(odom_topic_, 50, &TargetTrackerNodelet::onOdom, this);
-    image_sub_ = nh.subscribe("camera/image_raw", 2, &TargetTrackerNodelet::onImage, this);
+    image_transport_ = std::make_unique<image_transport::ImageTransport>(nh);
+    // ~image_transport: raw (default) or compressed; the base name resolved here, so that a
+    // remapping of it holds for TOPIC/compressed too (image_transport 1.12 does not apply it)
+    try {
+      image_sub_ = image_transport_->subscribe(nh.resolveName("camera/image_raw"), 2, &TargetTrackerNodelet::onImage, this,
+                                               image_transport::TransportHints("raw", ros::TransportHints(), pnh));
+    } catch (const image_transport::TransportLoadException& e) {
+      NODELET_FATAL("TargetTracker: ~image_transport: %s (raw or compressed)", e.what());
+      std::lock_guard<std::mutex> lock(mutex_);
+      start_problem_ = std::string("no camera (~image_transport: ") + e.what() + ")";
+    }
     reference_sub_ = nh.subscribe("landmark/reference_image", 1, &TargetTrackerNodelet::onReference, this);
     goal_status_sub_ = nh.subscribe("landmark/goal_status", 5, &TargetTrackerNodelet::onGoalStatus, this);
     NODELET_INFO("TargetTracker: estimation by %s from %s", method.c_str(), odom_topic_.c_str());
   }
 
+  /// /diagnostics: the target's status and why.
+  void state(vs_nav_common::NodeHealth::Status& s) {
+    using diagnostic_msgs::DiagnosticStatus;
+    std::lock_guard<std::mutex> lock(mutex_);
+    s.add("goal", goal_id_);
+    s.add("camera", rectifier_ ? rectifier_->describe() : camera_problem_.empty() ? "no camera_info yet" : camera_problem_);
+    s.add("target", toString(last_status_));
+    s.add("reason", last_reason_);
+    if (!start_problem_.empty()) s.summary(DiagnosticStatus::ERROR, start_problem_);
+    else if (!rectifier_ && !camera_problem_.empty()) s.summary(DiagnosticStatus::ERROR, "camera_info refused: " + camera_problem_);
+    else if (!manager_) s.summary(DiagnosticStatus::OK, "waiting for the first detection");
+    else s.summaryf(DiagnosticStatus::OK, "%s%s%s", toString(last_status_), last_reason_.empty() ? "" : ": ", last_reason_.c_str());
+  }
+
   void onInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    health_->tick("camera_info");
     std::lock_guard<std::mutex> lock(mutex_);
     const auto before = rectifier_;
     rectifier_ = updateRectifier(rectifier_, toCalibration(*m), camera_rectified_, &camera_problem_);
@@ -137,6 +178,7 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   }
 
   void onDetection(const vs_nav_msgs::Detection::ConstPtr& m) {
+    health_->tick("detection");
     std::lock_guard<std::mutex> lock(mutex_);
     if (m->goal_id != goal_id_) return;  // another goal's reference
     Quad region;
@@ -158,6 +200,7 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   }
 
   void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    health_->tick("odometry");
     std::lock_guard<std::mutex> lock(mutex_);
     odom_.push_back(m);
     while (odom_.size() > 200) odom_.pop_front();
@@ -210,6 +253,7 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   }
 
   void onImage(const sensor_msgs::Image::ConstPtr& m) {
+    health_->tick("camera image");
     std::lock_guard<std::mutex> lock(mutex_);
     std::string why;
     cv::Mat frame = toMat(*m, &why);
@@ -247,6 +291,7 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
       NODELET_INFO("TargetTracker: %s%s%s", toString(out.status), out.reason.empty() ? "" : ": ", out.reason.c_str());
       last_status_ = out.status;
     }
+    last_reason_ = out.reason;
     if (out.request_detection) request_pub_.publish(std_msgs::Empty());
     if (overlay_pub_.getNumSubscribers() > 0) {
       const cv::Mat o = overlay(frame, out);
@@ -261,7 +306,9 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   std::optional<Pose3> T_base_cam_;
   std::deque<nav_msgs::Odometry::ConstPtr> odom_;
   ros::Publisher target_pub_, overlay_pub_, request_pub_;
-  ros::Subscriber info_sub_, detection_sub_, odom_sub_, image_sub_, reference_sub_, goal_status_sub_;
+  std::unique_ptr<image_transport::ImageTransport> image_transport_;
+  image_transport::Subscriber image_sub_;
+  ros::Subscriber info_sub_, detection_sub_, odom_sub_, reference_sub_, goal_status_sub_;
   std::uint32_t goal_id_ = 0;  ///< the goal whose poster is tracked (0: the launch's reference)
   cv::Mat reference_;
   std::mutex mutex_;
@@ -271,6 +318,8 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   std::string odom_topic_, base_frame_;
   double max_odom_age_ = 0.2;
   TargetStatus last_status_ = TargetStatus::kLost;
+  std::string last_reason_, start_problem_;
+  std::unique_ptr<vs_nav_common::NodeHealth> health_;
 };
 
 }  // namespace vs_nav_perception

@@ -13,6 +13,7 @@
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/callback_queue.h>
+#include <image_transport/image_transport.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -198,7 +199,10 @@ class SimulatorNode : public SensorSink {
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
     const auto& c = sim.config();
     if (c.camera.enabled) {
-      cam_pub_ = nh.advertise<sensor_msgs::Image>("camera/image_raw", 2);
+      // through image_transport, as a camera driver: camera/image_raw/compressed too when a
+      // compressed plugin is installed (vs_nav_perception has one)
+      image_transport_ = std::make_unique<image_transport::ImageTransport>(nh);
+      cam_pub_ = image_transport_->advertise("camera/image_raw", 2);
       cam_info_pub_ = nh.advertise<sensor_msgs::CameraInfo>("camera/camera_info", 2);
     }
     if (c.stereo.enabled) {
@@ -561,7 +565,9 @@ class SimulatorNode : public SensorSink {
   std::chrono::steady_clock::time_point wall_origin_;
   std::int64_t sim_origin_ = 0;
   nav_msgs::Path path_;
-  ros::Publisher clock_pub_, cam_pub_, cam_info_pub_, left_pub_, right_pub_, left_info_pub_, right_info_pub_, scan_pub_,
+  std::unique_ptr<image_transport::ImageTransport> image_transport_;
+  image_transport::Publisher cam_pub_;
+  ros::Publisher clock_pub_, cam_info_pub_, left_pub_, right_pub_, left_info_pub_, right_info_pub_, scan_pub_,
       odom_pub_, tf_pub_, gt_pub_, path_pub_, collision_pub_, stats_pub_, markers_pub_;
   ros::Subscriber cmd_sub_;
   ros::ServiceServer reset_srv_, pose_srv_, render_srv_, sensor_srv_;

@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.16)
+project(vs_nav_common)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(catkin REQUIRED COMPONENTS roscpp diagnostic_updater diagnostic_msgs)
+catkin_python_setup()
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES vs_nav_common_core
+  CATKIN_DEPENDS roscpp diagnostic_updater diagnostic_msgs
+)
+
+# ---- ROS-free core ---------------------------------------------------------------------
+add_library(vs_nav_common_core src/input_stats.cpp)
+target_include_directories(vs_nav_common_core PUBLIC include)
+
+install(TARGETS vs_nav_common_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_common_core test/test_input_stats.cpp)
+  target_link_libraries(test_common_core vs_nav_common_core gtest_main)
+  catkin_run_tests_target("rosunit" "reference" "rosunit-reference.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_reference.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-reference.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+endif()

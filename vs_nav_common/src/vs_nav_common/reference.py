@@ -1,0 +1,82 @@
+"""A goal's reference folder, as capture_reference and render_reference.py write it and
+send_goal reads it: DIR/reference.png (the photograph taken at the goal, a pinhole image)
+and DIR/reference.yaml (the poster's region in it, px TL TR BR BL; the camera's K and D;
+where and when it was taken; optionally the poster's printed size, m)."""
+import math
+import os
+
+import yaml
+
+
+class ReferenceError(ValueError):
+    """A reference folder or a command-line value that cannot be used (the message says why)."""
+
+
+def numbers(text, n, what):
+    """`n` finite numbers from "a,b,c" or "[a, b, c]"; "" or "[]" gives [] (not given)."""
+    t = text.replace(" ", "").strip("[]")
+    if not t:
+        return []
+    try:
+        v = [float(x) for x in t.split(",")]
+    except ValueError:
+        raise ReferenceError("%s must be %d comma-separated numbers, got %r" % (what, n, text))
+    if len(v) != n or not all(math.isfinite(x) for x in v):
+        raise ReferenceError("%s must be %d finite numbers, got %r" % (what, n, text))
+    return v
+
+
+def load(path):
+    """(BGR image, region or [], poster size or []) from a reference folder or an image file."""
+    import cv2
+    region, size = [], []
+    if os.path.isdir(path):
+        meta = os.path.join(path, "reference.yaml")
+        doc = {}
+        if os.path.exists(meta):
+            try:
+                doc = yaml.safe_load(open(meta)) or {}
+            except yaml.YAMLError as e:
+                raise ReferenceError("%s is not YAML: %s" % (meta, e))
+        image = os.path.join(path, doc.get("image", "reference.png"))
+        try:
+            region = [float(v) for v in doc.get("region", [])]
+            size = [float(v) for v in doc.get("poster_size", [])]
+        except (TypeError, ValueError):
+            raise ReferenceError("%s: region and poster_size must be lists of numbers" % meta)
+    else:
+        image = path
+    img = cv2.imread(image, cv2.IMREAD_COLOR)
+    if img is None:
+        raise ReferenceError("cannot read the reference image %s" % image)
+    return img, region, size
+
+
+def write(folder, image, region, camera_info, source, extra=None, poster_size=None, K=None):
+    """Writes folder/reference.png and folder/reference.yaml; returns the png's path.
+    `camera_info`: the sensor_msgs/CameraInfo the image was taken with; `K`: the intrinsics
+    of `image` when it is not camera_info's (a rectified frame: 9 numbers, then D is zero);
+    `source`: the tool, for the file's first line; `extra`: more keys."""
+    import cv2
+    os.makedirs(folder, exist_ok=True)
+    png = os.path.join(folder, "reference.png")
+    if not cv2.imwrite(png, image):
+        raise ReferenceError("could not write %s" % png)
+    h, w = image.shape[:2]
+    doc = {
+        "image": "reference.png",
+        "region": [round(float(v), 2) for v in region],  # px, TL TR BR BL
+        "width": int(w), "height": int(h),
+        "K": [float(v) for v in (K if K is not None else camera_info.K)],
+        "D": [0.0] * 5 if K is not None else [float(v) for v in camera_info.D],
+        "distortion_model": "plumb_bob" if K is not None else (camera_info.distortion_model or "plumb_bob"),
+        "frame_id": camera_info.header.frame_id,
+        "stamp": camera_info.header.stamp.to_sec(),
+    }
+    doc.update(extra or {})
+    if poster_size:
+        doc["poster_size"] = [float(v) for v in poster_size]
+    with open(os.path.join(folder, "reference.yaml"), "w") as f:
+        f.write("# a goal's reference (%s): the photograph and the poster's region in it\n" % source)
+        yaml.safe_dump(doc, f, default_flow_style=None, sort_keys=False)
+    return png
