@@ -148,3 +148,23 @@ TEST(GoalSession, TheLaunchsReferenceRunsAtOnceAsGoalZero) {
   // a goal sent later is goal 1
   EXPECT_EQ(s.begin(60.0), 1u);
 }
+
+TEST(GoalSession, FeedbackAt5HzWhileDrivingAnd2HzWhileWaitingNoneWhenIdle) {
+  GoalSession s;
+  EXPECT_FALSE(s.feedbackDue(0.0));  // idle
+  s.begin(1.0);
+  EXPECT_TRUE(s.feedbackDue(1.0));   // waiting for the detector: 2 Hz
+  EXPECT_FALSE(s.feedbackDue(1.3));
+  EXPECT_TRUE(s.feedbackDue(1.5));
+  s.onReferenceStatus(1, true, "", 1.6);
+  s.cycle(1.6);
+  EXPECT_TRUE(s.active());
+  EXPECT_TRUE(s.feedbackDue(1.75));  // driving: 5 Hz
+  EXPECT_FALSE(s.feedbackDue(1.85));
+  EXPECT_TRUE(s.feedbackDue(1.97));
+  const GoalError unknown = goalError(std::nullopt);
+  EXPECT_EQ(unknown.distance, -1.0);
+  const GoalError e = goalError(Pose2D{3.0, -4.0, 0.2});
+  EXPECT_DOUBLE_EQ(e.distance, 5.0);
+  EXPECT_DOUBLE_EQ(e.heading, 0.2);
+}

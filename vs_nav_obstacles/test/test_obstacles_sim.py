@@ -4,6 +4,7 @@ import math
 import unittest
 
 import rospy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 import rostest
 from visualization_msgs.msg import MarkerArray
 from vs_nav_msgs.msg import ObstacleArray
@@ -22,8 +23,11 @@ def box_distance(x, y):
 
 
 class ObstaclesInSim(unittest.TestCase):
-    def test_one_obstacle_on_the_box(self):
+    @classmethod
+    def setUpClass(cls):
         rospy.init_node("test_obstacles_sim")
+
+    def test_one_obstacle_on_the_box(self):
         msgs = []
         markers = []
         rospy.Subscriber("/obstacles", ObstacleArray, msgs.append)
@@ -51,6 +55,25 @@ class ObstaclesInSim(unittest.TestCase):
         self.assertLess(worst, 0.03)
         self.assertTrue(markers, "no markers")
         self.assertEqual(markers[-1].markers[0].action, 3)  # DELETEALL first
+
+    def test_a_laser_without_tf_gives_no_obstacles_and_says_why(self):
+        msgs, diagnostics = [], {}
+        rospy.Subscriber("/no_tf/obstacles", ObstacleArray, msgs.append)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, lambda m: diagnostics.update({s.name: s for s in m.status}))
+        t_end = rospy.get_time() + 60.0
+        state = None
+        while rospy.get_time() < t_end and not rospy.is_shutdown():
+            state = diagnostics.get("laser_obstacles_no_tf: state")
+            if len(msgs) >= 5 and state is not None and state.level == DiagnosticStatus.ERROR:
+                break
+            rospy.sleep(0.1)
+        self.assertGreaterEqual(len(msgs), 5, "the nodelet without tf published nothing")
+        for m in msgs:
+            self.assertEqual(len(m.obstacles), 0)
+            self.assertIn("no_such_base", m.status)
+        self.assertIsNotNone(state, "no /diagnostics of laser_obstacles_no_tf")
+        self.assertEqual(state.level, DiagnosticStatus.ERROR, state.message)
+        self.assertIn("no obstacles", state.message)
 
 
 if __name__ == "__main__":

@@ -32,6 +32,14 @@ std::string validate(const GoalRequest& g);
 /// The navigator's parameters for goal `g` (its tolerances replace the defaults when given).
 NavigatorParams paramsForGoal(const NavigatorParams& defaults, const GoalRequest& g);
 
+/// How far the goal still is, as the action's feedback and result say it: from the
+/// navigator's estimate of the robot in the goal frame (distance m, -1 unknown; heading rad).
+struct GoalError {
+  double distance = -1.0;
+  double heading = 0.0;
+};
+GoalError goalError(const std::optional<Pose2D>& robot_in_goal);
+
 struct GoalEnd {
   GoalOutcome outcome = GoalOutcome::kFailed;
   std::string reason;
@@ -68,6 +76,10 @@ class GoalSession {
   /// `behaviour` / `failure`: the navigator's output when it ran this cycle.
   Cycle cycle(double now, std::optional<Behaviour> behaviour = std::nullopt, const std::string& failure = "");
 
+  /// The action's feedback is due at `now`: 5 Hz while driving, 2 Hz while the detector's
+  /// answer is awaited, never while idle.
+  bool feedbackDue(double now);
+
   State state() const { return state_; }
   std::uint32_t goalId() const { return id_; }
   /// s since the goal was accepted (the detector answering) — 0 while idle
@@ -80,6 +92,7 @@ class GoalSession {
   double sent_at_ = 0.0, active_since_ = 0.0;
   std::optional<GoalEnd> pending_end_;  ///< ended between cycles (refused, cancelled)
   bool stop_owed_ = false;              ///< a zero command is owed to the base
+  double last_feedback_ = -1e9;
 };
 
 }  // namespace vs_nav_control

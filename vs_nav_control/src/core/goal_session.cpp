@@ -47,6 +47,18 @@ NavigatorParams paramsForGoal(const NavigatorParams& defaults, const GoalRequest
 
 GoalSession::GoalSession(double reference_timeout) : timeout_(reference_timeout) {}
 
+GoalError goalError(const std::optional<Pose2D>& robot_in_goal) {
+  if (!robot_in_goal) return {};
+  return GoalError{std::hypot(robot_in_goal->x, robot_in_goal->y), robot_in_goal->theta};
+}
+
+bool GoalSession::feedbackDue(double now) {
+  const double period = state_ == State::kActive ? 0.2 : state_ == State::kWaitingForReference ? 0.5 : -1.0;
+  if (period < 0 || (now >= last_feedback_ && now - last_feedback_ < period)) return false;
+  last_feedback_ = now;
+  return true;
+}
+
 std::uint32_t GoalSession::begin(double now, std::optional<GoalEnd>* preempted) {
   if (state_ != State::kIdle) {
     if (preempted) *preempted = GoalEnd{GoalOutcome::kPreempted, "preempted by a new goal"};

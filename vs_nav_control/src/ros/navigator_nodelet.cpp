@@ -457,18 +457,19 @@ class NavigatorNodelet : public nodelet::Nodelet {
       finishAction(*c.ended, now.toSec());
       navigator_.reset();
     }
-    if (out && server_->isActive() && (now - last_feedback_).toSec() >= 0.2) {
-      last_feedback_ = now;
+    if (!server_->isActive() || (!out && session_.state() != GoalSession::State::kWaitingForReference) ||
+        !session_.feedbackDue(now.toSec()))
+      return;
+    if (out) {
       vs_nav_msgs::NavigateToReferenceFeedback f;
       f.behaviour = toString(out->behaviour);
       f.target_status = targetStatusName(target_status_);
-      f.distance = out->goal_pose ? std::hypot(out->goal_pose->x, out->goal_pose->y) : -1.0;
-      f.heading_error = out->goal_pose ? out->goal_pose->theta : 0.0;
+      const GoalError e = goalError(out->goal_pose);
+      f.distance = e.distance;
+      f.heading_error = e.heading;
       f.since_detection = last_detection_.isZero() ? -1.0 : (now - last_detection_).toSec();
       server_->publishFeedback(f);
-    } else if (!out && server_->isActive() && session_.state() == GoalSession::State::kWaitingForReference &&
-               (now - last_feedback_).toSec() >= 0.5) {
-      last_feedback_ = now;
+    } else {
       vs_nav_msgs::NavigateToReferenceFeedback f;
       f.behaviour = "WAITING_FOR_REFERENCE";
       f.target_status = "lost";
@@ -487,8 +488,9 @@ class NavigatorNodelet : public nodelet::Nodelet {
     vs_nav_msgs::NavigateToReferenceResult r;
     r.outcome = static_cast<std::uint8_t>(e.outcome);
     r.reason = e.reason;
-    r.position_error = last_goal_pose_ ? std::hypot(last_goal_pose_->x, last_goal_pose_->y) : -1.0;
-    r.heading_error = last_goal_pose_ ? last_goal_pose_->theta : 0.0;
+    const GoalError g = goalError(last_goal_pose_);
+    r.position_error = g.distance;
+    r.heading_error = g.heading;
     r.duration = now - goal_started_;
     if (e.outcome == GoalOutcome::kGoalReached) server_->setSucceeded(r, e.reason);
     else if (e.outcome == GoalOutcome::kFailed) server_->setAborted(r, e.reason);
@@ -565,7 +567,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   double half_fov_ = -1.0;                ///< rad, from camera_info (-1: not yet)
   std::uint8_t target_status_ = vs_nav_msgs::Target::LOST;
-  ros::Time last_detection_, last_feedback_;
+  ros::Time last_detection_;
   std::optional<Pose2D> last_goal_pose_;
   double goal_started_ = 0.0;
   std::optional<vs_nav_msgs::NavigatorState> last_state_;
