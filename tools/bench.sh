@@ -4,6 +4,10 @@
 #              scan, then the ROS node itself at full speed with subscribers on every topic
 #   perception detection (ms per stage, success and corner error over rendered views,
 #              2-point vs 4-point), RANSAC hypotheses to success, ESM tracking
+#   features   the thesis's feature study (§1.5.1-1.5.2): SIFT, ORB, BRISK, AKAZE, KAZE,
+#              MSER (SURF, BRIEF, FREAK: not in Debian's OpenCV) on graf1->graf3 and the poster's scale / viewpoint / blur
+#              sequences: ms per frame, us per keypoint, true matches and their share, the
+#              pipeline's detections (--features a,b --out DIR for a CSV)
 #   obstacles  the laser obstacle pipeline: us per stage and per scan on simulated scans
 #              (683/1081/1441 beams), accuracy against the true geometry, and real SICK
 #              scans from Debian's mrpt-common
@@ -45,6 +49,10 @@ case "$what" in
   perception)
     "$BIN/vs_nav_perception/bench_perception"
     ;;
+  features)
+    shift
+    "$BIN/vs_nav_perception/bench_features" "$@"
+    ;;
   control)
     shift
     "$BIN/vs_nav_control/bench_control" "$@"
@@ -63,7 +71,7 @@ case "$what" in
     /usr/bin/python3 "$ROOT/tools/nav_bench.py" "$@"
     ;;
   ""|-h|--help)
-    echo "usage: ./vsnav bench {sim|obstacles|perception|control|spherical|vo|nav}"; exit 2 ;;
+    echo "usage: ./vsnav bench {sim|obstacles|perception|features|control|spherical|vo|nav}"; exit 2 ;;
   *)
-    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception, control, spherical, vo, nav)" >&2; exit 2 ;;
+    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception, features, control, spherical, vo, nav)" >&2; exit 2 ;;
 esac

@@ -26,6 +26,7 @@ catkin_package(
 add_library(vs_nav_perception_core
   src/core/camera.cpp
   src/core/rectifier.cpp
+  src/core/features.cpp
   src/core/homography.cpp
   src/core/detector.cpp
   src/core/tracker.cpp
@@ -77,6 +78,10 @@ add_executable(bench_perception bench/bench_perception.cpp test/views.cpp)
 target_compile_definitions(bench_perception PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
 target_include_directories(bench_perception PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(bench_perception vs_nav_perception_core ${catkin_LIBRARIES})
+
+add_executable(bench_features bench/bench_features.cpp)
+target_compile_definitions(bench_features PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
+target_link_libraries(bench_features vs_nav_perception_core)
 
 add_executable(bench_vo bench/bench_vo.cpp)
 target_compile_definitions(bench_vo PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")

@@ -6,7 +6,8 @@ render_service: /simulator/render_camera
 poster_size: []                 # [m, m] the poster's printed width and height, as the goal gives them; [] = not given (measured from the motion)
 region: []                      # [px] 8 numbers u0 v0 .. u3 v3 (TL TR BR BL); [] = the poster the simulator reports in the reference view, else the whole image
 method: 2pt                     # 2pt (constrained RANSAC, thesis 1.38-1.46) or 4pt (cv::findHomography)
-max_features: 1500              # [-] SIFT keypoints per image
+feature: sift                   # the local feature: sift (the thesis's), orb, brisk, akaze, kaze, mser_sift (./vsnav bench features compares them)
+max_features: 1500              # [-] keypoints per image (SIFT, ORB)
 ratio: 0.8                      # [-] ratio test
 ransac:
   max_iterations: 2000          # [-] hypothesis budget

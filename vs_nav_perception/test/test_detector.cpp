@@ -148,3 +148,25 @@ TEST(Detector, BadReferences) {
   bad.ratio = 2;
   EXPECT_THROW(LandmarkDetector(f.reference, f.region, bad), std::invalid_argument);
 }
+
+TEST(Detector, OtherFeaturesFindThePosterToo) {
+  // the selectable features (features.h), each with its own matching (L2 or Hamming): the
+  // poster found, a 1.5x smaller view turned by 20 deg, corners within 1.5 px
+  auto& f = fixture();
+  const Intrinsics& K = f.scene.K();
+  const double d = f.plane_ref.d, a = 20 * M_PI / 180;
+  const Mat3 G = constrainedG(K, -a, 1.5 * d * std::sin(a), d - 1.5 * d * std::cos(a), f.plane_ref);
+  const cv::Mat view = warpView(f.reference, G, 0.8, 2, 7);
+  for (const char* name : {"orb", "akaze", "brisk"}) {
+    DetectorParams p;
+    p.feature = name;
+    LandmarkDetector det(f.reference, f.region, p);
+    const Detection r = det.detect(view, K);
+    ASSERT_TRUE(r.found) << name << ": " << r.reason;
+    EXPECT_LT(cornerError(r.G, G, f.region), 1.5) << name;
+  }
+  DetectorParams bad;
+  bad.feature = "harris";
+  EXPECT_NE(validate(bad).find("feature must be one of"), std::string::npos) << validate(bad);
+  EXPECT_THROW(LandmarkDetector(f.reference, f.region, bad), std::invalid_argument);
+}

@@ -1,7 +1,7 @@
 // detect_landmark: one detection, printed as JSON.
 //   rosrun vs_nav_perception detect_landmark --reference REF.png [--region x1,y1,...,x4,y4]
 //          --image IMG.png --K fx,fy,cx,cy [--method 2pt|4pt] [--iterations N]
-//          [--threshold PX] [--features N] [--ratio R]
+//          [--threshold PX] [--features N] [--ratio R] [--feature sift|orb|brisk|akaze|kaze|mser_sift]
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -22,7 +22,7 @@ namespace {
   std::cerr << "detect_landmark: " << why << "\n"
             << "usage: detect_landmark --reference REF.png [--region x1,y1,...,x4,y4] --image IMG.png\n"
             << "                       --K fx,fy,cx,cy [--method 2pt|4pt] [--iterations N] [--threshold PX]\n"
-            << "                       [--features N] [--ratio R]\n";
+            << "                       [--features N] [--ratio R] [--feature sift|orb|brisk|akaze|kaze|mser_sift]\n";
   std::exit(2);
 }
 
@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
     else if (a == "--threshold") params.ransac.threshold = std::atof(next().c_str());
     else if (a == "--features") params.max_features = std::atoi(next().c_str());
     else if (a == "--ratio") params.ratio = std::atof(next().c_str());
+    else if (a == "--feature") params.feature = next();
     else usage("unknown argument '" + a + "'");
   }
   if (ref_path.empty() || img_path.empty() || !have_K) usage("--reference, --image and --K are required");

@@ -13,12 +13,14 @@
 #include <opencv2/features2d.hpp>
 
 #include "vs_nav_perception/camera.h"
+#include "vs_nav_perception/features.h"
 #include "vs_nav_perception/homography.h"
 
 namespace vs_nav_perception {
 
 struct DetectorParams {
-  int max_features = 1500;      ///< SIFT keypoints kept per image (strongest)
+  std::string feature = "sift";  ///< the local feature (features.h: sift, orb, akaze, ...)
+  int max_features = 1500;      ///< keypoints kept per image (strongest; SIFT and ORB)
   double ratio = 0.8;           ///< Lowe's ratio test on the two nearest neighbours
   RansacParams ransac;          ///< method 2pt (default) or 4pt, budget, threshold (px)
   int min_inliers = 8;          ///< fewer: not found
@@ -66,7 +68,7 @@ class LandmarkDetector {
  private:
   DetectorParams params_;
   Quad region_;
-  cv::Ptr<cv::SIFT> sift_;
+  FeatureType feature_;
   std::vector<cv::KeyPoint> ref_keypoints_;
   cv::Mat ref_descriptors_;
   cv::Ptr<cv::DescriptorMatcher> matcher_;

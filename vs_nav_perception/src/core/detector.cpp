@@ -1,5 +1,7 @@
 #include "vs_nav_perception/detector.h"
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -26,6 +28,12 @@ cv::Mat toGray(const cv::Mat& image) {
 
 std::string validate(const DetectorParams& p) {
   std::ostringstream os;
+  const auto names = featureNames();
+  if (std::find(names.begin(), names.end(), p.feature) == names.end()) {
+    os << "feature must be one of";
+    for (const auto& n : names) os << " " << n;
+    os << " (got '" << p.feature << "'); ";
+  }
   if (p.max_features < 10) os << "max_features must be >= 10; ";
   if (!(p.ratio > 0 && p.ratio <= 1)) os << "ratio must be in (0, 1]; ";
   if (p.ransac.max_iterations < 1) os << "ransac/max_iterations must be >= 1; ";
@@ -53,14 +61,17 @@ LandmarkDetector::LandmarkDetector(const cv::Mat& reference, const Quad& region,
   std::vector<cv::Point> poly;
   for (const auto& c : region_) poly.emplace_back(int(std::lround(c.x())), int(std::lround(c.y())));
   cv::fillConvexPoly(mask, poly, cv::Scalar(255));
-  sift_ = cv::SIFT::create(params_.max_features);
-  sift_->detectAndCompute(gray, mask, ref_keypoints_, ref_descriptors_);
+  feature_ = featureType(params_.feature, params_.max_features);  // (throws: surf without nonfree)
+  feature_.compute(gray, mask, ref_keypoints_, ref_descriptors_);
+  std::string upper = params_.feature;
+  for (auto& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
   if (static_cast<int>(ref_keypoints_.size()) < params_.min_inliers)
-    throw std::invalid_argument("the reference region has only " + std::to_string(ref_keypoints_.size()) +
-                                " SIFT features (min_inliers = " + std::to_string(params_.min_inliers) + ")");
-  // exhaustive L2 matching: deterministic (FLANN's randomised trees made results depend on
-  // the process's rand() state) and, at ~1500 x 1500 descriptors, a few ms on one core
-  matcher_ = cv::makePtr<cv::BFMatcher>(cv::NORM_L2, false);
+    throw std::invalid_argument("the reference region has only " + std::to_string(ref_keypoints_.size()) + " " +
+                                upper + " features (min_inliers = " + std::to_string(params_.min_inliers) + ")");
+  // exhaustive matching (L2 or Hamming, the descriptor's): deterministic (FLANN's randomised
+  // trees made results depend on the process's rand() state) and, at ~1500 x 1500
+  // descriptors, a few ms on one core
+  matcher_ = cv::makePtr<cv::BFMatcher>(feature_.norm, false);
   matcher_->add(std::vector<cv::Mat>{ref_descriptors_});
   matcher_->train();
 }
@@ -75,7 +86,7 @@ int LandmarkDetector::match(const cv::Mat& gray, std::vector<Vec2>& a, std::vect
   b.clear();
   std::vector<cv::KeyPoint> kp;
   cv::Mat desc;
-  sift_->detectAndCompute(gray, cv::noArray(), kp, desc);
+  feature_.compute(gray, cv::Mat(), kp, desc);
   if (features_done) *features_done = Clock::now();
   if (kp.size() < 2) return static_cast<int>(kp.size());
   std::vector<std::vector<cv::DMatch>> knn;
