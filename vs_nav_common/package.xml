@@ -16,5 +16,6 @@
   <exec_depend>vs_nav_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>python3-diagnostic-msgs</exec_depend>
   <test_depend>rosunit</test_depend>
 </package>

@@ -6,9 +6,10 @@ import unittest
 
 import rospy
 import rostest
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Point, Twist
 from nav_msgs.msg import Odometry
+from vs_nav_common.diagnostics import DiagnosticsWatch
 from vs_nav_msgs.msg import NavigatorState, Obstacle, ObstacleArray, Target
 
 # the reference corners (normalized) and the current ones: the same, half the size — the
@@ -74,19 +75,13 @@ class NavigatorInputs(unittest.TestCase):
         rospy.Subscriber("/bad/navigator/state", NavigatorState, cls.bad_states.append)
         rospy.Subscriber("/cmd_vel", Twist, cls.cmds.append)
         rospy.Subscriber("/bad/cmd_vel", Twist, cls.bad_cmds.append)
-        cls.diagnostics = {}  # status name -> its newest DiagnosticStatus
-        rospy.Subscriber("/diagnostics", DiagnosticArray,
-                         lambda m: cls.diagnostics.update({s.name: s for s in m.status}))
+        cls.diagnostics = DiagnosticsWatch()
 
     def wait_for_diagnostic(self, name, pred, timeout, what):
-        end = rospy.Time.now() + rospy.Duration(timeout)
-        while rospy.Time.now() < end and not rospy.is_shutdown():
-            s = self.diagnostics.get(name)
-            if s is not None and pred(s):
-                return s
-            rospy.sleep(0.05)
-        s = self.diagnostics.get(name)
-        self.fail("%s: not within %.0f s (%s: %s)" % (what, timeout, name, s and (s.level, s.message)))
+        s = self.diagnostics.wait(name, pred, timeout)
+        if s is None:
+            self.fail("%s: not within %.0f s (%s)" % (what, timeout, self.diagnostics.describe(name)))
+        return s
 
     def wait_for(self, pred, timeout, what):
         end = rospy.Time.now() + rospy.Duration(timeout)

@@ -5,12 +5,13 @@ import threading
 import unittest
 
 import cv2
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from diagnostic_msgs.msg import DiagnosticStatus
 import numpy as np
 import rospy
 import rostest
 from cv_bridge import CvBridge
 from sensor_msgs.msg import CameraInfo, Image
+from vs_nav_common.diagnostics import DiagnosticsWatch
 from vs_nav_msgs.msg import Detection, GoalReference, GoalReferenceStatus
 
 GRAF = "/usr/share/doc/opencv-doc/examples/data/graf1.png"  # a textured poster (opencv-doc)
@@ -45,9 +46,7 @@ class DetectorInputs(unittest.TestCase):
         rospy.Subscriber("/landmark/goal_status", GoalReferenceStatus, lambda m: cls.keep(cls.statuses, m))
         rospy.Subscriber("/bad/landmark/goal_status", GoalReferenceStatus, lambda m: cls.keep(cls.statuses, m))
         rospy.Subscriber("/detection", Detection, lambda m: cls.keep(cls.detections, m))
-        cls.diagnostics = {}  # status name -> its newest DiagnosticStatus
-        rospy.Subscriber("/diagnostics", DiagnosticArray,
-                         lambda m: cls.diagnostics.update({s.name: s for s in m.status}))
+        cls.diagnostics = DiagnosticsWatch()
         poster = cv2.resize(cv2.imread(GRAF), (320, 256))
         cls.frame = np.full((480, 640, 3), 90, np.uint8)
         cls.frame[112:368, 160:480] = poster
@@ -69,14 +68,10 @@ class DetectorInputs(unittest.TestCase):
         return None
 
     def diagnostic(self, name, pred, timeout=4.0):
-        end = rospy.Time.now() + rospy.Duration(timeout)
-        while rospy.Time.now() < end and not rospy.is_shutdown():
-            s = self.diagnostics.get(name)
-            if s is not None and pred(s):
-                return s
-            rospy.sleep(0.05)
-        s = self.diagnostics.get(name)
-        self.fail("%s: %s" % (name, s and (s.level, s.message)))
+        s = self.diagnostics.wait(name, pred, timeout)
+        if s is None:
+            self.fail(self.diagnostics.describe(name))
+        return s
 
     def goal(self, goal_id, image, pub=None):
         g = GoalReference()

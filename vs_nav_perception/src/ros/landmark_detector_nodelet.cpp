@@ -25,6 +25,7 @@
 #include <vs_nav_msgs/RenderCamera.h>
 
 #include "conversions.h"
+#include "image_subscriber.h"
 #include "params.h"
 
 namespace vs_nav_perception {
@@ -88,15 +89,13 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     reference_pub_ = nh.advertise<sensor_msgs::Image>("landmark/reference_image", 1, true);
     info_sub_ = nh.subscribe("camera/camera_info", 1, &LandmarkDetectorNodelet::onInfo, this);
     image_transport_ = std::make_unique<image_transport::ImageTransport>(nh);
-    // ~image_transport: raw (default) or compressed; the base name resolved here, so that a
-    // remapping of it holds for TOPIC/compressed too (image_transport 1.12 does not apply it)
-    try {
-      image_sub_ = image_transport_->subscribe(nh.resolveName("camera/image_raw"), 1, &LandmarkDetectorNodelet::onImage, this,
-                                               image_transport::TransportHints("raw", ros::TransportHints(), pnh));
-    } catch (const image_transport::TransportLoadException& e) {
-      NODELET_FATAL("LandmarkDetector: ~image_transport: %s (raw or compressed)", e.what());
+    std::string no_images;
+    image_sub_ = subscribeImage(*image_transport_, nh, pnh, "camera/image_raw", 1, &LandmarkDetectorNodelet::onImage,
+                                this, &no_images);
+    if (!no_images.empty()) {
+      NODELET_FATAL("LandmarkDetector: %s", no_images.c_str());
       std::lock_guard<std::mutex> lock(mutex_);  // no images: every goal is refused with why
-      start_problem_ = std::string("the landmark detector has no camera (~image_transport: ") + e.what() + ")";
+      start_problem_ = "the landmark detector has no camera (" + no_images + ")";
     }
     request_sub_ = nh.subscribe("detector/request", 5, &LandmarkDetectorNodelet::onRequest, this);
     goal_status_pub_ = nh.advertise<vs_nav_msgs::GoalReferenceStatus>("landmark/goal_status", 5, true);

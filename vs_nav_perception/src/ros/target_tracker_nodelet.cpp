@@ -20,6 +20,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "conversions.h"
+#include "image_subscriber.h"
 #include "params.h"
 
 namespace vs_nav_perception {
@@ -114,15 +115,13 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
     detection_sub_ = nh.subscribe("detection", 5, &TargetTrackerNodelet::onDetection, this);
     odom_sub_ = nh.subscribe(odom_topic_, 50, &TargetTrackerNodelet::onOdom, this);
     image_transport_ = std::make_unique<image_transport::ImageTransport>(nh);
-    // ~image_transport: raw (default) or compressed; the base name resolved here, so that a
-    // remapping of it holds for TOPIC/compressed too (image_transport 1.12 does not apply it)
-    try {
-      image_sub_ = image_transport_->subscribe(nh.resolveName("camera/image_raw"), 2, &TargetTrackerNodelet::onImage, this,
-                                               image_transport::TransportHints("raw", ros::TransportHints(), pnh));
-    } catch (const image_transport::TransportLoadException& e) {
-      NODELET_FATAL("TargetTracker: ~image_transport: %s (raw or compressed)", e.what());
+    std::string no_images;
+    image_sub_ = subscribeImage(*image_transport_, nh, pnh, "camera/image_raw", 2, &TargetTrackerNodelet::onImage, this,
+                                &no_images);
+    if (!no_images.empty()) {
+      NODELET_FATAL("TargetTracker: %s", no_images.c_str());
       std::lock_guard<std::mutex> lock(mutex_);
-      start_problem_ = std::string("no camera (~image_transport: ") + e.what() + ")";
+      start_problem_ = "no camera (" + no_images + ")";
     }
     reference_sub_ = nh.subscribe("landmark/reference_image", 1, &TargetTrackerNodelet::onReference, this);
     goal_status_sub_ = nh.subscribe("landmark/goal_status", 5, &TargetTrackerNodelet::onGoalStatus, this);
