@@ -27,6 +27,7 @@ feature_tolerance: 0.005    # [normalized] goal reached by IBVS alone (positioni
 reached:                    # a positioning that ends at the goal by its pose: the image must agree
   feature_tolerance: 0.05   # [normalized] |s - s*| of the tracked corners for GOAL_REACHED; farther: refused, positioning goes on
   wait: 3.0                 # [s] the poster not tracked: standing still asking for detection, then OBJECT_RECOGNITION
+  settle: 0.2               # [s] after the stop at the goal before an image counts as taken still: only such an image confirms
   max_refusals: 3           # [-] endings the image refused; one more: FAILED
 positioning:                # ending at the goal pose
   scheme: axis              # axis, four_step, spherical (§3.6.4.5 on spherical features) or none

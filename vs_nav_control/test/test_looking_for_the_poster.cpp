@@ -3,7 +3,9 @@
 // uncertain to turn to sends the robot searching instead.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "vs_nav_control/harness.h"
 #include "vs_nav_control/navigator.h"
@@ -137,6 +139,28 @@ TEST(GoalCheck, TheImageConfirmsTheGoal) {
   EXPECT_NE(g.nav.transitions().back().cause.find("feature error 0.0000"), std::string::npos)
       << g.nav.transitions().back().cause;
   EXPECT_EQ(g.nav.goalRefusals(), 0);
+}
+
+TEST(GoalCheck, OnlyAnImageTakenStillConfirms) {
+  // at the goal, the images reaching the navigator 0.15 s after they were taken: the stop
+  // comes first, then the navigator stands still until an image stamped reached/settle s
+  // after it has come, and only that one confirms
+  NearGoal g;
+  const double lag = 0.15;
+  g.step(Pose2D{3.5, 0.0, 0.0});
+  double stopped = -1, moved_while_waiting = 0;
+  for (int k = 0; k < 200 && g.nav.behaviour() != Behaviour::kGoalReached; ++k) {
+    const double t = g.t;
+    const NavigatorOutput out = g.step(kGoal, [&](TargetObservation& o) { o.stamp = t - lag; });
+    if (out.goal_check.find("waiting for an image taken still") != std::string::npos) {
+      if (stopped < 0) stopped = t;
+      moved_while_waiting += std::abs(out.command.v) + std::abs(out.command.w);
+    }
+  }
+  ASSERT_EQ(g.nav.behaviour(), Behaviour::kGoalReached);
+  ASSERT_GE(stopped, 0.0) << "never waited for a still image";
+  EXPECT_LT(moved_while_waiting, 1e-9);
+  EXPECT_GE(g.nav.transitions().back().stamp, stopped + g.np.reached_settle + lag - 1e-9);
 }
 
 TEST(GoalCheck, AtTheGoalOnAnEstimateTheNavigatorWaitsForTheImage) {

@@ -8,6 +8,7 @@
 
 #include "vs_nav_control/harness.h"
 #include "vs_nav_control/navigator.h"
+#include "vs_nav_obstacles/pose2d.h"
 
 using namespace vs_nav_control;
 using vs_nav_obstacles::testing::Scene;
@@ -42,6 +43,49 @@ std::string describe(const harness::RunResult& r) {
 }
 
 }  // namespace
+
+TEST(VisualPositioning, TheGoalPoseIsFromWhereTheImageWasTaken) {
+  // the robot turning at 0.4 rad/s near the goal, every image reaching the navigator 0.3 s
+  // after it was taken: the goal pose is the robot's now (the image placed from the pose at
+  // its stamp, odometry carrying it on), not 0.12 rad behind
+  const NavigatorParams np = harness::defaultNavigatorParams();
+  Navigator nav(np);
+  harness::Harness h(room(), harness::Poster{}, kGoal, np.mount, np.safety.robot_radius, {});
+  const double w = 0.4, lag = 0.3, dt = 0.05;
+  const auto poseAt = [&](double t) { return Pose2D{3.5, 0.1, -0.15 + w * t}; };
+  double worst_heading = 0, worst_position = 0;
+  for (double t = 0; t < 0.75; t += dt) {
+    nav.onOdometry(OdometrySample{t, poseAt(t), 0.0, w});
+    nav.onObstacles(h.sense(poseAt(t), t));
+    const double seen = std::max(0.0, t - lag);
+    nav.onTarget(h.observe(poseAt(seen), seen, true, seen));
+    const NavigatorOutput out = nav.update(t);
+    if (t < lag || !out.goal_pose) continue;
+    const Pose2D truth = vs_nav_obstacles::between(kGoal, poseAt(t));
+    worst_heading = std::max(worst_heading, std::abs(wrapAngle(out.goal_pose->theta - truth.theta)));
+    worst_position = std::max(worst_position, std::hypot(out.goal_pose->x - truth.x, out.goal_pose->y - truth.y));
+  }
+  EXPECT_LT(worst_heading, 0.01);
+  EXPECT_LT(worst_position, 0.01);
+  std::printf("0.3 s late images, turning 0.4 rad/s: goal pose within %.4f rad, %.4f m of the truth\n", worst_heading,
+              worst_position);
+}
+
+TEST(VisualPositioning, LateImagesStillReachTheGoal) {
+  // every target reaches the navigator 0.3 s after its image (a loaded machine): reached as
+  // without latency, only an image taken after the stop confirming
+  harness::HarnessParams hp;
+  hp.image_latency = 0.3;
+  for (const Pose2D& start : {Pose2D{2.5, 0.0, 0.0}, Pose2D{2.5, 0.6, -0.15}, Pose2D{3.5, -0.8, 0.2}}) {
+    const auto r = runFrom(room(), start, harness::defaultNavigatorParams(), hp);
+    SCOPED_TRACE(testing::Message() << "start " << start.x << " " << start.y << " " << start.theta << describe(r));
+    EXPECT_TRUE(r.reached);
+    EXPECT_LE(r.position_error, 0.02);
+    EXPECT_LE(r.heading_error, M_PI / 180);
+    std::printf("latency %.1f s, start (%.1f, %.1f, %.2f): %.1f cm, %.2f deg\n", hp.image_latency, start.x, start.y,
+                start.theta, 100 * r.position_error, r.heading_error * 180 / M_PI);
+  }
+}
 
 TEST(VisualPositioning, GridOfStartPosesReachesTheGoal) {
   // the poster in view at the start; IBVS (IJP) then the axis positioning: within 2 cm and

@@ -4,13 +4,18 @@ import math
 import threading
 import unittest
 
+import actionlib
 import rospy
 import rostest
+import tf2_ros
+from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticStatus
-from geometry_msgs.msg import Point, Twist
+from geometry_msgs.msg import Point, TransformStamped, Twist
 from nav_msgs.msg import Odometry
 from vs_nav_common.diagnostics import DiagnosticsWatch
-from vs_nav_msgs.msg import NavigatorState, Obstacle, ObstacleArray, Target
+from sensor_msgs.msg import CameraInfo, Image
+from vs_nav_msgs.msg import (GoalReference, GoalReferenceStatus, NavigateToReferenceAction, NavigateToReferenceGoal,
+                             NavigateToReferenceResult, NavigatorState, Obstacle, ObstacleArray, Target)
 
 # the reference corners (normalized) and the current ones: the same, half the size — the
 # poster straight ahead, farther than at the goal
@@ -126,6 +131,63 @@ class NavigatorInputs(unittest.TestCase):
                                  "d0" in d.message, 3, "the bad parameters in /diagnostics")
         self.assertEqual(len(self.bad_states), 0)
         self.assertEqual(len(self.bad_cmds), 0)
+
+    def test_goal_before_the_camera(self):
+        """A goal sent as the robot comes up, before its first camera_info: it waits for the
+        camera's mounting (ACTIVE, not one command) and drives once camera_info and tf come;
+        without them it fails after max_missing_time, saying why."""
+        answers = {}
+        for ns in ("early", "blind"):  # the detector's part: every reference accepted
+            pub = rospy.Publisher("/%s/landmark/goal_status" % ns, GoalReferenceStatus, queue_size=2, latch=True)
+            answers[ns] = pub
+            rospy.Subscriber("/%s/landmark/goal" % ns, GoalReference,
+                             lambda m, pub=pub: pub.publish(GoalReferenceStatus(goal_id=m.goal_id, accepted=True,
+                                                                                features=100)))
+        early_states = []
+        rospy.Subscriber("/early/navigator/state", NavigatorState, early_states.append)
+        early_cmds = []
+        rospy.Subscriber("/early/cmd_vel", Twist, early_cmds.append)
+        goal = NavigateToReferenceGoal()
+        goal.reference = Image(height=480, width=640, encoding="mono8", step=640, data=bytes(640 * 480))
+        clients = {}
+        for ns in ("early", "blind"):
+            c = actionlib.SimpleActionClient("/%s/navigate_to_reference" % ns, NavigateToReferenceAction)
+            self.assertTrue(c.wait_for_server(rospy.Duration(20)), ns)
+            c.send_goal(goal)
+            clients[ns] = c
+        rospy.sleep(2.5)
+        for ns, c in clients.items():
+            self.assertEqual(c.get_state(), GoalStatus.ACTIVE, "%s: %s" % (ns, c.get_goal_status_text()))
+        self.assertEqual(len(early_cmds), 0, "commands before the camera's mounting was known")
+        # the camera comes up on "early": tf base -> optical (0.9 m up, looking ahead), camera_info
+        broadcaster = tf2_ros.StaticTransformBroadcaster()
+        T = TransformStamped()
+        T.header.stamp = rospy.Time.now()
+        T.header.frame_id = "early_base_link"
+        T.child_frame_id = "early_camera_optical"
+        T.transform.translation.z = 0.9
+        T.transform.rotation.x, T.transform.rotation.y, T.transform.rotation.z, T.transform.rotation.w = -0.5, 0.5, -0.5, 0.5
+        broadcaster.sendTransform(T)
+        info_pub = rospy.Publisher("/early/camera/camera_info", CameraInfo, queue_size=2)
+        info = CameraInfo(width=640, height=480)
+        info.header.frame_id = "early_camera_optical"
+        info.K = [554, 0, 319.5, 0, 554, 239.5, 0, 0, 1]
+        info.P = [554, 0, 319.5, 0, 0, 554, 239.5, 0, 0, 0, 1, 0]
+        end = rospy.Time.now() + rospy.Duration(10)
+        while rospy.Time.now() < end and not any(s.behaviour == "OBJECT_RECOGNITION" for s in early_states):
+            info.header.stamp = rospy.Time.now()
+            info_pub.publish(info)
+            rospy.sleep(0.1)
+        behaviours = sorted(set(s.behaviour for s in early_states))
+        self.assertIn("OBJECT_RECOGNITION", behaviours, "the navigator never started (states: %s)" % behaviours)
+        self.assertEqual(clients["early"].get_state(), GoalStatus.ACTIVE, clients["early"].get_goal_status_text())
+        # "blind" never had a camera: FAILED after max_missing_time (4 s), naming what is missing
+        self.assertTrue(clients["blind"].wait_for_result(rospy.Duration(10)))
+        r = clients["blind"].get_result()
+        self.assertEqual(r.outcome, NavigateToReferenceResult.FAILED)
+        self.assertIn("mounting is unknown", r.reason)
+        self.assertIn("camera_info", r.reason)
+        clients["early"].cancel_goal()
 
 
 if __name__ == "__main__":

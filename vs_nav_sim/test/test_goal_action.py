@@ -172,10 +172,7 @@ class GoalAction(unittest.TestCase):
         err = math.hypot(x - place[0], y - place[1])
         dth = abs(math.degrees(math.atan2(math.sin(th - place[2]), math.cos(th - place[2]))))
         rospy.loginfo("captured place reached: %.3f m, %.2f deg by the truth (%s)", err, dth, r.reason)
-        # the loop capture -> reach is what this checks (robot_bringup holds the 5 cm / 2 deg
-        # acceptance): the truth is usually 1-3 cm off, once in six runs 5.8 cm (the goal's
-        # estimate, not the positioning's 1 cm tolerance)
-        self.assertLess(err, 0.08)
+        self.assertLess(err, 0.05)
         self.assertLess(dth, 2.0)
 
 

@@ -46,6 +46,7 @@ struct HarnessParams {
   double dt = 0.1;                 ///< s: control, camera and odometry period
   int laser_every = 1;             ///< scans every this many cycles
   double detection_delay = 0.5;    ///< s a detection takes (it finds the poster if it was wholly in view in its frame)
+  double image_latency = 0.0;      ///< s from an image's stamp to its target reaching the navigator (render, tracking, transport)
   double blind_detection_period = 1.0;  ///< s between the tracker's requests while its estimate is out of view
   bool ideal_estimation = true;    ///< out of view: ESTIMATED with the true corners (else LOST)
   bool plane_known = true;         ///< the poster's plane is given (else never: IBVS with z_bar only)

@@ -86,6 +86,7 @@ struct NavigatorParams {
   /// reference's; farther, the ending is refused and the positioning goes on from the image
   double reached_feature_tolerance = 0.05;
   double reached_wait = 3.0;          ///< s at the goal by the pose waiting for the poster to be tracked; then OBJECT_RECOGNITION
+  double reached_settle = 0.2;        ///< s after the stop at the goal before an image counts as taken still (and may confirm)
   int reached_max_refusals = 3;       ///< endings the image refused; one more: FAILED
   double lambda_h = 0.8;              ///< 1/s: re-acquisition gain (3.27)
   double thr_hc = 0.05;               ///< normalized: re-acquisition ends when |x_mc| < thr_HC
@@ -256,6 +257,7 @@ class Navigator {
   double search_direction_ = 1.0;
   // goal confirmation
   double reached_waiting_since_ = -1.0;
+  double stopped_at_ = -1.0;  ///< when the positioning last said "at the goal" (the stop); -1: it does not
   int reached_refusals_ = 0;
   std::string failure_;
 };

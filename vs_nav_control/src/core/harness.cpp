@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
+#include <deque>
 
 #include "vs_nav_obstacles/collision.h"
 
@@ -126,6 +127,12 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
   bool detecting = false;
   double detection_due = 0.0, last_detection = -1.0, last_blind_request = -1e9;
   DetectionSample running{};
+  struct Seen {
+    double t;
+    Pose2D pose;
+    bool tracking;
+  };
+  std::deque<Seen> seen;
   double last_lambda = 0.0, sum_dw = 0.0, total_us = 0.0;
   int last_sign = 0;
   for (int k = 0; t <= p_.max_time; ++k, t = k * p_.dt) {
@@ -159,7 +166,10 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
       if (nav.behaviour() == Behaviour::kGoalDriven && r.avoidances == 0) ++r.view_losses_goal_driven;
     }
     was_in_view = in_view;
-    nav.onTarget(observe(pose, t, tracking, last_detection));
+    // the target of the image taken image_latency ago, stamped then
+    seen.push_back(Seen{t, pose, tracking});
+    while (seen.size() > 1 && seen[1].t <= t - p_.image_latency + 1e-9) seen.pop_front();
+    nav.onTarget(observe(seen.front().pose, seen.front().t, seen.front().tracking, last_detection));
 
     const auto t0 = std::chrono::steady_clock::now();
     const NavigatorOutput out = nav.update(t);

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "vs_nav_obstacles/pose2d.h"
+
 namespace vs_nav_control {
 namespace {
 
@@ -19,17 +21,9 @@ std::string fmt(double v, int digits = 2) {
   return os.str();
 }
 
-/// a ⊕ b: pose b expressed in a's frame, composed.
-Pose2D compose(const Pose2D& a, const Pose2D& b) {
-  const double c = std::cos(a.theta), s = std::sin(a.theta);
-  return Pose2D{a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, wrapAngle(a.theta + b.theta)};
-}
-
-/// a⁻¹ ⊕ b: pose b in a's frame.
-Pose2D relative(const Pose2D& a, const Pose2D& b) {
-  const double c = std::cos(a.theta), s = std::sin(a.theta), dx = b.x - a.x, dy = b.y - a.y;
-  return Pose2D{c * dx + s * dy, -s * dx + c * dy, wrapAngle(b.theta - a.theta)};
-}
+using vs_nav_obstacles::compose;
+/// the pose b in a's frame
+Pose2D relative(const Pose2D& a, const Pose2D& b) { return vs_nav_obstacles::between(a, b); }
 
 Vec2 transformPoint(const Pose2D& T, const Vec2& p) {
   const double c = std::cos(T.theta), s = std::sin(T.theta);
@@ -66,6 +60,8 @@ std::string validate(const NavigatorParams& p) {
   if (!(p.feature_tolerance > 0)) os << "feature_tolerance must be > 0; ";
   if (!(p.reached_feature_tolerance > 0)) os << "reached_feature_tolerance must be > 0 (normalized); ";
   if (!(p.reached_wait > 0)) os << "reached_wait must be > 0 s; ";
+  if (!(p.reached_settle >= 0 && p.reached_settle < p.reached_wait))
+    os << "reached_settle must be in [0, reached_wait) s; ";
   if (p.reached_max_refusals < 0) os << "reached_max_refusals must be >= 0; ";
   if (!(p.reacquisition_max_sigma > 0)) os << "reacquisition_max_sigma must be > 0 rad; ";
   if (!(p.lambda_h > 0)) os << "lambda_h must be > 0 1/s; ";
@@ -201,9 +197,7 @@ std::optional<Pose2D> Navigator::poseAt(double t) const {
   if (it == odom_.begin()) return it->pose;
   const auto& b = *it;
   const auto& a = *(it - 1);
-  const double u = (t - a.stamp) / std::max(1e-9, b.stamp - a.stamp);
-  return Pose2D{a.pose.x + u * (b.pose.x - a.pose.x), a.pose.y + u * (b.pose.y - a.pose.y),
-                wrapAngle(a.pose.theta + u * wrapAngle(b.pose.theta - a.pose.theta))};
+  return vs_nav_obstacles::interpolate(a.pose, b.pose, (t - a.stamp) / std::max(1e-9, b.stamp - a.stamp));
 }
 
 // ---- helpers --------------------------------------------------------------------------
@@ -222,6 +216,7 @@ void Navigator::transition(double now, Behaviour to, const std::string& cause, N
     positioning_active_ = false;
     positioning_.reset();
     reached_waiting_since_ = -1.0;
+    stopped_at_ = -1.0;
   }
   if (to == Behaviour::kSearch) {
     // a pause first: the heading the search starts from is looked at still too
@@ -372,12 +367,18 @@ std::optional<double> Navigator::imageError() const {
 }
 
 bool Navigator::confirmGoal(double now, const std::string& pose_text, NavigatorOutput& out) {
-  const auto e = imageError();
+  // the image that confirms is one taken standing still at the goal: one taken before the
+  // stop shows where the robot was, not where it stopped
+  if (stopped_at_ < 0) stopped_at_ = now;
+  const bool still = target_ && target_->stamp >= stopped_at_ + p_.reached_settle;
+  const auto e = still ? imageError() : std::nullopt;
   if (!e) {
-    // the poster is not tracked: stand still and look; the image must confirm the goal
+    // stand still and look; the image must confirm the goal
     if (reached_waiting_since_ < 0) reached_waiting_since_ = now;
-    out.request_detection = true;
-    out.goal_check = "at the goal by the pose (" + pose_text + "), waiting for the poster to be tracked";
+    out.request_detection = !visible();
+    out.goal_check = "at the goal by the pose (" + pose_text + "), " +
+                     (visible() ? std::string("stopped, waiting for an image taken still")
+                                : std::string("waiting for the poster to be tracked"));
     if (now - reached_waiting_since_ > p_.reached_wait)
       transition(now, Behaviour::kObjectRecognition,
                  "at the goal by the pose (" + pose_text + ") but the poster is not in view for " +
@@ -404,6 +405,7 @@ bool Navigator::confirmGoal(double now, const std::string& pose_text, NavigatorO
   }
   positioning_active_ = false;
   positioning_.reset();
+  stopped_at_ = -1.0;
   return false;
 }
 
@@ -428,6 +430,8 @@ NavigatorOutput Navigator::update(double now) {
   const Pose2D robot = odom_.empty() ? Pose2D{} : poseAt(now).value_or(odom_.back().pose);
   out.robot = robot;
 
+  // where the robot was when the target's image was taken
+  const Pose2D seen_from = target_ ? poseAt(target_->stamp).value_or(robot) : robot;
   if (target_ && missing.find("camera") == std::string::npos) {
     if (visible()) {
       last_seen_ = target_->stamp;
@@ -443,16 +447,18 @@ NavigatorOutput Navigator::update(double now) {
       }
     }
     if (haveCorners()) {
-      rememberTarget(robot);
-      anchor_ = ViewAnchor{robot, *target_};
+      rememberTarget(seen_from);
+      anchor_ = ViewAnchor{seen_from, *target_};
     }
   }
   goal_pose_.reset();
-  if (haveCorners() && target_->plane) goal_pose_ = poseFromHomography(target_->H_N, *target_->plane, p_.mount);
-  // path integration: the goal stays where vision last put it in odom, and odometry keeps
-  // the relative pose while the poster cannot be projected
-  if (goal_pose_) goal_odom_ = compose(robot, relative(*goal_pose_, Pose2D{}));
-  else if (goal_odom_ && positioning_active_) goal_pose_ = relative(*goal_odom_, robot);
+  std::optional<Pose2D> seen;
+  if (haveCorners() && target_->plane) seen = poseFromHomography(target_->H_N, *target_->plane, p_.mount);
+  // the image is of the robot where it was at the image's stamp: the goal goes into odom
+  // from there (a turn during the image's latency is not a heading error), and odometry
+  // carries it to now — and on while the poster cannot be projected
+  if (seen) goal_odom_ = compose(seen_from, relative(*seen, Pose2D{}));
+  if (goal_odom_ && (seen || positioning_active_)) goal_pose_ = relative(*goal_odom_, robot);
   out.goal_pose = goal_pose_;
   if (target_point_) out.target_point = target_point_->head<2>();
 
@@ -532,6 +538,7 @@ NavigatorOutput Navigator::update(double now) {
                   visible() ? viewWindow(target_->corners, goal_pose_->theta, p_.half_fov, p_.view_margin) : HeadingWindow{};
               go = positioning_.compute(*goal_pose_, done, view);
               out.positioning_step = positioning_.step();
+              if (!done) stopped_at_ = -1.0;
               if (!avoiding && done) {
                 const Pose2D at = *goal_pose_;
                 if (confirmGoal(now, fmt(100 * std::hypot(at.x, at.y), 1) + " cm, " + fmt(at.theta * 180 / M_PI, 2) + " deg",

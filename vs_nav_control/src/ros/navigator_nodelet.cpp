@@ -94,6 +94,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
     r.num("feature_tolerance", p.feature_tolerance);
     r.num("reached/feature_tolerance", p.reached_feature_tolerance);
     r.num("reached/wait", p.reached_wait);
+    r.num("reached/settle", p.reached_settle);
     r.integer("reached/max_refusals", p.reached_max_refusals);
     p.positioning = parsePositioning(r.text("positioning/scheme", "axis"), &ok);
     if (!ok) r.error("~positioning/scheme must be one of none axis four_step spherical");
@@ -245,7 +246,6 @@ class NavigatorNodelet : public nodelet::Nodelet {
       // (the navigator itself once the camera's mounting is known)
       session_.startLaunchReference(ros::Time::now().toSec());
       goal_started_ = ros::Time::now().toSec();
-      makeNavigator(params_);
     }
     timer_ = nh.createTimer(ros::Duration(1.0 / rate_), &NavigatorNodelet::onTimer, this);
     NODELET_INFO("Navigator: %s, positioning %s below %.1f m, avoidance %s/%s d0 %.2f d+ %.2f, %.0f Hz; %s",
@@ -320,6 +320,28 @@ class NavigatorNodelet : public nodelet::Nodelet {
     }
     if (navigator_) refused(navigator_->onObstacles(o));
   }
+  /// The running goal's navigator, once the camera's mounting is known (a goal sent as the
+  /// robot comes up waits for its first camera_info and tf); a goal that has waited longer
+  /// than max_missing_time fails saying why (mutex held).
+  void awaitNavigator(double now) {
+    if (!session_.active() || navigator_) return;
+    try {
+      if (makeNavigator(session_.goalId() == 0 ? params_ : goal_params_)) {
+        NODELET_INFO("Navigator: goal %u: driving", session_.goalId());
+        return;
+      }
+    } catch (const std::invalid_argument& e) {
+      session_.fail(e.what());
+      return;
+    }
+    const std::string why = mount_problem_.empty() ? "no camera_info with a frame yet" : mount_problem_;
+    if (now - goal_started_ > params_.max_missing_time)
+      session_.fail("the camera's mounting is unknown after " + std::to_string(int(params_.max_missing_time)) +
+                    " s: " + why);
+    else
+      NODELET_WARN_THROTTLE(5.0, "Navigator: a goal, waiting for the camera's mounting: %s", why.c_str());
+  }
+
   /// A navigator for `p` with the camera's mounting (tf's when camera/from_tf); false while
   /// that mounting is unknown.
   bool makeNavigator(const NavigatorParams& p) {
@@ -431,19 +453,12 @@ class NavigatorNodelet : public nodelet::Nodelet {
     const bool was_waiting = session_.state() == GoalSession::State::kWaitingForReference && m->goal_id == session_.goalId();
     session_.onReferenceStatus(m->goal_id, m->accepted, m->reason, now);
     if (was_waiting && session_.active()) {
-      try {
-        if (!makeNavigator(goal_params_))
-          session_.fail("the camera's mounting is unknown: " +
-                        (mount_problem_.empty() ? std::string("no camera_info with a frame yet") : mount_problem_));
-      } catch (const std::invalid_argument& e) {
-        session_.fail(e.what());
-      }
       goal_started_ = now;
       last_goal_pose_.reset();
       last_state_.reset();
       last_transition_.clear();
-      if (navigator_)
-        NODELET_INFO("Navigator: goal %u: the detector has the reference (%u features): driving", m->goal_id, m->features);
+      NODELET_INFO("Navigator: goal %u: the detector has the reference (%u features)", m->goal_id, m->features);
+      awaitNavigator(now);
     }
     step(ros::Time::now(), std::nullopt);
   }
@@ -510,9 +525,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
   void cycle(const ros::Time& now, double image_latency) {
     last_cycle_ = now;
     actionEvents();
-    if (session_.active() && !navigator_ && session_.goalId() == 0 && !makeNavigator(params_))
-      NODELET_WARN_THROTTLE(5.0, "Navigator: waiting for the camera's mounting: %s",
-                            mount_problem_.empty() ? "no camera_info with a frame yet" : mount_problem_.c_str());
+    awaitNavigator(now.toSec());
     if (!session_.active() || !navigator_) {
       // idle (no goal, or its reference not yet with the detector): no cmd_vel at all
       step(now, std::nullopt);

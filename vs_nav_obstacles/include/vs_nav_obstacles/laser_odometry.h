@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include "vs_nav_obstacles/pose2d.h"
 #include "vs_nav_obstacles/scan.h"
 #include "vs_nav_obstacles/types.h"
 
@@ -106,13 +107,6 @@ class LaserOdometry {
   Pose2D last_wheel_;    ///< wheel pose at the last scan
   Pose2D T_key_last_;    ///< the last match (laser frames), the next one's guess with the wheels' step
 };
-
-/// Pose algebra on Pose2D: a ∘ b, a⁻¹, a⁻¹ ∘ b.
-Pose2D compose(const Pose2D& a, const Pose2D& b);
-Pose2D inverse(const Pose2D& a);
-Pose2D between(const Pose2D& a, const Pose2D& b);
-/// The pose a fraction s in [0, 1] of the way from a to b (positions linearly, the heading on the short way).
-Pose2D interpolate(const Pose2D& a, const Pose2D& b, double s);
 
 struct StampedPose {
   double t = 0.0;  ///< s

@@ -10,22 +10,6 @@
 
 namespace vs_nav_obstacles {
 
-Pose2D compose(const Pose2D& a, const Pose2D& b) {
-  const double c = std::cos(a.theta), s = std::sin(a.theta);
-  return Pose2D{a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, wrapAngle(a.theta + b.theta)};
-}
-
-Pose2D inverse(const Pose2D& a) {
-  const double c = std::cos(a.theta), s = std::sin(a.theta);
-  return Pose2D{-c * a.x - s * a.y, s * a.x - c * a.y, wrapAngle(-a.theta)};
-}
-
-Pose2D between(const Pose2D& a, const Pose2D& b) { return compose(inverse(a), b); }
-
-Pose2D interpolate(const Pose2D& a, const Pose2D& b, double s) {
-  return Pose2D{a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), wrapAngle(a.theta + s * wrapAngle(b.theta - a.theta))};
-}
-
 std::optional<Pose2D> poseAtStamp(const std::deque<StampedPose>& poses, double t) {
   for (std::size_t i = 0; i < poses.size(); ++i) {
     if (poses[i].t < t) continue;
