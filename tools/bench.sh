@@ -3,7 +3,7 @@
 #   sim        the simulator: core real-time factor per sensor set, ms per image, us per
 #              scan, then the ROS node itself at full speed with subscribers on every topic
 #   perception detection (ms per stage, success and corner error over rendered views,
-#              2-point vs 4-point), RANSAC hypotheses to success, ESM tracking
+#              2-point vs 4-point), RANSAC hypotheses to success, ESM tracking ["natural": only the posters never tuned on, with and without the appearance check]
 #   features   the thesis's feature study (§1.5.1-1.5.2): SIFT, ORB, BRISK, AKAZE, KAZE,
 #              MSER (SURF, BRIEF, FREAK: not in Debian's OpenCV) on graf1->graf3 and the poster's scale / viewpoint / blur
 #              sequences: ms per frame, us per keypoint, true matches and their share, the
@@ -47,7 +47,8 @@ case "$what" in
     rm -rf "$tmp"
     ;;
   perception)
-    "$BIN/vs_nav_perception/bench_perception"
+    shift
+    "$BIN/vs_nav_perception/bench_perception" "$@"
     ;;
   features)
     shift

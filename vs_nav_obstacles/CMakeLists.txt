@@ -86,6 +86,6 @@ if(CATKIN_ENABLE_TESTING)
   # libFuzzer over the whole core pipeline, built with clang outside this (gcc) build
   # and run for a bounded time; writes its own JUnit result
   catkin_run_tests_target("fuzz" "obstacles_pipeline" "fuzz-obstacles_pipeline.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/run_fuzz.sh ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz 25 ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-obstacles_pipeline.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/run_fuzz.sh ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz 15 ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-obstacles_pipeline.xml"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endif()

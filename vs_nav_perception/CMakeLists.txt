@@ -28,6 +28,7 @@ add_library(vs_nav_perception_core
   src/core/rectifier.cpp
   src/core/features.cpp
   src/core/homography.cpp
+  src/core/appearance.cpp
   src/core/detector.cpp
   src/core/tracker.cpp
   src/core/estimation.cpp
@@ -74,7 +75,7 @@ add_executable(track_sequence tools/track_sequence.cpp)
 target_link_libraries(track_sequence vs_nav_perception_core)
 
 # ---- benchmark -------------------------------------------------------------------------
-add_executable(bench_perception bench/bench_perception.cpp test/views.cpp)
+add_executable(bench_perception bench/bench_perception.cpp test/views.cpp test/wall_views.cpp)
 target_compile_definitions(bench_perception PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
 target_include_directories(bench_perception PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(bench_perception vs_nav_perception_core ${catkin_LIBRARIES})
@@ -104,8 +105,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_perception_core
     test/main.cpp
     test/views.cpp
+    test/wall_views.cpp
     test/test_homography.cpp
     test/test_detector.cpp
+    test/test_unseen_posters.cpp
     test/test_tracker.cpp
     test/test_estimation.cpp
     test/test_target.cpp

@@ -11,6 +11,8 @@ uint32 keypoints
 uint32 matches
 uint32 inliers
 uint32 hypotheses          # RANSAC hypotheses
+float64 ncc                # the appearance check: ZNCC of the image warped back by G with the reference region (-1: not computed)
+bool verified              # found on fewer than min_inliers inliers, the appearance confirming it
 float64 ms_features        # SIFT on the image
 float64 ms_matching
 float64 ms_ransac

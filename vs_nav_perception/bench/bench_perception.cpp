@@ -6,11 +6,13 @@
 #include <chrono>
 #include <cstdio>
 #include <random>
+#include <string>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "../test/views.h"
+#include "../test/wall_views.h"
 #include "vs_nav_perception/detector.h"
 #include "vs_nav_perception/tracker.h"
 
@@ -150,6 +152,62 @@ void ransac() {
   }
 }
 
+/// Posters never tuned on (opencv-doc's pictures on a wall of clutter, wall_views.h): found
+/// / views where the poster is >= 80 px wide and 60-80 px, the corner error, detections
+/// elsewhere, and detections on the wall with the poster taken down.
+void naturalPosters(const DetectorParams& params, int n) {
+  int all_found = 0, all_views = 0, all_wrong = 0, all_negative_found = 0, all_negatives = 0;
+  for (const auto& poster : testing::naturalPosters()) {
+    WallScene scene(poster, 0.6, 1.45, true, 7);
+    WallScene bare(poster, 0.6, 1.45, false, 7);
+    const WallView ref = scene.reference();
+    LandmarkDetector det(ref.image, ref.truth, params);
+    const auto vs = wallViews(scene, n, 60, 11);
+    std::vector<double> err, ms, ncc, negative_ncc;
+    int found = 0, views = 0, small_found = 0, small = 0, wrong = 0, negative_found = 0, verified = 0;
+    for (const auto& v : vs) {
+      const Detection d = det.detect(v.image, scene.K());
+      ms.push_back(d.ms_total);
+      const bool big = v.width_px >= 80;
+      views += big;
+      small += !big;
+      if (!d.found) continue;
+      const double e = quadError(d.corners, v.truth);
+      if (e > 10) {
+        ++wrong;
+        continue;
+      }
+      found += big;
+      small_found += !big;
+      verified += d.verified;
+      err.push_back(e);
+      ncc.push_back(d.ncc);
+    }
+    // the same poses with the poster taken down: nothing may be found
+    for (const auto& v : vs) {
+      const WallView b = bare.view(v.pose, 1.0, 0.0, 0.0, 2.0, 5);
+      const Detection d = det.detect(b.image, scene.K());
+      negative_found += d.found;
+      if (d.candidate) negative_ncc.push_back(d.ncc);
+    }
+    std::printf("  %-18s %-48s found %2d/%2d >= 80 px, %2d/%2d 60-80 px; corner error median %.2f px; %d wrong; "
+                "%d/%zu found with the poster taken down; %.0f ms median (%d reference keypoints)\n",
+                poster.name.c_str(), poster.kind.c_str(), found, views, small_found, small, pct(err, 0.5), wrong,
+                negative_found, vs.size(), pct(ms, 0.5), det.referenceKeypoints());
+    std::printf("  %-18s %d found through the appearance (fewer than %d inliers); NCC of the found: min %.2f, median "
+                "%.2f; %zu candidates with the poster down, NCC max %.2f\n",
+                "", verified, params.min_inliers, pct(ncc, 0.0), pct(ncc, 0.5), negative_ncc.size(),
+                negative_ncc.empty() ? -1.0 : pct(negative_ncc, 1.0));
+    all_found += found;
+    all_views += views;
+    all_wrong += wrong;
+    all_negative_found += negative_found;
+    all_negatives += int(vs.size());
+  }
+  std::printf("  all: %d/%d found >= 80 px (%.0f %%), %d wrong, %d/%d negative views found\n", all_found, all_views,
+              100.0 * all_found / std::max(1, all_views), all_wrong, all_negative_found, all_negatives);
+}
+
 void tracking() {
   PosterScene scene(std::string(VS_NAV_SIM_WORLDS) + "/thesis_experiment.yaml");
   Quad region;
@@ -162,16 +220,7 @@ void tracking() {
     scene.corners(x, y, yaw, truth);
     const cv::Mat img = toGray(scene.render(x, y, yaw));
     if (k == 0) {
-      std::vector<cv::Point2f> a, b;
-      for (int c = 0; c < 4; ++c) {
-        a.emplace_back(float(region[c].x()), float(region[c].y()));
-        b.emplace_back(float(truth[c].x()), float(truth[c].y()));
-      }
-      const cv::Mat H = cv::getPerspectiveTransform(a, b);
-      Mat3 G;
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) G(i, j) = H.at<double>(i, j);
-      t.init(img, region, G);
+      t.init(img, region, homographyFromCorners(region, truth));
       continue;
     }
     const TrackResult r = t.track(img);
@@ -191,13 +240,29 @@ void tracking() {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
   cv::setNumThreads(1);
+  const std::string only = argc > 1 ? argv[1] : "";
+  if (only == "--help" || only == "-h") {
+    std::printf("usage: bench_perception [natural]   (no argument: every section)\n");
+    return 0;
+  }
   std::printf("vs_nav_perception benchmark (one thread)\n");
-  std::printf("detection over rendered views (poster 2.5-6 m away, >= 80 px wide, wholly in view):\n");
-  detection("thesis_experiment", 60);
-  detection("office", 60);
-  ransac();
-  tracking();
+  if (only.empty()) {
+    std::printf("detection over rendered views (poster 2.5-6 m away, >= 80 px wide, wholly in view):\n");
+    detection("thesis_experiment", 60);
+    detection("office", 60);
+  }
+  std::printf("detection of posters never tuned on (opencv-doc pictures on a wall of clutter, 1-6 m from the goal, "
+              "lighting, blur, noise), with the appearance check (fewer than min_inliers):\n");
+  naturalPosters(DetectorParams{}, 40);
+  DetectorParams unverified;
+  unverified.verified_min_inliers = unverified.min_inliers;
+  std::printf("the same without it (min_inliers only):\n");
+  naturalPosters(unverified, 40);
+  if (only.empty()) {
+    ransac();
+    tracking();
+  }
   return 0;
 }

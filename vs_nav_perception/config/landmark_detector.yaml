@@ -13,7 +13,10 @@ ransac:
   max_iterations: 2000          # [-] hypothesis budget
   confidence: 0.995             # [-] p of (1.37)
   threshold: 3.0                # [px] transfer error of an inlier
-min_inliers: 8                  # [-]
+min_inliers: 8                  # [-] a detection on this many inliers stands on them alone
+verify:                         # a detection on fewer inliers stands only if the poster's appearance confirms it
+  min_inliers: 5                # [-] at least this many (= min_inliers: never on fewer)
+  min_ncc: 0.5                  # [-] ZNCC of the image warped back by G with the reference region, at the poster's resolution
 min_area: 400.0                 # [px^2] smallest accepted image of the poster
 continuous: false               # detect every frame (true) or when asked (false)
 camera_rectified: false         # the camera topic is image_rect (image_proc): P used as it comes; false: a raw image with distortion is undistorted (maps computed once)

@@ -7,20 +7,11 @@
 #include "vs_nav_perception/detector.h"
 #include "vs_nav_perception/tracker.h"
 
-#include <opencv2/core/eigen.hpp>  // after Eigen (the project headers)
-
 using namespace vs_nav_perception;
 using namespace vs_nav_perception::testing;
 
 namespace {
 const std::string kThesis = std::string(VS_NAV_SIM_WORLDS) + "/thesis_experiment.yaml";
-Mat3 homographyOf(const Quad& from, const Quad& to) {
-  std::vector<cv::Point2f> a, b;
-  for (int c = 0; c < 4; ++c) a.emplace_back(float(from[c].x()), float(from[c].y())), b.emplace_back(float(to[c].x()), float(to[c].y()));
-  Mat3 G;
-  cv::cv2eigen(cv::getPerspectiveTransform(a, b), G);
-  return G;
-}
 }  // namespace
 
 TEST(Tracker, HomographyDirectionAndPixelOrder) {
@@ -60,7 +51,7 @@ TEST(Tracker, ApproachSequenceCornerRmsBelowOnePixel) {
     ASSERT_TRUE(scene.corners(x, y, yaw, truth));
     const cv::Mat img = toGray(scene.render(x, y, yaw));
     if (k == 0) {
-      const Mat3 G = homographyOf(region, truth);
+      const Mat3 G = homographyFromCorners(region, truth);
       std::string why;
       ASSERT_TRUE(t.init(img, region, G, &why)) << why;
       continue;
@@ -101,7 +92,7 @@ TEST(Tracker, ReferenceAnchoredTemplateEndsTheApproachWithoutDrift) {
     PlanarTracker t(TrackerParams{});
     if (anchor) t.setReference(ref);
     std::string why;
-    EXPECT_TRUE(t.init(frames[0], region, homographyOf(region, truths[0]), &why)) << why;
+    EXPECT_TRUE(t.init(frames[0], region, homographyFromCorners(region, truths[0]), &why)) << why;
     double sq = 0;
     int n = 0;
     for (std::size_t k = 1; k < frames.size(); ++k) {

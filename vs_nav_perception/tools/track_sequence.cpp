@@ -38,18 +38,6 @@ std::vector<double> numbers(const std::string& s, std::size_t n, const std::stri
   return v;
 }
 
-Mat3 fromCorners(const Quad& a, const Quad& b) {
-  std::vector<cv::Point2f> p, q;
-  for (int k = 0; k < 4; ++k) {
-    p.emplace_back(float(a[k].x()), float(a[k].y()));
-    q.emplace_back(float(b[k].x()), float(b[k].y()));
-  }
-  const cv::Mat H = cv::getPerspectiveTransform(p, q);
-  Mat3 G;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) G(i, j) = H.at<double>(i, j);
-  return G;
-}
 
 }  // namespace
 
@@ -120,7 +108,7 @@ int main(int argc, char** argv) {
         Mat3 G;
         bool have = false;
         if (k == 0 && init.size() == 4) {
-          G = fromCorners(det.region(), init);
+          G = homographyFromCorners(det.region(), init);
           have = true;
         } else {
           const Detection d = det.detect(gray, K);

@@ -12,8 +12,15 @@ status=0; message=""
 sources=("$src"/src/core/*.cpp "$src"/test/fuzz/fuzz_pipeline.cpp)
 newest=$(ls -t "${sources[@]}" "$src"/include/vs_nav_obstacles/*.h 2>/dev/null | head -n1)
 if [ ! -x "$bin" ] || [ "$newest" -nt "$bin" ]; then
-  if ! clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-       -I"$src/include" -I/usr/include/eigen3 "${sources[@]}" -o "$bin" >"$log" 2>&1; then
+  # one object per source, two compiles at a time (the machine's two cores), then the link
+  flags=(-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+  mkdir -p "$out/obj"
+  rm -f "$out"/obj/*.o
+  : >"$log"
+  if ! printf '%s\n' "${sources[@]}" | xargs -P 2 -I{} sh -c \
+         'clang++ "$@" -c "{}" -o "'"$out"'/obj/$(basename "{}" .cpp).o"' _ "${flags[@]}" \
+         -I"$src/include" -I/usr/include/eigen3 >>"$log" 2>&1 ||
+     ! clang++ "${flags[@]}" "$out"/obj/*.o -o "$bin" >>"$log" 2>&1; then
     status=1; message="the fuzz target did not build (see $log)"
   fi
 fi

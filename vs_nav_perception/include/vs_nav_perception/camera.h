@@ -39,4 +39,7 @@ Quad transfer(const Mat3& G, const Quad& q);
 bool isConvexQuad(const Quad& q);
 double quadArea(const Quad& q);
 
+/// The homography that maps the four corners `from` onto `to` (pixels).
+Mat3 homographyFromCorners(const Quad& from, const Quad& to);
+
 }  // namespace vs_nav_perception

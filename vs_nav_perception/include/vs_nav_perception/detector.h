@@ -23,7 +23,11 @@ struct DetectorParams {
   int max_features = 1500;      ///< keypoints kept per image (strongest; SIFT and ORB)
   double ratio = 0.8;           ///< Lowe's ratio test on the two nearest neighbours
   RansacParams ransac;          ///< method 2pt (default) or 4pt, budget, threshold (px)
-  int min_inliers = 8;          ///< fewer: not found
+  int min_inliers = 8;          ///< a detection on this many inliers stands on them alone
+  /// fewer than min_inliers but at least this many: found only when the poster's appearance
+  /// confirms it (min_ncc); = min_inliers: never
+  int verified_min_inliers = 5;
+  double min_ncc = 0.5;         ///< ZNCC of the image warped back by G with the reference region (appearance.h)
   double min_area = 400.0;      ///< px², smallest accepted image of the poster
   double max_extent = 3.0;      ///< corners may lie this many image sizes outside the image
 };
@@ -37,6 +41,9 @@ struct Detection {
   Mat3 H_N = Mat3::Identity();  ///< normalized coordinates
   Quad corners;                 ///< the reference region's corners in the current image
   int keypoints = 0, matches = 0, inliers = 0, hypotheses = 0;
+  double ncc = -1.0;            ///< the appearance's ZNCC where G passed the geometric checks (-1: not computed)
+  bool verified = false;        ///< found on fewer than min_inliers, the appearance confirming
+  bool candidate = false;       ///< G passed the geometric checks (found or not)
   double ms_features = 0, ms_matching = 0, ms_ransac = 0, ms_total = 0;
 };
 
@@ -61,7 +68,8 @@ class LandmarkDetector {
   int match(const cv::Mat& gray, std::vector<Vec2>& ref_pts, std::vector<Vec2>& cur_pts) const;
 
   /// Detection of precomputed matches only (the RANSAC and the sanity checks), for tests
-  /// and benchmarks with synthetic matches.
+  /// and benchmarks with synthetic matches; without the image, a candidate on fewer than
+  /// min_inliers is not found (its appearance cannot be checked).
   Detection fromMatches(const std::vector<Vec2>& ref_pts, const std::vector<Vec2>& cur_pts, const Intrinsics& K,
                         int width, int height) const;
 
@@ -71,6 +79,7 @@ class LandmarkDetector {
   FeatureType feature_;
   std::vector<cv::KeyPoint> ref_keypoints_;
   cv::Mat ref_descriptors_;
+  cv::Mat ref_gray_;
   cv::Ptr<cv::DescriptorMatcher> matcher_;
 
   int match(const cv::Mat& gray, std::vector<Vec2>& ref_pts, std::vector<Vec2>& cur_pts,

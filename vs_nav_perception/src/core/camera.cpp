@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <opencv2/imgproc.hpp>
+
 namespace vs_nav_perception {
 
 Mat3 Intrinsics::K() const {
@@ -64,6 +66,19 @@ double quadArea(const Quad& q) {
     a += p.x() * r.y() - r.x() * p.y();
   }
   return std::abs(a) / 2;
+}
+
+Mat3 homographyFromCorners(const Quad& from, const Quad& to) {
+  std::vector<cv::Point2f> a, b;
+  for (std::size_t k = 0; k < 4 && k < from.size() && k < to.size(); ++k) {
+    a.emplace_back(float(from[k].x()), float(from[k].y()));
+    b.emplace_back(float(to[k].x()), float(to[k].y()));
+  }
+  const cv::Mat H = cv::getPerspectiveTransform(a, b);
+  Mat3 G;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) G(i, j) = H.at<double>(i, j);
+  return G;
 }
 
 }  // namespace vs_nav_perception

@@ -9,6 +9,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "vs_nav_perception/appearance.h"
+
 namespace vs_nav_perception {
 namespace {
 
@@ -40,6 +42,9 @@ std::string validate(const DetectorParams& p) {
   if (!(p.ransac.confidence > 0 && p.ransac.confidence < 1)) os << "ransac/confidence must be in (0, 1); ";
   if (!(p.ransac.threshold > 0)) os << "ransac/threshold must be > 0 px; ";
   if (p.min_inliers < 4) os << "min_inliers must be >= 4; ";
+  if (p.verified_min_inliers < 4 || p.verified_min_inliers > p.min_inliers)
+    os << "verify/min_inliers must be in [4, min_inliers]; ";
+  if (!(p.min_ncc > -1 && p.min_ncc <= 1)) os << "verify/min_ncc must be in (-1, 1]; ";
   if (!(p.min_area >= 0)) os << "min_area must be >= 0 px^2; ";
   if (!(p.max_extent > 0)) os << "max_extent must be > 0; ";
   return os.str();
@@ -65,6 +70,7 @@ LandmarkDetector::LandmarkDetector(const cv::Mat& reference, const Quad& region,
   feature_.compute(gray, mask, ref_keypoints_, ref_descriptors_);
   std::string upper = params_.feature;
   for (auto& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  ref_gray_ = gray;
   if (static_cast<int>(ref_keypoints_.size()) < params_.min_inliers)
     throw std::invalid_argument("the reference region has only " + std::to_string(ref_keypoints_.size()) + " " +
                                 upper + " features (min_inliers = " + std::to_string(params_.min_inliers) + ")");
@@ -106,7 +112,8 @@ Detection LandmarkDetector::fromMatches(const std::vector<Vec2>& ref_pts, const 
   Detection d;
   d.matches = static_cast<int>(ref_pts.size());
   const auto t0 = Clock::now();
-  if (d.matches < params_.min_inliers) {
+  const int least = std::min(params_.min_inliers, params_.verified_min_inliers);
+  if (d.matches < least) {
     d.reason = "only " + std::to_string(d.matches) + " matches";
     return d;
   }
@@ -116,8 +123,9 @@ Detection LandmarkDetector::fromMatches(const std::vector<Vec2>& ref_pts, const 
   d.inliers = r.inliers;
   d.G = r.G;
   d.H_N = r.H_N;
-  if (!r.found || r.inliers < params_.min_inliers) {
-    d.reason = "only " + std::to_string(r.inliers) + " inliers of " + std::to_string(d.matches) + " matches";
+  const std::string few = "only " + std::to_string(r.inliers) + " inliers of " + std::to_string(d.matches) + " matches";
+  if (!r.found || r.inliers < least) {
+    d.reason = few;
     return d;
   }
   // geometric sanity: in front of the camera, convex, plausible size and place
@@ -145,7 +153,9 @@ Detection LandmarkDetector::fromMatches(const std::vector<Vec2>& ref_pts, const 
       d.reason = "a corner of the poster lies implausibly far outside the image";
       return d;
     }
-  d.found = true;
+  d.candidate = true;
+  d.found = r.inliers >= params_.min_inliers;
+  if (!d.found) d.reason = few + " and the appearance not checked";
   return d;
 }
 
@@ -167,6 +177,26 @@ Detection LandmarkDetector::detect(const cv::Mat& image, const Intrinsics& K) co
   const int keypoints = match(gray, a, b, &t1);
   const auto t2 = Clock::now();
   d = fromMatches(a, b, K, gray.cols, gray.rows);
+  if (d.candidate) {
+    // the appearance where G puts the poster: what lets a detection stand on few inliers
+    const AppearanceScore look = appearanceScore(ref_gray_, region_, d.G, gray);
+    d.ncc = look.ncc;
+    if (!d.found) {
+      d.verified = d.found = look.reason.empty() && look.ncc >= params_.min_ncc;
+      if (!d.found) {
+        std::ostringstream os;
+        os.setf(std::ios::fixed);
+        os.precision(3);
+        os << "only " << d.inliers << " inliers of " << d.matches << " matches and the appearance does not confirm ("
+           << (look.reason.empty() ? "NCC " : look.reason);
+        if (look.reason.empty()) os << look.ncc << " < " << params_.min_ncc;
+        os << ")";
+        d.reason = os.str();
+      } else {
+        d.reason.clear();
+      }
+    }
+  }
   d.keypoints = keypoints;
   d.ms_features = ms(t0, t1);
   d.ms_matching = ms(t1, t2);

@@ -84,6 +84,8 @@ vs_nav_msgs::Detection toMsg(const Detection& d, const Quad& region, const std_m
   m.matches = static_cast<uint32_t>(d.matches);
   m.inliers = static_cast<uint32_t>(d.inliers);
   m.hypotheses = static_cast<uint32_t>(d.hypotheses);
+  m.ncc = d.ncc;
+  m.verified = d.verified;
   m.ms_features = d.ms_features;
   m.ms_matching = d.ms_matching;
   m.ms_ransac = d.ms_ransac;

@@ -67,6 +67,8 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     params_.ransac.confidence = p.num("ransac/confidence", params_.ransac.confidence);
     params_.ransac.threshold = p.num("ransac/threshold", params_.ransac.threshold);
     params_.min_inliers = p.integer("min_inliers", params_.min_inliers);
+    params_.verified_min_inliers = p.integer("verify/min_inliers", params_.verified_min_inliers);
+    params_.min_ncc = p.num("verify/min_ncc", params_.min_ncc);
     params_.min_area = p.num("min_area", params_.min_area);
     continuous_ = p.flag("continuous", false);
     camera_rectified_ = p.flag("camera_rectified", false);
@@ -349,13 +351,16 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
       pub_.publish(msg);
       {
         char r[160];
-        if (d.found) std::snprintf(r, sizeof r, "found, %d inliers of %d matches, %.0f ms", d.inliers, d.matches, d.ms_total);
+        if (d.found)
+          std::snprintf(r, sizeof r, "found, %d inliers of %d matches%s, %.0f ms", d.inliers, d.matches,
+                        d.verified ? " (few: the appearance confirmed)" : "", d.ms_total);
         else std::snprintf(r, sizeof r, "not found: %.120s", d.reason.c_str());
         std::lock_guard<std::mutex> lock(mutex_);
         last_result_ = r;
       }
       if (d.found)
-        NODELET_INFO("LandmarkDetector: found, %d inliers of %d matches, %.0f ms", d.inliers, d.matches, d.ms_total);
+        NODELET_INFO("LandmarkDetector: found, %d inliers of %d matches%s (NCC %.2f), %.0f ms", d.inliers, d.matches,
+                     d.verified ? ", few: the appearance confirmed" : "", d.ncc, d.ms_total);
       else
         NODELET_INFO_THROTTLE(2.0, "LandmarkDetector: not found: %s (%.0f ms)", d.reason.c_str(), d.ms_total);
     }

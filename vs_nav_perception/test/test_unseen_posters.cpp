@@ -1,0 +1,115 @@
+// Posters vs_nav was never tuned on (opencv-doc's pictures on a wall of clutter,
+// wall_views.h): found where they are wholly in view, nothing found with the poster taken
+// down; the appearance check that lets a detection stand on few inliers.
+#include <algorithm>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "views.h"
+#include "wall_views.h"
+#include "vs_nav_perception/appearance.h"
+#include "vs_nav_perception/detector.h"
+
+using namespace vs_nav_perception;
+using namespace vs_nav_perception::testing;
+
+
+TEST(Appearance, ConfirmsThePosterWhereGPutsItAndNothingElse) {
+  // the apple (large smooth areas) 3 m from the goal, seen at an angle under other lighting:
+  // high where the true G puts it; low 25 px beside it and with the poster taken down
+  const NaturalPoster apple = naturalPosters()[0];
+  WallScene scene(apple, 0.6, 1.45, true, 7), bare(apple, 0.6, 1.45, false, 7);
+  const WallView ref = scene.reference();
+  const ViewPose pose{-2.5, 0.8, -0.2};
+  const WallView v = scene.view(pose, 0.75, 15, 0.5, 2.0, 3), b = bare.view(pose, 0.75, 15, 0.5, 2.0, 3);
+  const Mat3 G = homographyFromCorners(ref.truth, v.truth);
+  Mat3 beside = G;
+  beside.row(0) += 25 * G.row(2);  // the image of the poster 25 px to the right
+  const AppearanceScore right = appearanceScore(ref.image, ref.truth, G, v.image);
+  const AppearanceScore wrong = appearanceScore(ref.image, ref.truth, beside, v.image);
+  const AppearanceScore down = appearanceScore(ref.image, ref.truth, G, b.image);
+  std::printf("NCC: %.2f where the poster is (%.0f px wide), %.2f 25 px beside, %.2f with it taken down\n", right.ncc,
+              v.width_px, wrong.ncc, down.ncc);
+  ASSERT_TRUE(right.reason.empty()) << right.reason;
+  EXPECT_GT(right.ncc, 0.8);
+  EXPECT_NEAR(right.visible, 1.0, 1e-9);
+  EXPECT_LT(wrong.ncc, 0.5);
+  EXPECT_LT(down.ncc, 0.5);
+  // half out of the image: computed on what is inside; wholly out: refused, saying why
+  Mat3 out = G;
+  out.row(0) += 2000 * G.row(2);
+  EXPECT_FALSE(appearanceScore(ref.image, ref.truth, out, v.image).reason.empty());
+  EXPECT_FALSE(appearanceScore(cv::Mat(), ref.truth, G, v.image).reason.empty());
+}
+
+TEST(Detector, FewInliersStandOnlyWhenTheAppearanceConfirms) {
+  // a real view of an unseen poster; then the same with min_inliers just above its inliers:
+  // found only through the appearance (verified), and refused, saying so, where the
+  // appearance must be perfect
+  const NaturalPoster building = naturalPosters()[1];
+  WallScene scene(building, 0.6, 1.45, true, 7);
+  const WallView ref = scene.reference();
+  const WallView v = scene.view(ViewPose{-2.0, -0.5, 0.15}, 1.1, -10, 0.5, 2.0, 9);
+  DetectorParams p;
+  const Detection plain = LandmarkDetector(ref.image, ref.truth, p).detect(v.image, scene.K());
+  ASSERT_TRUE(plain.found) << plain.reason;
+  EXPECT_FALSE(plain.verified);
+  EXPECT_GT(plain.ncc, p.min_ncc);
+  p.min_inliers = plain.inliers + 1;
+  p.verified_min_inliers = 4;
+  const Detection verified = LandmarkDetector(ref.image, ref.truth, p).detect(v.image, scene.K());
+  ASSERT_TRUE(verified.found) << verified.reason;
+  EXPECT_TRUE(verified.verified);
+  EXPECT_LT(quadError(verified.corners, v.truth), 2.0);
+  p.min_ncc = 1.0;  // nothing real is that perfect
+  const Detection refused = LandmarkDetector(ref.image, ref.truth, p).detect(v.image, scene.K());
+  EXPECT_FALSE(refused.found);
+  EXPECT_NE(refused.reason.find("the appearance does not confirm (NCC"), std::string::npos) << refused.reason;
+  // fromMatches has no image to look at: such a candidate is not found
+  p.min_ncc = 0.5;
+  LandmarkDetector det(ref.image, ref.truth, p);
+  std::vector<Vec2> a, b;
+  det.match(v.image, a, b);
+  const Detection blind = det.fromMatches(a, b, scene.K(), 640, 480);
+  EXPECT_FALSE(blind.found);
+  EXPECT_TRUE(blind.candidate);
+  EXPECT_NE(blind.reason.find("appearance not checked"), std::string::npos) << blind.reason;
+  std::printf("%d inliers; min_inliers %d: verified at NCC %.2f; refused at min_ncc 1: %s\n", plain.inliers,
+              p.min_inliers, verified.ncc, refused.reason.c_str());
+}
+
+TEST(UnseenPosters, FoundWhereWhollyInViewAndNothingWithThePosterTakenDown) {
+  // every poster of the set, 6 views each where it is wholly in view and >= 80 px wide: found
+  // with corners within a pixel or so (a detection more than 10 px off is a false one); the
+  // same poses with the poster taken down: nothing found, ever
+  int found = 0, views = 0, wrong = 0, negatives_found = 0;
+  for (const auto& poster : naturalPosters()) {
+    WallScene scene(poster, 0.6, 1.45, true, 7), bare(poster, 0.6, 1.45, false, 7);
+    const WallView ref = scene.reference();
+    const LandmarkDetector det(ref.image, ref.truth, DetectorParams{});
+    std::vector<double> err;
+    int here = 0;
+    const auto vs = wallViews(scene, 6, 80, 21);
+    ASSERT_EQ(vs.size(), 6u) << poster.name;
+    for (const auto& v : vs) {
+      const Detection d = det.detect(v.image, scene.K());
+      if (d.found && quadError(d.corners, v.truth) > 10) ++wrong;
+      else if (d.found) ++here, err.push_back(quadError(d.corners, v.truth));
+      const Detection n = det.detect(bare.view(v.pose, 1.0, 0.0, 0.0, 2.0, 5).image, scene.K());
+      negatives_found += n.found;
+    }
+    std::sort(err.begin(), err.end());
+    std::printf("%-18s %d/6 found, corner error median %.2f px\n", poster.name.c_str(), here,
+                err.empty() ? -1.0 : err[err.size() / 2]);
+    EXPECT_GE(here, 5) << poster.name << " (" << poster.kind << ")";
+    // (the low-contrast poster's keypoints sit least precisely: 1.1 px; the others 0.4-0.5)
+    if (!err.empty()) EXPECT_LT(err[err.size() / 2], 1.5) << poster.name;
+    found += here;
+    views += int(vs.size());
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_EQ(negatives_found, 0);
+  EXPECT_GE(found, views - 2);
+}
