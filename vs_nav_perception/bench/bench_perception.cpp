@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <string>
 
@@ -242,10 +243,28 @@ void tracking() {
 
 int main(int argc, char** argv) {
   cv::setNumThreads(1);
-  const std::string only = argc > 1 ? argv[1] : "";
-  if (only == "--help" || only == "-h") {
-    std::printf("usage: bench_perception [natural]   (no argument: every section)\n");
-    return 0;
+  std::string only;
+  DetectorParams params;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::printf("usage: bench_perception [natural [--max-features N] [--grid CELLS]]   (no argument: every section)\n");
+      return 0;
+    } else if (a == "natural") {
+      only = a;
+    } else if (a == "--max-features" && i + 1 < argc) {
+      params.max_features = std::atoi(argv[++i]);
+    } else if (a == "--grid" && i + 1 < argc) {
+      params.keypoint_grid = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "bench_perception: unknown argument '%s' (--help)\n", a.c_str());
+      return 2;
+    }
+  }
+  const std::string bad = validate(params);
+  if (!bad.empty()) {
+    std::fprintf(stderr, "bench_perception: %s\n", bad.c_str());
+    return 2;
   }
   std::printf("vs_nav_perception benchmark (one thread)\n");
   if (only.empty()) {
@@ -254,9 +273,11 @@ int main(int argc, char** argv) {
     detection("office", 60);
   }
   std::printf("detection of posters never tuned on (opencv-doc pictures on a wall of clutter, 1-6 m from the goal, "
-              "lighting, blur, noise), with the appearance check (fewer than min_inliers):\n");
-  naturalPosters(DetectorParams{}, 40);
-  DetectorParams unverified;
+              "lighting, blur, noise), %d keypoints a frame at most (grid %d), with the appearance check (fewer "
+              "than min_inliers):\n",
+              params.max_features, params.keypoint_grid);
+  naturalPosters(params, 40);
+  DetectorParams unverified = params;
   unverified.verified_min_inliers = unverified.min_inliers;
   std::printf("the same without it (min_inliers only):\n");
   naturalPosters(unverified, 40);

@@ -8,6 +8,7 @@ region: []                      # [px] 8 numbers u0 v0 .. u3 v3 (TL TR BR BL); [
 method: 2pt                     # 2pt (constrained RANSAC, thesis 1.38-1.46) or 4pt (cv::findHomography)
 feature: sift                   # the local feature: sift (the thesis's), orb, brisk, akaze, kaze, mser_sift (./vsnav bench features compares them)
 max_features: 1500              # [-] keypoints per image (SIFT, ORB)
+keypoint_grid: 0                # [cells a side] the cap spread over a grid (0: the strongest overall; 4 holds a lower cap against clutter, at a cost)
 ratio: 0.8                      # [-] ratio test
 ransac:
   max_iterations: 2000          # [-] hypothesis budget

@@ -1,6 +1,7 @@
 // Posters vs_nav was never tuned on (opencv-doc's pictures on a wall of clutter,
 // wall_views.h): found where they are wholly in view, nothing found with the poster taken
-// down; the appearance check that lets a detection stand on few inliers.
+// down; the appearance check that lets a detection stand on few inliers; the keypoint cap
+// spread over a grid so that clutter cannot take it all.
 #include <algorithm>
 #include <cstdio>
 
@@ -112,4 +113,47 @@ TEST(UnseenPosters, FoundWhereWhollyInViewAndNothingWithThePosterTakenDown) {
   EXPECT_EQ(wrong, 0);
   EXPECT_EQ(negatives_found, 0);
   EXPECT_GE(found, views - 2);
+}
+
+TEST(Keypoints, TheGridGivesEveryCellItsShareFirst) {
+  // 400 strong keypoints in the top-left cell, 40 weak ones spread elsewhere: a cap of 100
+  // keeps only the strong ones; spread over a 2 x 2 grid each cell gets up to 25 first
+  std::vector<cv::KeyPoint> k;
+  for (int i = 0; i < 400; ++i) k.emplace_back(cv::Point2f(10.0f + i % 20, 10.0f + i / 20), 3.0f, -1, 100.0f + i);
+  for (int i = 0; i < 40; ++i) k.emplace_back(cv::Point2f(400.0f + i, 300.0f - 200 * (i % 2)), 3.0f, -1, 1.0f + i);
+  const auto plain = spreadKeypoints(k, cv::Size(640, 480), 0, 100);
+  EXPECT_EQ(plain.size(), k.size());  // grid 0: untouched
+  const auto spread = spreadKeypoints(k, cv::Size(640, 480), 2, 100);
+  ASSERT_EQ(spread.size(), 100u);
+  int weak = 0;
+  for (const auto& p : spread) weak += p.response < 100;
+  EXPECT_EQ(weak, 40);  // all of them: their cells' shares (25 each) hold them
+  const auto few = spreadKeypoints(k, cv::Size(640, 480), 2, 1000);
+  EXPECT_EQ(few.size(), k.size());  // under the cap: everything
+}
+
+TEST(UnseenPosters, AGridKeepsALowCapFromBeingCrowdedOut) {
+  // the low-contrast poster over clutter, >= 80 px wide, 500 keypoints a frame: the strongest
+  // overall are the clutter's and the poster is mostly lost; the same cap spread over a
+  // 4 x 4 grid finds it (./vsnav bench perception natural --max-features 500 [--grid 4])
+  const NaturalPoster low = naturalPosters()[2];
+  WallScene scene(low, 0.6, 1.45, true, 7);
+  const WallView ref = scene.reference();
+  DetectorParams capped;
+  capped.max_features = 500;
+  DetectorParams spread = capped;
+  spread.keypoint_grid = 4;
+  const LandmarkDetector a(ref.image, ref.truth, capped), b(ref.image, ref.truth, spread);
+  int found_capped = 0, found_spread = 0, n = 0;
+  for (const auto& v : wallViews(scene, 8, 80, 21)) {
+    ++n;
+    const Detection da = a.detect(v.image, scene.K()), db = b.detect(v.image, scene.K());
+    found_capped += da.found && quadError(da.corners, v.truth) < 10;
+    found_spread += db.found && quadError(db.corners, v.truth) < 10;
+  }
+  std::printf("low contrast, 500 keypoints: %d/%d found, with a 4 x 4 grid %d/%d\n", found_capped, n,
+              found_spread, n);
+  ASSERT_EQ(n, 8);
+  EXPECT_GE(found_spread, n - 1);
+  EXPECT_LE(found_capped + 3, found_spread);
 }

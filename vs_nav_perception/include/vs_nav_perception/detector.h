@@ -21,6 +21,7 @@ namespace vs_nav_perception {
 struct DetectorParams {
   std::string feature = "sift";  ///< the local feature (features.h: sift, orb, akaze, ...)
   int max_features = 1500;      ///< keypoints kept per image (strongest; SIFT and ORB)
+  int keypoint_grid = 0;        ///< the cap spread over grid x grid cells (features.h); 0: the strongest overall
   double ratio = 0.8;           ///< Lowe's ratio test on the two nearest neighbours
   RansacParams ransac;          ///< method 2pt (default) or 4pt, budget, threshold (px)
   int min_inliers = 8;          ///< a detection on this many inliers stands on them alone

@@ -37,6 +37,7 @@ std::string validate(const DetectorParams& p) {
     os << " (got '" << p.feature << "'); ";
   }
   if (p.max_features < 10) os << "max_features must be >= 10; ";
+  if (p.keypoint_grid < 0 || p.keypoint_grid > 16) os << "keypoint_grid must be in [0, 16] cells a side; ";
   if (!(p.ratio > 0 && p.ratio <= 1)) os << "ratio must be in (0, 1]; ";
   if (p.ransac.max_iterations < 1) os << "ransac/max_iterations must be >= 1; ";
   if (!(p.ransac.confidence > 0 && p.ransac.confidence < 1)) os << "ransac/confidence must be in (0, 1); ";
@@ -66,7 +67,7 @@ LandmarkDetector::LandmarkDetector(const cv::Mat& reference, const Quad& region,
   std::vector<cv::Point> poly;
   for (const auto& c : region_) poly.emplace_back(int(std::lround(c.x())), int(std::lround(c.y())));
   cv::fillConvexPoly(mask, poly, cv::Scalar(255));
-  feature_ = featureType(params_.feature, params_.max_features);  // (throws: surf without nonfree)
+  feature_ = featureType(params_.feature, params_.max_features, params_.keypoint_grid);  // (throws: surf without nonfree)
   feature_.compute(gray, mask, ref_keypoints_, ref_descriptors_);
   std::string upper = params_.feature;
   for (auto& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));

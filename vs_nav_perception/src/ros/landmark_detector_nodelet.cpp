@@ -62,6 +62,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     if (!ok) p.error("~method must be 2pt or 4pt (got '" + method_name_ + "')");
     params_.feature = p.str("feature", params_.feature);
     params_.max_features = p.integer("max_features", params_.max_features);
+    params_.keypoint_grid = p.integer("keypoint_grid", params_.keypoint_grid);
     params_.ratio = p.num("ratio", params_.ratio);
     params_.ransac.max_iterations = p.integer("ransac/max_iterations", params_.ransac.max_iterations);
     params_.ransac.confidence = p.num("ransac/confidence", params_.ransac.confidence);
