@@ -17,6 +17,10 @@
 #include "vs_nav_perception/detector.h"
 #include "vs_nav_perception/tracker.h"
 
+#include <visp3/core/vpImageConvert.h>
+#include <visp3/tt/vpTemplateTrackerSSDESM.h>
+#include <visp3/tt/vpTemplateTrackerWarpHomographySL3.h>
+
 using namespace vs_nav_perception;
 using namespace vs_nav_perception::testing;
 using Clock = std::chrono::steady_clock;
@@ -209,11 +213,11 @@ void naturalPosters(const DetectorParams& params, int n) {
               100.0 * all_found / std::max(1, all_views), all_wrong, all_negative_found, all_negatives);
 }
 
-void tracking() {
+void tracking(const TrackerParams& tp) {
   PosterScene scene(std::string(VS_NAV_SIM_WORLDS) + "/thesis_experiment.yaml");
   Quad region;
   scene.corners(5.0, 0.0, 0.0, region);
-  PlanarTracker t(TrackerParams{});
+  PlanarTracker t(tp);
   std::vector<double> ms, err;
   for (int k = 0; k <= 100; ++k) {
     const double x = 2.0 + 0.028 * k, y = 0.3 * std::sin(0.06 * k), yaw = -0.15 * std::sin(0.06 * k + 0.4);
@@ -239,23 +243,113 @@ void tracking() {
               pct(ms, 0.5), pct(ms, 0.9), std::sqrt(sq / err.size()), pct(err, 0.99));
 }
 
+/// ViSP's plain ESM (SL3, pyramid 2, the template from the first frame, no window, no
+/// refresh) on a sequence, beside vs_nav's tracker on the same frames.
+struct SequenceFigures {
+  std::vector<double> ms, err;
+  int iterations = 0, frames = 0, lost_at = -1;
+  double rms() const {
+    double sq = 0;
+    for (double e : err) sq += e * e;
+    return err.empty() ? 0.0 : std::sqrt(sq / err.size());
+  }
+};
+
+void trackingUnseen(const TrackerParams& tp) {
+  // an unseen poster (butterfly.jpg) approached from 4.5 to 1.8 m on an arc over clutter, 240 frames
+  const auto posters = testing::naturalPosters();
+  WallScene scene(posters[3], 0.6, 1.45, true, 7);
+  std::vector<WallView> seq;
+  for (int k = 0; k < 240; ++k) {
+    const double s = k / 239.0, D = 4.5 - 2.7 * s;  // distance to the wall
+    const double a = 0.35 * std::cos(M_PI * s);     // the arc: from the side to straight ahead
+    ViewPose p{1.45 - D, D * std::tan(a) * 0.5, 0};
+    p.yaw = std::atan2(-p.y, 1.45 - p.x) + 0.05 * std::sin(6 * s);
+    seq.push_back(scene.view(p, 1.0 + 0.1 * std::sin(3 * s), 0.0, 0.0, 1.5, 100 + k));
+  }
+  auto run = [&](bool plain) {
+    SequenceFigures f;
+    PlanarTracker ours(tp);
+    vpTemplateTrackerWarpHomographySL3 warp;
+    vpTemplateTrackerSSDESM esm(&warp);
+    vpImage<unsigned char> I;
+    for (int k = 0; k < int(seq.size()); ++k) {
+      const WallView& v = seq[k];
+      const auto t0 = Clock::now();
+      Quad corners;
+      if (plain) {
+        vpImageConvert::convert(v.image, I);
+        if (k == 0) {
+          esm.setSampling(2, 2);
+          esm.setLambda(0.001);
+          esm.setIterationMax(30);
+          esm.setPyramidal(2, 0);
+          std::vector<vpImagePoint> ip;
+          for (int c : {0, 1, 2, 0, 2, 3}) ip.emplace_back(v.truth[c].y(), v.truth[c].x());
+          esm.initFromPoints(I, ip, false);
+          continue;
+        }
+        esm.track(I);
+        warp.computeCoeff(esm.getp());
+        const vpHomography H = warp.getHomography();
+        Mat3 W;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) W(i, j) = H[i][j];
+        corners = transfer(W, seq[0].truth);
+        f.iterations += int(esm.getNbIteration());
+      } else {
+        if (k == 0) {
+          ours.init(v.image, seq[0].truth, Mat3::Identity());
+          continue;
+        }
+        const TrackResult r = ours.track(v.image);
+        if (!r.ok) {
+          f.lost_at = k;
+          break;
+        }
+        corners = r.corners;
+        f.iterations += r.iterations;
+      }
+      f.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      for (int c = 0; c < 4; ++c) f.err.push_back((corners[c] - v.truth[c]).norm());
+      ++f.frames;
+    }
+    return f;
+  };
+  const SequenceFigures mine = run(false), plain = run(true);
+  std::printf("ESM tracking of an unseen poster (butterfly.jpg over clutter), 240 frames approaching 4.5 -> 1.8 m on an "
+              "arc:\n");
+  for (const auto* f : {&mine, &plain})
+    std::printf("  %-34s %.2f ms per frame median (p90 %.2f), corner RMS %.3f px, %.1f iterations a frame%s\n",
+                f == &mine ? "vs_nav's tracker" : "ViSP's plain ESM (SL3, pyramid 2)", pct(f->ms, 0.5), pct(f->ms, 0.9),
+                f->rms(), f->frames ? double(f->iterations) / f->frames : 0.0,
+                f->lost_at >= 0 ? (" (lost at frame " + std::to_string(f->lost_at) + ")").c_str() : "");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   cv::setNumThreads(1);
   std::string only;
   DetectorParams params;
+  TrackerParams tracker;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::printf("usage: bench_perception [natural [--max-features N] [--grid CELLS]]   (no argument: every section)\n");
+      std::printf("usage: bench_perception [natural [--max-features N] [--grid CELLS] | tracking [--samples N] [--iterations N] [--levels N]]   (no argument: every section)\n");
       return 0;
-    } else if (a == "natural") {
+    } else if (a == "natural" || a == "tracking") {
       only = a;
     } else if (a == "--max-features" && i + 1 < argc) {
       params.max_features = std::atoi(argv[++i]);
     } else if (a == "--grid" && i + 1 < argc) {
       params.keypoint_grid = std::atoi(argv[++i]);
+    } else if (a == "--samples" && i + 1 < argc) {
+      tracker.max_sample_points = std::atoi(argv[++i]);
+    } else if (a == "--iterations" && i + 1 < argc) {
+      tracker.max_iterations = std::atoi(argv[++i]);
+    } else if (a == "--levels" && i + 1 < argc) {
+      tracker.pyramid_levels = std::atoi(argv[++i]);
     } else {
       std::fprintf(stderr, "bench_perception: unknown argument '%s' (--help)\n", a.c_str());
       return 2;
@@ -272,6 +366,16 @@ int main(int argc, char** argv) {
     detection("thesis_experiment", 60);
     detection("office", 60);
   }
+  if (only == "tracking") {
+    const std::string bad_tracker = validate(tracker);
+    if (!bad_tracker.empty()) {
+      std::fprintf(stderr, "bench_perception: %s\n", bad_tracker.c_str());
+      return 2;
+    }
+    tracking(tracker);
+    trackingUnseen(tracker);
+    return 0;
+  }
   std::printf("detection of posters never tuned on (opencv-doc pictures on a wall of clutter, 1-6 m from the goal, "
               "lighting, blur, noise), %d keypoints a frame at most (grid %d), with the appearance check (fewer "
               "than min_inliers):\n",
@@ -283,7 +387,8 @@ int main(int argc, char** argv) {
   naturalPosters(unverified, 40);
   if (only.empty()) {
     ransac();
-    tracking();
+    tracking(tracker);
+    trackingUnseen(tracker);
   }
   return 0;
 }
