@@ -4,8 +4,10 @@
 // spread over a grid so that clutter cannot take it all.
 #include <algorithm>
 #include <cstdio>
+#include <utility>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "views.h"
@@ -156,4 +158,28 @@ TEST(UnseenPosters, AGridKeepsALowCapFromBeingCrowdedOut) {
   ASSERT_EQ(n, 8);
   EXPECT_GE(found_spread, n - 1);
   EXPECT_LE(found_capped + 3, found_spread);
+}
+
+TEST(Appearance, RealPhotographsScoreWellAboveTheThreshold) {
+  // real pairs (opencv-doc): the box found in box_in_scene.png, graf1 in graf3 (40 deg
+  // viewpoint), general viewpoints so 4-point: their true detections' NCC (0.81-0.82 here)
+  // is what a real camera gives, against the 0.5 the few-inlier detections need
+  Intrinsics K;
+  K.fx = K.fy = 500;
+  K.cx = 256;
+  K.cy = 192;
+  K.width = 800;
+  K.height = 640;
+  DetectorParams p;
+  p.ransac.method = HomographyMethod::kFourPoint;
+  for (const auto& [ref, img] : {std::pair<const char*, const char*>{"box.png", "box_in_scene.png"},
+                                 std::pair<const char*, const char*>{"graf1.png", "graf3.png"}}) {
+    const cv::Mat r = cv::imread(openCvDocData() + ref, cv::IMREAD_GRAYSCALE),
+                  c = cv::imread(openCvDocData() + img, cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(r.empty() || c.empty()) << "opencv-doc's " << ref << " / " << img << " missing";
+    const Detection d = LandmarkDetector(r, Quad{}, p).detect(c, K);
+    ASSERT_TRUE(d.found) << ref << ": " << d.reason;
+    std::printf("%s in %s: %d inliers, NCC %.2f\n", ref, img, d.inliers, d.ncc);
+    EXPECT_GT(d.ncc, 0.7) << ref;
+  }
 }

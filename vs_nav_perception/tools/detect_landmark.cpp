@@ -90,9 +90,10 @@ int main(int argc, char** argv) {
                 d.reason.c_str(), json(d.G).c_str(), json(d.H_N).c_str());
     for (std::size_t k = 0; k < d.corners.size(); ++k)
       std::printf("%s[%.3f,%.3f]", k ? "," : "", d.corners[k].x(), d.corners[k].y());
-    std::printf("],\"keypoints\":%d,\"matches\":%d,\"inliers\":%d,\"hypotheses\":%d,\"ms\":{\"features\":%.2f,"
-                "\"matching\":%.2f,\"ransac\":%.2f,\"total\":%.2f}}\n",
-                d.keypoints, d.matches, d.inliers, d.hypotheses, d.ms_features, d.ms_matching, d.ms_ransac, d.ms_total);
+    std::printf("],\"keypoints\":%d,\"matches\":%d,\"inliers\":%d,\"hypotheses\":%d,\"ncc\":%.3f,\"verified\":%s,"
+                "\"ms\":{\"features\":%.2f,\"matching\":%.2f,\"ransac\":%.2f,\"total\":%.2f}}\n",
+                d.keypoints, d.matches, d.inliers, d.hypotheses, d.ncc, d.verified ? "true" : "false", d.ms_features,
+                d.ms_matching, d.ms_ransac, d.ms_total);
     return d.found ? 0 : 1;
   } catch (const std::invalid_argument& e) {
     usage(e.what());
