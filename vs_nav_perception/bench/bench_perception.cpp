@@ -104,12 +104,7 @@ void detection(const char* world, int n) {
 }
 
 void ransac() {
-  Intrinsics K;
-  K.fx = K.fy = 554;
-  K.cx = 319.5;
-  K.cy = 239.5;
-  K.width = 640;
-  K.height = 480;
+  const Intrinsics K = Intrinsics::centred(554, 640, 480);
   std::printf("RANSAC to the first hypothesis that reaches the final consensus (200 matches, 0.7 px noise, 100 trials):\n");
   for (double outliers : {0.5, 0.7, 0.8}) {
     for (HomographyMethod m : {HomographyMethod::kTwoPoint, HomographyMethod::kFourPointLoop}) {

@@ -9,15 +9,7 @@ using namespace vs_nav_perception;
 
 namespace {
 
-Intrinsics camera() {
-  Intrinsics K;
-  K.fx = K.fy = 554;
-  K.cx = 319.5;
-  K.cy = 239.5;
-  K.width = 640;
-  K.height = 480;
-  return K;
-}
+Intrinsics camera() { return Intrinsics::centred(554, 640, 480); }
 
 /// A camera moving in the horizontal plane (yaw about the optical y axis, translation in
 /// x-z) in front of a vertical plane: the situation of (1.38)-(1.39).

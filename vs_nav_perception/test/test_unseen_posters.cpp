@@ -164,12 +164,7 @@ TEST(Appearance, RealPhotographsScoreWellAboveTheThreshold) {
   // real pairs (opencv-doc): the box found in box_in_scene.png, graf1 in graf3 (40 deg
   // viewpoint), general viewpoints so 4-point: their true detections' NCC (0.81-0.82 here)
   // is what a real camera gives, against the 0.5 the few-inlier detections need
-  Intrinsics K;
-  K.fx = K.fy = 500;
-  K.cx = 256;
-  K.cy = 192;
-  K.width = 800;
-  K.height = 640;
+  const Intrinsics K = Intrinsics::centred(500, 800, 640);
   DetectorParams p;
   p.ransac.method = HomographyMethod::kFourPoint;
   for (const auto& [ref, img] : {std::pair<const char*, const char*>{"box.png", "box_in_scene.png"},

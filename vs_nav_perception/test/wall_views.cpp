@@ -60,11 +60,7 @@ std::vector<NaturalPoster> naturalPosters() {
 WallScene::WallScene(const NaturalPoster& poster, double poster_width_m, double goal_distance, bool with_poster,
                      unsigned clutter_seed)
     : goal_distance_(goal_distance) {
-  K_.fx = K_.fy = 554;
-  K_.cx = 319.5;
-  K_.cy = 239.5;
-  K_.width = 640;
-  K_.height = 480;
+  K_ = Intrinsics::centred(554, 640, 480);
 
   cv::Mat p = load(poster.file);
   if (poster.contrast != 1.0) {

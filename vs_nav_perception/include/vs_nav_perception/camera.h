@@ -18,6 +18,10 @@ struct Intrinsics {
 
   Mat3 K() const;
   Mat3 Kinv() const;
+  /// A pinhole camera of focal length f (px) with its principal point at the image's centre.
+  static Intrinsics centred(double f, int width, int height) {
+    return Intrinsics{f, f, (width - 1) / 2.0, (height - 1) / 2.0, width, height};
+  }
   /// m -> x = K⁻¹ m (1.13)
   Vec2 normalize(const Vec2& m) const { return Vec2((m.x() - cx) / fx, (m.y() - cy) / fy); }
   Vec2 denormalize(const Vec2& x) const { return Vec2(fx * x.x() + cx, fy * x.y() + cy); }
