@@ -18,12 +18,14 @@ using namespace vs_nav_perception;
 
 namespace {
 
+/// `why` empty: --help (the usage on stdout, exit 0); else the error, the usage, exit 2.
 [[noreturn]] void usage(const std::string& why) {
-  std::cerr << "detect_landmark: " << why << "\n"
-            << "usage: detect_landmark --reference REF.png [--region x1,y1,...,x4,y4] --image IMG.png\n"
+  std::ostream& os = why.empty() ? std::cout : std::cerr;
+  if (!why.empty()) os << "detect_landmark: " << why << "\n";
+  os << "usage: detect_landmark --reference REF.png [--region x1,y1,...,x4,y4] --image IMG.png\n"
             << "                       --K fx,fy,cx,cy [--method 2pt|4pt] [--iterations N] [--threshold PX]\n"
             << "                       [--features N] [--ratio R] [--feature sift|orb|brisk|akaze|kaze|mser_sift]\n";
-  std::exit(2);
+  std::exit(why.empty() ? 0 : 2);
 }
 
 std::vector<double> numbers(const std::string& s, std::size_t n, const std::string& what) {
@@ -51,6 +53,7 @@ int main(int argc, char** argv) {
   DetectorParams params;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "-h" || a == "--help") usage("");
     auto next = [&]() -> std::string {
       if (i + 1 >= argc) usage(a + " needs a value");
       return argv[++i];

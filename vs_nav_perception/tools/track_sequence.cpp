@@ -24,11 +24,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// `why` empty: --help (the usage on stdout, exit 0); else the error, the usage, exit 2.
 [[noreturn]] void usage(const std::string& why) {
-  std::cerr << "track_sequence: " << why << "\n"
-            << "usage: track_sequence --reference REF.png [--region x1,y1,...] --K fx,fy,cx,cy --images DIR\n"
+  std::ostream& os = why.empty() ? std::cout : std::cerr;
+  if (!why.empty()) os << "track_sequence: " << why << "\n";
+  os << "usage: track_sequence --reference REF.png [--region x1,y1,...] --K fx,fy,cx,cy --images DIR\n"
             << "                      [--init-corners u0,v0,...,u3,v3] [--out OUT.csv]\n";
-  std::exit(2);
+  std::exit(why.empty() ? 0 : 2);
 }
 
 std::vector<double> numbers(const std::string& s, std::size_t n, const std::string& what) {
@@ -48,6 +50,7 @@ int main(int argc, char** argv) {
   bool have_K = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "-h" || a == "--help") usage("");
     auto next = [&]() -> std::string {
       if (i + 1 >= argc) usage(a + " needs a value");
       return argv[++i];
