@@ -307,7 +307,7 @@ void Navigator::rememberTarget(const Pose2D& robot) {
 bool Navigator::positioningClear(const Pose2D& robot, const Pose2D& goal_pose) const {
   if (!(p_.positioning_check_time > 0)) return true;
   // the points the manoeuvre can reach: it stays about as far from the goal as the robot is
-  const Pose2D goal = compose(robot, relative(goal_pose, Pose2D{}));
+  const Pose2D goal = compose(robot, vs_nav_obstacles::inverse(goal_pose));
   const double reach = std::hypot(goal_pose.x, goal_pose.y) + 2 * p_.positioning_params.max_backup_distance +
                        p_.avoidance.robot_radius + p_.avoidance.margin;
   const vs_nav_obstacles::Points near = pointsWithin(
@@ -457,7 +457,7 @@ NavigatorOutput Navigator::update(double now) {
   // the image is of the robot where it was at the image's stamp: the goal goes into odom
   // from there (a turn during the image's latency is not a heading error), and odometry
   // carries it to now — and on while the poster cannot be projected
-  if (seen) goal_odom_ = compose(seen_from, relative(*seen, Pose2D{}));
+  if (seen) goal_odom_ = compose(seen_from, vs_nav_obstacles::inverse(*seen));
   if (goal_odom_ && (seen || positioning_active_)) goal_pose_ = relative(*goal_odom_, robot);
   out.goal_pose = goal_pose_;
   if (target_point_) out.target_point = target_point_->head<2>();
@@ -704,7 +704,7 @@ NavigatorOutput Navigator::update(double now) {
   if (std::abs(cmd.v) > 0 || std::abs(cmd.w) > 0) {
     const double reach = p_.safety.robot_radius + p_.safety.stop_margin + p_.safety.v_max * p_.safety.stop_time + 0.1;
     std::vector<Vec2> near;
-    const Pose2D odom_in_base = relative(robot, Pose2D{});
+    const Pose2D odom_in_base = vs_nav_obstacles::inverse(robot);
     const Vec2 at(robot.x, robot.y);
     for (const auto& m : memory_flat_)
       if ((m.p - at).squaredNorm() < reach * reach) near.push_back(transformPoint(odom_in_base, m.p));

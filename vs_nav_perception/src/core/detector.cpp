@@ -113,7 +113,7 @@ Detection LandmarkDetector::fromMatches(const std::vector<Vec2>& ref_pts, const 
   Detection d;
   d.matches = static_cast<int>(ref_pts.size());
   const auto t0 = Clock::now();
-  const int least = std::min(params_.min_inliers, params_.verified_min_inliers);
+  const int least = params_.verified_min_inliers;  // <= min_inliers (validate)
   if (d.matches < least) {
     d.reason = "only " + std::to_string(d.matches) + " matches";
     return d;
