@@ -30,13 +30,14 @@ add_library(vs_nav_perception_core
   src/core/homography.cpp
   src/core/appearance.cpp
   src/core/detector.cpp
+  src/core/esm.cpp
   src/core/tracker.cpp
   src/core/estimation.cpp
   src/core/poster_structure.cpp
   src/core/poster_size.cpp
   src/core/target.cpp)
-target_include_directories(vs_nav_perception_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
-target_link_libraries(vs_nav_perception_core PUBLIC ${OpenCV_LIBS} ${VISP_LIBRARIES} gsl)
+target_include_directories(vs_nav_perception_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+target_link_libraries(vs_nav_perception_core PUBLIC ${OpenCV_LIBS})
 
 # stereo visual odometry: its own core library (OpenCV, Eigen; Ceres for the windowed refinement)
 add_library(vs_nav_stereo_odometry_core src/core/stereo_odometry.cpp src/core/stereo_window.cpp)
@@ -77,8 +78,8 @@ target_link_libraries(track_sequence vs_nav_perception_core)
 # ---- benchmark -------------------------------------------------------------------------
 add_executable(bench_perception bench/bench_perception.cpp test/views.cpp test/wall_views.cpp)
 target_compile_definitions(bench_perception PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
-target_include_directories(bench_perception PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(bench_perception vs_nav_perception_core ${catkin_LIBRARIES})
+target_include_directories(bench_perception PRIVATE ${catkin_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
+target_link_libraries(bench_perception vs_nav_perception_core ${catkin_LIBRARIES} ${VISP_LIBRARIES})  # ViSP: its plain ESM beside ours
 
 add_executable(bench_features bench/bench_features.cpp)
 target_compile_definitions(bench_features PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
@@ -109,6 +110,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_homography.cpp
     test/test_detector.cpp
     test/test_unseen_posters.cpp
+    test/test_esm.cpp
     test/test_tracker.cpp
     test/test_estimation.cpp
     test/test_target.cpp

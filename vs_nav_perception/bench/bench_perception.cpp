@@ -212,30 +212,39 @@ void tracking(const TrackerParams& tp) {
   PosterScene scene(std::string(VS_NAV_SIM_WORLDS) + "/thesis_experiment.yaml");
   Quad region;
   scene.corners(5.0, 0.0, 0.0, region);
-  PlanarTracker t(tp);
-  std::vector<double> ms, err;
+  const cv::Mat reference = toGray(scene.render(5.0, 0.0, 0.0));
+  std::vector<cv::Mat> frames;
+  std::vector<Quad> truths;
   for (int k = 0; k <= 100; ++k) {
     const double x = 2.0 + 0.028 * k, y = 0.3 * std::sin(0.06 * k), yaw = -0.15 * std::sin(0.06 * k + 0.4);
     Quad truth;
     scene.corners(x, y, yaw, truth);
-    const cv::Mat img = toGray(scene.render(x, y, yaw));
-    if (k == 0) {
-      t.init(img, region, homographyFromCorners(region, truth));
-      continue;
-    }
-    const TrackResult r = t.track(img);
-    if (!r.ok) {
-      std::printf("  tracking lost at frame %d: %s\n", k, r.reason.c_str());
-      return;
-    }
-    ms.push_back(r.ms);
-    for (int c = 0; c < 4; ++c) err.push_back((r.corners[c] - truth[c]).norm());
+    frames.push_back(toGray(scene.render(x, y, yaw)));
+    truths.push_back(truth);
   }
-  double sq = 0;
-  for (double e : err) sq += e * e;
-  std::printf("ESM tracking, 100-frame approach from 3 m to 0.6 m in front of the poster, weaving:\n"
-              "  %.2f ms per frame median (p90 %.2f); corner RMS error %.3f px, p99 %.3f px\n",
-              pct(ms, 0.5), pct(ms, 0.9), std::sqrt(sq / err.size()), pct(err, 0.99));
+  std::printf("ESM tracking, 100-frame approach from 3 m to 0.6 m in front of the poster, weaving:\n");
+  for (bool anchored : {false, true}) {
+    PlanarTracker t(tp);
+    if (anchored) t.setReference(reference);
+    t.init(frames[0], region, homographyFromCorners(region, truths[0]));
+    std::vector<double> ms, err;
+    int lost_at = -1;
+    for (std::size_t k = 1; k < frames.size(); ++k) {
+      const TrackResult r = t.track(frames[k]);
+      if (!r.ok) {
+        lost_at = int(k);
+        std::printf("  tracking lost at frame %d: %s\n", lost_at, r.reason.c_str());
+        break;
+      }
+      ms.push_back(r.ms);
+      for (int c = 0; c < 4; ++c) err.push_back((r.corners[c] - truths[k][c]).norm());
+    }
+    double sq = 0;
+    for (double e : err) sq += e * e;
+    std::printf("  %-26s %.2f ms per frame median (p90 %.2f); corner RMS error %.3f px, p99 %.3f px\n",
+                anchored ? "with the goal's reference" : "frame templates only", pct(ms, 0.5), pct(ms, 0.9),
+                std::sqrt(sq / std::max<std::size_t>(1, err.size())), pct(err, 0.99));
+  }
 }
 
 /// ViSP's plain ESM (SL3, pyramid 2, the template from the first frame, no window, no
@@ -331,12 +340,14 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::printf("usage: bench_perception [natural [--max-features N] [--grid CELLS] | tracking [--samples N] [--iterations N] [--levels N]]   (no argument: every section)\n");
+      std::printf("usage: bench_perception [natural [--feature NAME] [--max-features N] [--grid CELLS] | tracking [--samples N] [--iterations N] [--levels N]]   (no argument: every section)\n");
       return 0;
     } else if (a == "natural" || a == "tracking") {
       only = a;
     } else if (a == "--max-features" && i + 1 < argc) {
       params.max_features = std::atoi(argv[++i]);
+    } else if (a == "--feature" && i + 1 < argc) {
+      params.feature = argv[++i];
     } else if (a == "--grid" && i + 1 < argc) {
       params.keypoint_grid = std::atoi(argv[++i]);
     } else if (a == "--samples" && i + 1 < argc) {
@@ -372,9 +383,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::printf("detection of posters never tuned on (opencv-doc pictures on a wall of clutter, 1-6 m from the goal, "
-              "lighting, blur, noise), %d keypoints a frame at most (grid %d), with the appearance check (fewer "
+              "lighting, blur, noise), %s, %d keypoints a frame at most (grid %d), with the appearance check (fewer "
               "than min_inliers):\n",
-              params.max_features, params.keypoint_grid);
+              params.feature.c_str(), params.max_features, params.keypoint_grid);
   naturalPosters(params, 40);
   DetectorParams unverified = params;
   unverified.verified_min_inliers = unverified.min_inliers;

@@ -18,6 +18,10 @@ min_inliers: 8                  # [-] a detection on this many inliers stands on
 verify:                         # a detection on fewer inliers stands only if the poster's appearance confirms it
   min_inliers: 5                # [-] at least this many (= min_inliers: never on fewer)
   min_ncc: 0.5                  # [-] ZNCC of the image warped back by G with the reference region, at the poster's resolution
+refine:                         # a found detection's G refined by ESM against the reference region (sub-pixel corners)
+  enabled: true
+  max_shift: 0.25               # [-] of the poster's size in the image: ESM's result is refused (RANSAC's G kept) if it moved a corner further, or if the appearance's NCC dropped
+coarse_first: true              # search the image at half resolution first (a quarter of the features' cost), the full image when that finds nothing; needs refine/enabled
 min_area: 400.0                 # [px^2] smallest accepted image of the poster
 continuous: false               # detect every frame (true) or when asked (false)
 camera_rectified: false         # the camera topic is image_rect (image_proc): P used as it comes; false: a raw image with distortion is undistorted (maps computed once)

@@ -9,14 +9,16 @@ redetect_margin: 20.0           # [px] the estimated poster is "in view" this fa
 blind_detection_period: 1.0     # [s] between detections while the estimate says out of view or behind (else: every frame while not tracking)
 contradiction_distance: 40.0    # [px] a detection this far (mean corner distance) from the estimate contradicts it: logged, the detection wins
 tracker:
-  max_sample_points: 3000       # [-] template pixels used by ESM
-  pyramid_levels: 2             # [-]
-  finest_level: 0               # [-] 0 = full resolution; 1 = stop at half (~2x faster, 1-2 px worse)
-  crop_margin: 0.6              # [-] ESM works in a window this fraction of the poster larger on each side
-  refresh_scale: 1.4            # [-] re-take the template when the poster grew or shrank by this factor
+  max_sample_points: 3000       # [-] template pixels ESM uses per pyramid level
+  pyramid_levels: 3             # [-] coarse-to-fine levels of the image
+  finest_level: 0               # [-] 0 = full resolution; 1 = stop at half (faster, less precise)
+  crop_margin: 0.5              # [-] ESM reads the image in the predicted poster's box grown by this fraction of its size
+  refresh_scale: 1.4            # [-] the reference is the template unless the poster is this much larger than in it; a frame template is re-taken when the poster grew by this factor
   max_iterations: 30            # [-] per level
-  lambda: 0.001                 # [-] ESM gain
-  max_residual: 40.0            # [grey levels] RMS residual above which tracking is lost
+  damping: 0.001                # [-] Levenberg-Marquardt damping of ESM's normal equations
+  huber: 20.0                   # [grey levels] residuals beyond it are down-weighted (something in front of the poster); 0 = off
+  photometric: true             # estimate the lighting's gain and bias with the homography (auto-exposure)
+  max_residual: 40.0            # [grey levels] RMS residual (after gain and bias) above which tracking is lost
   max_scale_change: 1.5         # [-] per frame, of the poster's image area
   min_area: 400.0               # [px^2]
   margin: 0.25                  # [-] fraction of the poster's size its corners may leave the image by

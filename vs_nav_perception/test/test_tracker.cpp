@@ -1,6 +1,7 @@
 // ESM tracking: the direction of ViSP's homography, an approach sequence rendered by the
 // simulator (corner RMS against the truth), and the failures that must be reported.
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "views.h"
@@ -36,7 +37,7 @@ TEST(Tracker, HomographyDirectionAndPixelOrder) {
   EXPECT_LT(r.residual, 10.0);
 }
 
-TEST(Tracker, ApproachSequenceCornerRmsBelowOnePixel) {
+TEST(Tracker, ApproachSequenceCornerRmsBelowHalfAPixel) {
   PosterScene scene(kThesis);
   // the goal image is the reference; the robot approaches from 3.6 m to 1.5 m, weaving
   const cv::Mat ref = scene.render(5.0, 0.0, 0.0);
@@ -68,7 +69,7 @@ TEST(Tracker, ApproachSequenceCornerRmsBelowOnePixel) {
   }
   const double rms = std::sqrt(sq / n);
   std::printf("approach: corner RMS %.3f px, worst %.3f px, %.2f ms per frame\n", rms, worst, ms / 70);
-  EXPECT_LT(rms, 1.0);
+  EXPECT_LT(rms, 0.5);
 }
 
 
@@ -111,8 +112,79 @@ TEST(Tracker, ReferenceAnchoredTemplateEndsTheApproachWithoutDrift) {
               rms_frames, rms_ref);
   EXPECT_FALSE(a_frames);
   EXPECT_TRUE(a_ref);
-  EXPECT_LT(rms_ref, 0.5);
+  EXPECT_LT(rms_ref, 0.25);
   EXPECT_LT(rms_ref, rms_frames);
+}
+
+namespace {
+
+/// Centroids of the bright blobs of a frame (the printed dots of ViSP's mire-2 target).
+std::vector<Vec2> brightBlobs(const cv::Mat& gray) {
+  cv::Mat bw, labels, stats, centroids;
+  cv::threshold(gray, bw, 200, 255, cv::THRESH_BINARY);
+  const int n = cv::connectedComponentsWithStats(bw, labels, stats, centroids);
+  std::vector<Vec2> out;
+  for (int k = 1; k < n; ++k)
+    if (stats.at<int>(k, cv::CC_STAT_AREA) >= 60) out.emplace_back(centroids.at<double>(k, 0), centroids.at<double>(k, 1));
+  return out;
+}
+
+}  // namespace
+
+TEST(Tracker, RealSequenceFollowsThePrintedDots) {
+  // ViSP's mire-2 (visp-images-data): 500 frames of a real camera moving over a box whose top
+  // carries printed dots, among clutter. The box top is tracked from the first frame (frame
+  // templates, no reference); each frame the dots found independently (bright blobs) must lie
+  // where the tracked homography puts the first frame's dots
+  const std::string dir = "/usr/share/visp-images-data/ViSP-images/mire-2/";
+  auto frame = [&](int k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "image.%04d.pgm", k);
+    return cv::imread(dir + name, cv::IMREAD_GRAYSCALE);
+  };
+  const cv::Mat first = frame(1);
+  ASSERT_FALSE(first.empty()) << "visp-images-data's mire-2 sequence is missing";
+  const Quad face = {Vec2(72, 165), Vec2(225, 153), Vec2(255, 255), Vec2(82, 278)};  // inside the box top
+  std::vector<Vec2> dots;
+  for (const auto& b : brightBlobs(first)) {
+    const Quad small_face = {Vec2(78, 160), Vec2(230, 150), Vec2(260, 258), Vec2(85, 275)};
+    // the dots of the face: inside it (the blobs elsewhere are the clutter's)
+    bool inside = true;
+    for (int e = 0; e < 4; ++e) {
+      const Vec2 a = small_face[e], c = small_face[(e + 1) % 4];
+      inside = inside && (c - a).x() * (b - a).y() - (c - a).y() * (b - a).x() > 0;
+    }
+    if (inside) dots.push_back(b);
+  }
+  ASSERT_EQ(dots.size(), 5u);  // four small and the large one
+  PlanarTracker t(TrackerParams{});
+  std::string why;
+  ASSERT_TRUE(t.init(first, face, Mat3::Identity(), &why)) << why;
+  std::vector<double> err, ms;
+  int frames = 0;
+  for (int k = 2; k <= 500; ++k) {
+    const cv::Mat img = frame(k);
+    ASSERT_FALSE(img.empty()) << k;
+    const TrackResult r = t.track(img);
+    ASSERT_TRUE(r.ok) << "frame " << k << ": " << r.reason;
+    ++frames;
+    ms.push_back(r.ms);
+    const auto blobs = brightBlobs(img);
+    for (const auto& d : dots) {
+      const Vec2 p = transfer(r.G, d);
+      double best = 1e9;
+      for (const auto& b : blobs) best = std::min(best, (b - p).norm());
+      if (best < 5) err.push_back(best);  // (a dot leaving the image or merged by glare has no blob)
+    }
+  }
+  std::sort(err.begin(), err.end());
+  std::sort(ms.begin(), ms.end());
+  const double median = err[err.size() / 2], p95 = err[err.size() * 95 / 100];
+  std::printf("mire-2: %d frames tracked, %zu dot sightings, predicted vs found median %.2f px, p95 %.2f px; %.2f ms a frame\n",
+              frames, err.size(), median, p95, ms[ms.size() / 2]);
+  EXPECT_GT(err.size(), 0.9 * 5 * frames);
+  EXPECT_LT(median, 0.5);
+  EXPECT_LT(p95, 1.5);
 }
 
 TEST(Tracker, ReportsFailures) {

@@ -56,6 +56,7 @@ TEST(Detector, FewInliersStandOnlyWhenTheAppearanceConfirms) {
   const WallView ref = scene.reference();
   const WallView v = scene.view(ViewPose{-2.0, -0.5, 0.15}, 1.1, -10, 0.5, 2.0, 9);
   DetectorParams p;
+  p.coarse_first = false;  // one search: its inlier count is the one min_inliers is set against
   const Detection plain = LandmarkDetector(ref.image, ref.truth, p).detect(v.image, scene.K());
   ASSERT_TRUE(plain.found) << plain.reason;
   EXPECT_FALSE(plain.verified);
@@ -107,14 +108,98 @@ TEST(UnseenPosters, FoundWhereWhollyInViewAndNothingWithThePosterTakenDown) {
     std::printf("%-18s %d/6 found, corner error median %.2f px\n", poster.name.c_str(), here,
                 err.empty() ? -1.0 : err[err.size() / 2]);
     EXPECT_GE(here, 5) << poster.name << " (" << poster.kind << ")";
-    // (the low-contrast poster's keypoints sit least precisely: 1.1 px; the others 0.4-0.5)
-    if (!err.empty()) EXPECT_LT(err[err.size() / 2], 1.5) << poster.name;
+    // (ESM's refinement puts the corners within half a pixel or so, the low-contrast poster's too)
+    if (!err.empty()) EXPECT_LT(err[err.size() / 2], 0.75) << poster.name;
     found += here;
     views += int(vs.size());
   }
   EXPECT_EQ(wrong, 0);
   EXPECT_EQ(negatives_found, 0);
   EXPECT_GE(found, views - 2);
+}
+
+TEST(Detector, ANearPosterIsFoundAtHalfResolutionAFaintOneAtFull) {
+  // coarse_first: near, the half-resolution search finds the poster (SIFT on a quarter of the
+  // pixels) and ESM puts the corners at full resolution; a faint poster's half image has too
+  // little of it and the full-resolution search finds it. Either way the corners are sub-pixel.
+  const NaturalPoster butterfly = naturalPosters()[3];
+  WallScene scene(butterfly, 0.6, 1.45, true, 7);
+  const WallView ref = scene.reference();
+  const LandmarkDetector det(ref.image, ref.truth, DetectorParams{});
+  DetectorParams full_only;
+  full_only.coarse_first = false;
+  const LandmarkDetector full(ref.image, ref.truth, full_only);
+  const WallView near = scene.view(ViewPose{-1.2, 0.1, 0.05}, 1.0, 0.0, 0.5, 1.5, 3);
+  const Detection a = det.detect(near.image, scene.K()), a_full = full.detect(near.image, scene.K());
+  ASSERT_TRUE(a.found && a_full.found) << a.reason << " / " << a_full.reason;
+  EXPECT_TRUE(a.at_half_resolution);
+  EXPECT_FALSE(a_full.at_half_resolution);
+  EXPECT_TRUE(a.refined);
+  EXPECT_LT(a.keypoints, a_full.keypoints);  // its keypoints: the half image's
+  EXPECT_LT(quadError(a.corners, near.truth), 0.5);
+  EXPECT_LT(quadError(a.corners, a_full.corners), 0.3);
+  // the low-contrast poster, far: its half image holds too few of its keypoints
+  const NaturalPoster low = naturalPosters()[2];
+  WallScene faint(low, 0.6, 1.45, true, 7);
+  const LandmarkDetector det_faint(faint.reference().image, faint.reference().truth, DetectorParams{});
+  int found_full = 0, n = 0;
+  for (const auto& v : wallViews(faint, 12, 80, 5)) {
+    const Detection d = det_faint.detect(v.image, faint.K());
+    if (!d.found) continue;
+    ++n;
+    EXPECT_LT(quadError(d.corners, v.truth), 1.0) << "half " << d.at_half_resolution << " inliers " << d.inliers << " of "
+                                                   << d.matches << " ncc " << d.ncc << " refined " << d.refined << " shift "
+                                                   << d.refine_shift << " verified " << d.verified << " width "
+                                                   << std::sqrt(quadArea(v.truth));
+    found_full += !d.at_half_resolution;
+  }
+  std::printf("near: %d keypoints at half resolution (%d at full), %.2f px; faint views: %d found, %d of them at full\n",
+              a.keypoints, a_full.keypoints, quadError(a.corners, near.truth), n, found_full);
+  EXPECT_GE(n, 1);
+  EXPECT_GE(found_full, 1);
+}
+
+TEST(UnseenPosters, EsmRefinementCorrectsImpreciseKeypoints) {
+  // the low-contrast poster: its keypoints sit imprecisely (RANSAC's corners a pixel or more
+  // off, some views 3-7 px); ESM against the reference region takes them to sub-pixel
+  const NaturalPoster low = naturalPosters()[2];
+  WallScene scene(low, 0.6, 1.45, true, 7);
+  const WallView ref = scene.reference();
+  DetectorParams raw;
+  raw.refine = false;
+  raw.coarse_first = false;
+  const LandmarkDetector refined(ref.image, ref.truth, DetectorParams{}), plain(ref.image, ref.truth, raw);
+  std::vector<double> e_refined, e_plain;
+  int n_refined = 0;
+  for (const auto& v : wallViews(scene, 10, 80, 33)) {
+    const Detection a = refined.detect(v.image, scene.K()), b = plain.detect(v.image, scene.K());
+    if (!a.found || !b.found) continue;
+    e_refined.push_back(quadError(a.corners, v.truth));
+    e_plain.push_back(quadError(b.corners, v.truth));
+    n_refined += a.refined;
+    EXPECT_FALSE(b.refined);
+    EXPECT_GT(a.ncc, 0.5);
+  }
+  ASSERT_GE(e_refined.size(), 6u);
+  std::sort(e_refined.begin(), e_refined.end());
+  std::sort(e_plain.begin(), e_plain.end());
+  const double m_refined = e_refined[e_refined.size() / 2], m_plain = e_plain[e_plain.size() / 2];
+  std::printf("low contrast: corner error median %.2f px refined (%d/%zu), %.2f px RANSAC's; worst %.2f / %.2f px\n",
+              m_refined, n_refined, e_refined.size(), m_plain, e_refined.back(), e_plain.back());
+  EXPECT_GE(n_refined, int(e_refined.size()) - 1);
+  EXPECT_LT(m_refined, 0.75);
+  EXPECT_LT(m_refined, 0.7 * m_plain);
+  EXPECT_LT(e_refined.back(), e_plain.back());
+  // a refinement that moves a corner further than refine/max_shift is refused: RANSAC's G stays
+  DetectorParams tight;
+  tight.refine_max_shift = 1e-4;
+  const LandmarkDetector strict(ref.image, ref.truth, tight);
+  const WallView v = wallViews(scene, 1, 80, 33).front();
+  const Detection a = strict.detect(v.image, scene.K()), b = plain.detect(v.image, scene.K());
+  ASSERT_TRUE(a.found && b.found);
+  EXPECT_FALSE(a.refined);
+  EXPECT_GT(a.refine_shift, 1e-4);
+  EXPECT_LT((a.G - b.G).norm(), 1e-9);
 }
 
 TEST(Keypoints, TheGridGivesEveryCellItsShareFirst) {

@@ -94,9 +94,11 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < d.corners.size(); ++k)
       std::printf("%s[%.3f,%.3f]", k ? "," : "", d.corners[k].x(), d.corners[k].y());
     std::printf("],\"keypoints\":%d,\"matches\":%d,\"inliers\":%d,\"hypotheses\":%d,\"ncc\":%.3f,\"verified\":%s,"
-                "\"ms\":{\"features\":%.2f,\"matching\":%.2f,\"ransac\":%.2f,\"total\":%.2f}}\n",
-                d.keypoints, d.matches, d.inliers, d.hypotheses, d.ncc, d.verified ? "true" : "false", d.ms_features,
-                d.ms_matching, d.ms_ransac, d.ms_total);
+                "\"refined\":%s,\"refine_shift\":%.3f,\"at_half_resolution\":%s,"
+                "\"ms\":{\"features\":%.2f,\"matching\":%.2f,\"ransac\":%.2f,\"refine\":%.2f,\"total\":%.2f}}\n",
+                d.keypoints, d.matches, d.inliers, d.hypotheses, d.ncc, d.verified ? "true" : "false",
+                d.refined ? "true" : "false", d.refine_shift, d.at_half_resolution ? "true" : "false", d.ms_features, d.ms_matching, d.ms_ransac, d.ms_refine,
+                d.ms_total);
     return d.found ? 0 : 1;
   } catch (const std::invalid_argument& e) {
     usage(e.what());

@@ -13,6 +13,7 @@
 #include <opencv2/features2d.hpp>
 
 #include "vs_nav_perception/camera.h"
+#include "vs_nav_perception/esm.h"
 #include "vs_nav_perception/features.h"
 #include "vs_nav_perception/homography.h"
 
@@ -29,6 +30,14 @@ struct DetectorParams {
   /// confirms it (min_ncc); = min_inliers: never
   int verified_min_inliers = 5;
   double min_ncc = 0.5;         ///< ZNCC of the image warped back by G with the reference region (appearance.h)
+  /// a found detection's G refined by ESM against the reference region (esm.h): sub-pixel
+  /// corners where the keypoints are imprecise (low contrast, blur); kept only if ESM moved
+  /// no corner further than refine_max_shift and the appearance's NCC did not drop
+  bool refine = true;
+  /// search the image at half resolution first (a quarter of the features' cost: a near
+  /// poster), the full image only when that finds nothing; needs refine
+  bool coarse_first = true;
+  double refine_max_shift = 0.25;  ///< of the poster's size in the image (the square root of its area)
   double min_area = 400.0;      ///< px², smallest accepted image of the poster
   double max_extent = 3.0;      ///< corners may lie this many image sizes outside the image
 };
@@ -45,7 +54,10 @@ struct Detection {
   double ncc = -1.0;            ///< the appearance's ZNCC where G passed the geometric checks (-1: not computed)
   bool verified = false;        ///< found on fewer than min_inliers, the appearance confirming
   bool candidate = false;       ///< G passed the geometric checks (found or not)
-  double ms_features = 0, ms_matching = 0, ms_ransac = 0, ms_total = 0;
+  bool refined = false;         ///< G is ESM's refinement of the RANSAC homography
+  bool at_half_resolution = false;  ///< this result is the half-resolution search's (coarse_first); keypoints are its
+  double refine_shift = 0.0;    ///< px, the largest corner motion ESM made (refined or refused)
+  double ms_features = 0, ms_matching = 0, ms_ransac = 0, ms_refine = 0, ms_total = 0;
 };
 
 class LandmarkDetector {
@@ -81,10 +93,15 @@ class LandmarkDetector {
   std::vector<cv::KeyPoint> ref_keypoints_;
   cv::Mat ref_descriptors_;
   cv::Mat ref_gray_;
+  EsmTemplate esm_template_;  ///< the reference region, for the refinement
   cv::Ptr<cv::DescriptorMatcher> matcher_;
 
   int match(const cv::Mat& gray, std::vector<Vec2>& ref_pts, std::vector<Vec2>& cur_pts,
             std::chrono::steady_clock::time_point* features_done) const;
+  void refine(const cv::Mat& gray, const Intrinsics& K, Detection& d) const;
+  /// matches the features of `features_image` (`gray` shrunk by `scale`), RANSAC, checks, refinement on `gray`
+  Detection detectOn(const cv::Mat& gray, const cv::Mat& features_image, double scale, const Intrinsics& K,
+                     std::chrono::steady_clock::time_point t0) const;
 };
 
 /// Grey 8-bit copy of an 8-bit image (mono, BGR or BGRA); empty if not 8-bit.

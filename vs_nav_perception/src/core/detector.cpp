@@ -16,6 +16,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+constexpr double kRefineNccTolerance = 0.05;
+constexpr int kCoarseMinSide = 160;  // px: smaller images are searched at full resolution only
 
 }  // namespace
 
@@ -46,6 +48,9 @@ std::string validate(const DetectorParams& p) {
   if (p.verified_min_inliers < 4 || p.verified_min_inliers > p.min_inliers)
     os << "verify/min_inliers must be in [4, min_inliers]; ";
   if (!(p.min_ncc > -1 && p.min_ncc <= 1)) os << "verify/min_ncc must be in (-1, 1]; ";
+  if (p.coarse_first && !p.refine)
+    os << "coarse_first needs refine/enabled (the half-resolution corners are refined at full resolution); ";
+  if (!(p.refine_max_shift > 0)) os << "refine/max_shift must be > 0 (of the poster's size); ";
   if (!(p.min_area >= 0)) os << "min_area must be >= 0 px^2; ";
   if (!(p.max_extent > 0)) os << "max_extent must be > 0; ";
   return os.str();
@@ -72,6 +77,8 @@ LandmarkDetector::LandmarkDetector(const cv::Mat& reference, const Quad& region,
   std::string upper = params_.feature;
   for (auto& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
   ref_gray_ = gray;
+  // (a region without texture has no keypoints either: refused below; refinement then off)
+  if (params_.refine) esm_template_.build(gray, region_, 3000, 6);
   if (static_cast<int>(ref_keypoints_.size()) < params_.min_inliers)
     throw std::invalid_argument("the reference region has only " + std::to_string(ref_keypoints_.size()) + " " +
                                 upper + " features (min_inliers = " + std::to_string(params_.min_inliers) + ")");
@@ -160,6 +167,25 @@ Detection LandmarkDetector::fromMatches(const std::vector<Vec2>& ref_pts, const 
   return d;
 }
 
+void LandmarkDetector::refine(const cv::Mat& gray, const Intrinsics& K, Detection& d) const {
+  const EsmResult e = esm_template_.align(gray, d.G, EsmParams{});
+  if (!e.ok) return;
+  const Quad q = transfer(e.H, region_);
+  double shift = 0;
+  for (int k = 0; k < 4; ++k) shift = std::max(shift, (q[k] - d.corners[k]).norm());
+  d.refine_shift = shift;
+  if (!(shift <= params_.refine_max_shift * std::sqrt(quadArea(d.corners))) || !isConvexQuad(q)) return;
+  // ESM must not have wandered off: the poster must look as much like itself there (the
+  // score's 1-px smoothing makes a sub-pixel correction change it by ~0.01 either way)
+  const AppearanceScore look = appearanceScore(ref_gray_, region_, e.H, gray);
+  if (!look.reason.empty() || look.ncc < d.ncc - kRefineNccTolerance) return;
+  d.G = e.H / e.H(2, 2);
+  d.H_N = K.Kinv() * d.G * K.K();
+  d.corners = q;
+  d.ncc = look.ncc;
+  d.refined = true;
+}
+
 Detection LandmarkDetector::detect(const cv::Mat& image, const Intrinsics& K) const {
   const auto t0 = Clock::now();
   Detection d;
@@ -173,11 +199,30 @@ Detection LandmarkDetector::detect(const cv::Mat& image, const Intrinsics& K) co
     d.reason = "the image is empty or not 8-bit";
     return d;
   }
+  if (params_.coarse_first && gray.cols >= 2 * kCoarseMinSide && gray.rows >= 2 * kCoarseMinSide) {
+    // a near poster is found on a quarter of the pixels (the features cost a quarter); ESM
+    // then puts its corners at full resolution
+    cv::Mat half;
+    cv::pyrDown(gray, half);
+    d = detectOn(gray, half, 2.0, K, t0);
+    d.at_half_resolution = true;
+    if (d.found && d.refined) return d;  // (not refined: the full-resolution search decides)
+  }
+  const std::string coarse_reason = d.at_half_resolution && !d.found ? d.reason : "";
+  d = detectOn(gray, gray, 1.0, K, t0);
+  if (!d.found && !coarse_reason.empty() && coarse_reason != d.reason) d.reason += " (at half resolution: " + coarse_reason + ")";
+  return d;
+}
+
+Detection LandmarkDetector::detectOn(const cv::Mat& gray, const cv::Mat& features_image, double scale,
+                                     const Intrinsics& K, Clock::time_point t0) const {
   std::vector<Vec2> a, b;
   Clock::time_point t1;
-  const int keypoints = match(gray, a, b, &t1);
+  const auto f0 = Clock::now();
+  const int keypoints = match(features_image, a, b, &t1);
+  for (auto& p : b) p *= scale;  // pyrDown: pixel i of the half image is centred on pixel 2i
   const auto t2 = Clock::now();
-  d = fromMatches(a, b, K, gray.cols, gray.rows);
+  Detection d = fromMatches(a, b, K, gray.cols, gray.rows);
   if (d.candidate) {
     // the appearance where G puts the poster: what lets a detection stand on few inliers
     const AppearanceScore look = appearanceScore(ref_gray_, region_, d.G, gray);
@@ -198,8 +243,24 @@ Detection LandmarkDetector::detect(const cv::Mat& image, const Intrinsics& K) co
       }
     }
   }
+  if (d.found && params_.refine && !esm_template_.empty()) {
+    const auto r0 = Clock::now();
+    refine(gray, K, d);
+    d.ms_refine = ms(r0, Clock::now());
+    if (d.verified && !d.refined) {
+      // few inliers, and ESM cannot settle near their G: a smooth poster can correlate well
+      // with a G a quarter of its size off, ESM's pull away from it says so
+      std::ostringstream os;
+      os.setf(std::ios::fixed);
+      os.precision(1);
+      os << "only " << d.inliers << " inliers of " << d.matches << " matches and ESM's refinement refused (a corner moved "
+         << d.refine_shift << " px)";
+      d.found = d.verified = false;
+      d.reason = os.str();
+    }
+  }
   d.keypoints = keypoints;
-  d.ms_features = ms(t0, t1);
+  d.ms_features = ms(f0, t1);
   d.ms_matching = ms(t1, t2);
   d.ms_total = ms(t0, Clock::now());
   return d;

@@ -1,17 +1,9 @@
 #include "vs_nav_perception/tracker.h"
 
-#include <chrono>
-#include <mutex>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
-
-#include <opencv2/core/eigen.hpp>
-#include <opencv2/imgproc.hpp>
-#include <gsl/gsl_errno.h>
-#include <visp3/core/vpImageConvert.h>
-#include <visp3/tt/vpTemplateTrackerSSDESM.h>
-#include <visp3/tt/vpTemplateTrackerWarpHomographySL3.h>
 
 namespace vs_nav_perception {
 
@@ -19,9 +11,10 @@ std::string validate(const TrackerParams& p) {
   std::ostringstream os;
   if (p.max_sample_points < 100) os << "max_sample_points must be >= 100; ";
   if (p.pyramid_levels < 1 || p.pyramid_levels > 5) os << "pyramid_levels must be in 1..5; ";
+  if (!(p.huber >= 0)) os << "huber must be >= 0 (0 = off); ";
   if (p.finest_level < 0 || p.finest_level >= p.pyramid_levels) os << "finest_level must be in 0..pyramid_levels-1; ";
   if (p.max_iterations < 1) os << "max_iterations must be >= 1; ";
-  if (!(p.lambda > 0)) os << "lambda must be > 0; ";
+  if (!(p.damping >= 0)) os << "damping must be >= 0; ";
   if (!(p.max_residual > 0)) os << "max_residual must be > 0; ";
   if (!(p.max_scale_change > 1)) os << "max_scale_change must be > 1; ";
   if (!(p.min_area >= 0)) os << "min_area must be >= 0; ";
@@ -31,21 +24,20 @@ std::string validate(const TrackerParams& p) {
   return os.str();
 }
 
-struct PlanarTracker::Impl {
-  vpTemplateTrackerWarpHomographySL3 warp;
-  std::unique_ptr<vpTemplateTrackerSSDESM> tracker;
-  vpImage<unsigned char> frame;
-  double ssd0 = 0.0;  // the template against its own frame: ViSP compares a blurred template
-};
+namespace {
+constexpr int kExtraTemplateLevels = 3;  // the template's pyramid reaches 8x smaller than it was taken
+}  // namespace
 
-PlanarTracker::PlanarTracker(const TrackerParams& params) : impl_(std::make_unique<Impl>()), params_(params) {
-  // ViSP 3.5 inverts ESM's normal matrices with GSL, whose default error handler aborts the
-  // process on a singular matrix (a degenerate template): the whole nodelet manager died of
-  // it once. Off, GSL returns codes and the non-finite result is caught below as divergence.
-  static std::once_flag gsl_quiet;
-  std::call_once(gsl_quiet, [] { gsl_set_error_handler_off(); });
+PlanarTracker::PlanarTracker(const TrackerParams& params) : params_(params) {
   const std::string err = validate(params_);
   if (!err.empty()) throw std::invalid_argument("bad tracker parameters: " + err);
+  esm_.levels = params_.pyramid_levels;
+  esm_.finest_level = params_.finest_level;
+  esm_.max_iterations = params_.max_iterations;
+  esm_.damping = params_.damping;
+  esm_.huber = params_.huber;
+  esm_.photometric = params_.photometric;
+  esm_.window_margin = params_.crop_margin;
 }
 
 PlanarTracker::~PlanarTracker() = default;
@@ -54,10 +46,15 @@ void PlanarTracker::setReference(const cv::Mat& reference) {
   reference_ = reference.empty() || reference.type() != CV_8UC1 ? cv::Mat() : reference.clone();
 }
 
-bool PlanarTracker::initialised() const { return impl_->tracker != nullptr; }
+bool PlanarTracker::initialised() const { return initialised_; }
+
+bool PlanarTracker::take(const cv::Mat& image, const Quad& region, std::string* reason) {
+  return template_.build(image, region, params_.max_sample_points,
+                         std::min(6, params_.pyramid_levels + kExtraTemplateLevels), reason);
+}
 
 bool PlanarTracker::init(const cv::Mat& image, const Quad& reference_region, const Mat3& G, std::string* reason) {
-  impl_->tracker.reset();
+  initialised_ = false;
   anchored_ = false;
   auto fail = [&](const std::string& why) {
     if (reason) *reason = why;
@@ -75,89 +72,57 @@ bool PlanarTracker::init(const cv::Mat& image, const Quad& reference_region, con
   width_ = image.cols;
   height_ = image.rows;
   reference_region_ = reference_region;
-  G_init_ = G;
   G_ = G;
   last_area_ = area;
+  std::string why;
+  if (anchor(area)) return initialised_ = true;
+  G_init_ = G;
+  H_ = Mat3::Identity();
   template_area_ = area;
-  // the window ESM works in: the poster's bounding box grown by crop_margin of its size
-  double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
-  for (const auto& c : q) x0 = std::min(x0, c.x()), y0 = std::min(y0, c.y()), x1 = std::max(x1, c.x()), y1 = std::max(y1, c.y());
-  const double mx = params_.crop_margin * (x1 - x0), my = params_.crop_margin * (y1 - y0);
-  crop_x_ = std::max(0, static_cast<int>(std::floor(x0 - mx)));
-  crop_y_ = std::max(0, static_cast<int>(std::floor(y0 - my)));
-  crop_w_ = std::min(image.cols, static_cast<int>(std::ceil(x1 + mx)) + 1) - crop_x_;
-  crop_h_ = std::min(image.rows, static_cast<int>(std::ceil(y1 + my)) + 1) - crop_y_;
-  vpImageConvert::convert(image(cv::Rect(crop_x_, crop_y_, crop_w_, crop_h_)).clone(), impl_->frame);
-  impl_->tracker = std::make_unique<vpTemplateTrackerSSDESM>(&impl_->warp);
-  auto& t = *impl_->tracker;
-  const int step = std::max(1, static_cast<int>(std::ceil(std::sqrt(area / params_.max_sample_points))));
-  t.setSampling(step, step);
-  t.setLambda(params_.lambda);
-  t.setIterationMax(static_cast<unsigned int>(params_.max_iterations));
-  t.setPyramidal(static_cast<unsigned int>(params_.pyramid_levels), static_cast<unsigned int>(params_.finest_level));
-  // two triangles covering the quadrilateral; ViSP image points are (row, column)
-  std::vector<vpImagePoint> ip;
-  for (int k : {0, 1, 2, 0, 2, 3}) ip.emplace_back(q[k].y() - crop_y_, q[k].x() - crop_x_);
-  try {
-    t.initFromPoints(impl_->frame, ip, false);
-    impl_->ssd0 = t.getSSD(impl_->frame, vpColVector(impl_->warp.getNbParam(), 0.0));
-  } catch (const vpException& e) {
-    impl_->tracker.reset();
-    return fail(std::string("ViSP refused the template: ") + e.getMessage());
-  }
+  if (!take(image, q, &why)) return fail("the template cannot be taken: " + why);
+  return initialised_ = true;
+}
+
+bool PlanarTracker::anchor(double area) {
+  const double ref_area = reference_.empty() ? 0.0 : quadArea(reference_region_);
+  const double s2 = params_.refresh_scale * params_.refresh_scale;
+  if (!(ref_area > 0) || area > ref_area * s2) return false;
+  if (!take(reference_, reference_region_, nullptr)) return false;
+  G_init_ = Mat3::Identity();
+  H_ = G_;
+  template_area_ = ref_area;
+  anchored_ = true;
   return true;
 }
 
 TrackResult PlanarTracker::track(const cv::Mat& image) {
   TrackResult r;
   const auto t0 = std::chrono::steady_clock::now();
-  if (!impl_->tracker) {
+  if (!initialised_) {
     r.reason = "not initialised";
     return r;
   }
   if (image.type() != CV_8UC1 || image.cols != width_ || image.rows != height_) {
     r.reason = "the image changed size or type";
-    impl_->tracker.reset();
+    initialised_ = false;
     return r;
   }
-  vpImageConvert::convert(image(cv::Rect(crop_x_, crop_y_, crop_w_, crop_h_)).clone(), impl_->frame);
-  auto& t = *impl_->tracker;
-  try {
-    t.track(impl_->frame);
-  } catch (const vpException& e) {
-    r.reason = std::string("ESM failed: ") + e.getMessage();
-    impl_->tracker.reset();
-    return r;
-  }
-  // template image -> current image. ViSP's homography maps (u, v) = (column, row),
-  // although its image points are (row, column) (test_tracker checks the direction).
-  const vpColVector p = t.getp();
-  impl_->warp.computeCoeff(p);
-  const vpHomography H = impl_->warp.getHomography();
-  Mat3 W;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) W(i, j) = H[i][j];
-  // W works in window coordinates: x_image = o + W (x_template_image - o)
-  Mat3 To = Mat3::Identity(), Tmo = Mat3::Identity();
-  To(0, 2) = crop_x_, To(1, 2) = crop_y_;
-  Tmo(0, 2) = -crop_x_, Tmo(1, 2) = -crop_y_;
-  r.G = To * W * Tmo * G_init_;
-  r.G /= r.G(2, 2);
-  r.corners = transfer(r.G, reference_region_);
-  r.iterations = static_cast<int>(t.getNbIteration());
-  // getSSD: the mean squared intensity difference over the template's points; the part
-  // above what the template gives against its own frame is the tracking residual
-  const double ssd = t.getSSD(impl_->frame, p);
-  r.residual = std::sqrt(std::max(0.0, ssd - impl_->ssd0));
-  r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  // quality checks
+  const EsmResult e = template_.align(image, H_, esm_);
+  r.iterations = e.iterations;
+  r.residual = e.residual;
   auto lost = [&](const std::string& why) {
     r.ok = false;
     r.reason = why;
-    impl_->tracker.reset();
+    initialised_ = false;
+    r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return r;
   };
-  if (!r.G.allFinite() || t.getDiverge()) return lost("ESM diverged");
+  if (!e.ok) return lost("ESM failed: " + e.reason);
+  r.G = e.H * G_init_;
+  r.G /= r.G(2, 2);
+  r.corners = transfer(r.G, reference_region_);
+  // quality checks
+  if (!r.G.allFinite()) return lost("ESM diverged");
   if (!isConvexQuad(r.corners)) return lost("the tracked corners are no longer convex");
   const double area = quadArea(r.corners);
   if (area < params_.min_area) return lost("the poster became too small");
@@ -170,36 +135,26 @@ TrackResult PlanarTracker::track(const cv::Mat& image) {
   if (r.residual > params_.max_residual) return lost("the intensity residual is too large");
   last_area_ = area;
   G_ = r.G;
+  H_ = e.H;
   r.ok = true;
-  // a template taken far away loses detail as the poster grows (and the other way round),
-  // and the window must keep the poster with a margin: re-take both from this frame
+  // the template: the reference wherever the poster is not much larger than in it; else a
+  // frame, re-taken when the poster grew past refresh_scale (a template taken far away
+  // lacks the detail the near poster shows; a smaller poster uses the template's pyramid)
   const double s2 = params_.refresh_scale * params_.refresh_scale;
-  bool near_edge = false;
-  const double edge = 0.15 * size;
-  for (const auto& c : r.corners)
-    near_edge = near_edge || (c.x() - crop_x_ < edge && crop_x_ > 0) || (c.y() - crop_y_ < edge && crop_y_ > 0) ||
-                (crop_x_ + crop_w_ - 1 - c.x() < edge && crop_x_ + crop_w_ < width_) ||
-                (crop_y_ + crop_h_ - 1 - c.y() < edge && crop_y_ + crop_h_ < height_);
-  // near the reference's scale the template is the reference warped onto this frame
-  const double ref_area = reference_.empty() ? 0.0 : quadArea(reference_region_);
-  const bool reference_scale = ref_area > 0 && area < ref_area * s2 && area * s2 > ref_area;
-  if (area > template_area_ * s2 || area * s2 < template_area_ || near_edge || (reference_scale && !anchored_)) {
-    const Mat3 G = r.G;
-    const Quad region = reference_region_;
-    const int refreshes = refreshes_ + 1;
-    bool ok = false;
-    if (reference_scale) {
-      // the reference seen through G, over this frame where it does not reach
-      cv::Mat templ = image.clone();
-      cv::Mat Gcv;
-      cv::eigen2cv(G, Gcv);
-      cv::warpPerspective(reference_, templ, Gcv, image.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
-      ok = init(templ, region, G);
-      anchored_ = ok;
+  const bool grown = area > template_area_ * s2;
+  if ((grown || !anchored_) && anchor(area)) {
+    if (!anchored_) ++refreshes_;
+  } else if (grown) {
+    anchored_ = false;
+    const Quad q = r.corners;
+    bool inside = true;
+    for (const auto& c : q) inside = inside && c.x() >= 1 && c.y() >= 1 && c.x() <= width_ - 2 && c.y() <= height_ - 2;
+    if (inside && take(image, q, nullptr)) {
+      G_init_ = r.G;
+      H_ = Mat3::Identity();
+      template_area_ = area;
+      ++refreshes_;
     }
-    if (!ok) ok = init(image, region, G);
-    if (ok) refreshes_ = refreshes;
-    else impl_->tracker.reset();  // cannot happen for a frame that just passed the checks above
   }
   r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;

@@ -70,6 +70,9 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     params_.min_inliers = p.integer("min_inliers", params_.min_inliers);
     params_.verified_min_inliers = p.integer("verify/min_inliers", params_.verified_min_inliers);
     params_.min_ncc = p.num("verify/min_ncc", params_.min_ncc);
+    params_.refine = p.flag("refine/enabled", params_.refine);
+    params_.refine_max_shift = p.num("refine/max_shift", params_.refine_max_shift);
+    params_.coarse_first = p.flag("coarse_first", params_.coarse_first);
     params_.min_area = p.num("min_area", params_.min_area);
     continuous_ = p.flag("continuous", false);
     camera_rectified_ = p.flag("camera_rectified", false);

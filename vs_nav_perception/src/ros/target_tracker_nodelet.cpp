@@ -35,7 +35,9 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
     t.pyramid_levels = p.integer("tracker/pyramid_levels", t.pyramid_levels);
     t.finest_level = p.integer("tracker/finest_level", t.finest_level);
     t.max_iterations = p.integer("tracker/max_iterations", t.max_iterations);
-    t.lambda = p.num("tracker/lambda", t.lambda);
+    t.damping = p.num("tracker/damping", t.damping);
+    t.huber = p.num("tracker/huber", t.huber);
+    t.photometric = p.flag("tracker/photometric", t.photometric);
     t.max_residual = p.num("tracker/max_residual", t.max_residual);
     t.max_scale_change = p.num("tracker/max_scale_change", t.max_scale_change);
     t.min_area = p.num("tracker/min_area", t.min_area);
