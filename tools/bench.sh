@@ -71,8 +71,10 @@ case "$what" in
     shift
     /usr/bin/python3 "$ROOT/tools/nav_bench.py" "$@"
     ;;
-  ""|-h|--help)
-    echo "usage: ./vsnav bench {sim|obstacles|perception|features|control|spherical|vo|nav}"; exit 2 ;;
+  -h|--help)
+    sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
+  "")
+    echo "usage: ./vsnav bench {sim|obstacles|perception|features|control|spherical|vo|nav} (--help)" >&2; exit 2 ;;
   *)
     echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception, features, control, spherical, vo, nav)" >&2; exit 2 ;;
 esac

@@ -27,9 +27,17 @@ install(TARGETS vs_nav_common_core
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_param_reader test/param_reader.test test/test_param_reader.cpp)
+  target_include_directories(test_param_reader PRIVATE include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_param_reader ${catkin_LIBRARIES})
   catkin_add_gtest(test_common_core test/test_input_stats.cpp)
   target_link_libraries(test_common_core vs_nav_common_core gtest_main)
   catkin_run_tests_target("rosunit" "reference" "rosunit-reference.xml"
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_reference.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-reference.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  # every offline tool and benchmark of the workspace (built before the tests run)
+  catkin_run_tests_target("rosunit" "cli" "rosunit-cli.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_cli.py ${CATKIN_DEVEL_PREFIX}/lib --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-cli.xml"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endif()

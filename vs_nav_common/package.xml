@@ -10,6 +10,7 @@
   <depend>roscpp</depend>
   <depend>diagnostic_updater</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>boost</depend>  <!-- program_options: cli.h -->
   <exec_depend>rospy</exec_depend>
   <exec_depend>actionlib</exec_depend>
   <exec_depend>cv_bridge</exec_depend>
@@ -18,4 +19,5 @@
   <exec_depend>python3-opencv</exec_depend>
   <exec_depend>python3-diagnostic-msgs</exec_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>rostest</test_depend>
 </package>

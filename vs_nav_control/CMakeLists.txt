@@ -48,10 +48,13 @@ target_link_libraries(vs_nav_control_nodelets vs_nav_control_core ${catkin_LIBRA
 add_dependencies(vs_nav_control_nodelets ${catkin_EXPORTED_TARGETS})
 
 # ---- benchmark -------------------------------------------------------------------------
+find_package(Boost REQUIRED COMPONENTS program_options)  # the benchmarks' command line (vs_nav_common/cli.h)
 add_executable(bench_control bench/bench_control.cpp)
-target_link_libraries(bench_control vs_nav_control_harness)
+target_include_directories(bench_control PRIVATE ${vs_nav_common_INCLUDE_DIRS})
+target_link_libraries(bench_control vs_nav_control_harness Boost::program_options)
 add_executable(spherical_cases bench/spherical_cases.cpp)
-target_link_libraries(spherical_cases vs_nav_control_core)
+target_include_directories(spherical_cases PRIVATE ${vs_nav_common_INCLUDE_DIRS})
+target_link_libraries(spherical_cases vs_nav_control_core Boost::program_options)
 
 install(TARGETS vs_nav_control_core vs_nav_control_harness vs_nav_control_nodelets bench_control spherical_cases
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -11,6 +11,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib sensor_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros rosbag vs_nav_msgs vs_nav_common vs_nav_sim)
 find_package(Eigen3 REQUIRED)
+find_package(Boost REQUIRED COMPONENTS program_options)  # the tools' command line (vs_nav_common/cli.h)
 find_package(mrpt-obs REQUIRED)  # rawlog_to_scans only: real scans from Debian's mrpt-common
 
 catkin_package(
@@ -40,16 +41,17 @@ add_dependencies(vs_nav_obstacles_nodelets ${catkin_EXPORTED_TARGETS})
 
 add_executable(obstacles_offline tools/obstacles_offline.cpp src/ros/conversions.cpp)
 target_include_directories(obstacles_offline PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(obstacles_offline vs_nav_obstacles_core ${catkin_LIBRARIES})
+target_link_libraries(obstacles_offline vs_nav_obstacles_core ${catkin_LIBRARIES} Boost::program_options)
 add_dependencies(obstacles_offline ${catkin_EXPORTED_TARGETS})
 
 add_executable(rawlog_to_scans tools/rawlog_to_scans.cpp)
-target_link_libraries(rawlog_to_scans mrpt::obs)
+target_include_directories(rawlog_to_scans PRIVATE ${vs_nav_common_INCLUDE_DIRS})
+target_link_libraries(rawlog_to_scans mrpt::obs Boost::program_options)
 
 # ---- benchmark (realistic scans from the simulator's core) ----------------------------
 add_executable(bench_obstacles bench/bench_obstacles.cpp)
 target_include_directories(bench_obstacles PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(bench_obstacles vs_nav_obstacles_core ${catkin_LIBRARIES})
+target_link_libraries(bench_obstacles vs_nav_obstacles_core ${catkin_LIBRARIES} Boost::program_options)
 
 install(TARGETS vs_nav_obstacles_core vs_nav_obstacles_nodelets obstacles_offline rawlog_to_scans
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -15,6 +15,7 @@ find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d video)
 find_package(VISP REQUIRED COMPONENTS visp_core visp_tt)
 find_package(Ceres REQUIRED)
+find_package(Boost REQUIRED COMPONENTS program_options)  # the tools' command line (vs_nav_common/cli.h)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -68,27 +69,30 @@ target_link_libraries(vs_nav_stereo_odometry_nodelet vs_nav_stereo_odometry_core
 add_dependencies(vs_nav_stereo_odometry_nodelet ${catkin_EXPORTED_TARGETS})
 add_executable(stereo_odometry_offline tools/stereo_odometry_offline.cpp)
 target_include_directories(stereo_odometry_offline PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(stereo_odometry_offline vs_nav_stereo_odometry_core ${catkin_LIBRARIES})
+target_link_libraries(stereo_odometry_offline vs_nav_stereo_odometry_core ${catkin_LIBRARIES} Boost::program_options)
 
 add_executable(detect_landmark tools/detect_landmark.cpp)
-target_link_libraries(detect_landmark vs_nav_perception_core)
+target_include_directories(detect_landmark PRIVATE ${vs_nav_common_INCLUDE_DIRS})
+target_link_libraries(detect_landmark vs_nav_perception_core Boost::program_options)
 add_executable(track_sequence tools/track_sequence.cpp)
-target_link_libraries(track_sequence vs_nav_perception_core)
+target_include_directories(track_sequence PRIVATE ${vs_nav_common_INCLUDE_DIRS})
+target_link_libraries(track_sequence vs_nav_perception_core Boost::program_options)
 
 # ---- benchmark -------------------------------------------------------------------------
 add_executable(bench_perception bench/bench_perception.cpp test/views.cpp test/wall_views.cpp)
 target_compile_definitions(bench_perception PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
 target_include_directories(bench_perception PRIVATE ${catkin_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
-target_link_libraries(bench_perception vs_nav_perception_core ${catkin_LIBRARIES} ${VISP_LIBRARIES})  # ViSP: its plain ESM beside ours
+target_link_libraries(bench_perception vs_nav_perception_core ${catkin_LIBRARIES} ${VISP_LIBRARIES} Boost::program_options)  # ViSP: its plain ESM beside ours
 
 add_executable(bench_features bench/bench_features.cpp)
 target_compile_definitions(bench_features PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
-target_link_libraries(bench_features vs_nav_perception_core)
+target_include_directories(bench_features PRIVATE ${vs_nav_common_INCLUDE_DIRS})
+target_link_libraries(bench_features vs_nav_perception_core Boost::program_options)
 
 add_executable(bench_vo bench/bench_vo.cpp)
 target_compile_definitions(bench_vo PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
 target_include_directories(bench_vo PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(bench_vo vs_nav_stereo_odometry_core ${catkin_LIBRARIES})
+target_link_libraries(bench_vo vs_nav_stereo_odometry_core ${catkin_LIBRARIES} Boost::program_options)
 
 install(TARGETS vs_nav_perception_core vs_nav_perception_nodelets vs_nav_image_codec vs_nav_image_transport_plugins detect_landmark track_sequence
   vs_nav_stereo_odometry_core vs_nav_stereo_odometry_nodelet stereo_odometry_offline

@@ -10,7 +10,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp rosgraph_msgs std_msgs std_srvs sensor_msgs nav_msgs geometry_msgs
-  tf2 tf2_ros tf2_msgs visualization_msgs image_transport vs_nav_msgs)
+  tf2 tf2_ros tf2_msgs visualization_msgs image_transport vs_nav_msgs vs_nav_common)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
@@ -49,8 +49,10 @@ target_link_libraries(simulator vs_nav_sim_core ${catkin_LIBRARIES})
 add_dependencies(simulator ${catkin_EXPORTED_TARGETS})
 
 # ---- benchmark -----------------------------------------------------------------------
+find_package(Boost REQUIRED COMPONENTS program_options)  # the benchmark's command line (vs_nav_common/cli.h)
 add_executable(bench_sim bench/bench_sim.cpp)
-target_link_libraries(bench_sim vs_nav_sim_core)
+target_include_directories(bench_sim PRIVATE ${vs_nav_common_INCLUDE_DIRS})
+target_link_libraries(bench_sim vs_nav_sim_core Boost::program_options)
 
 install(TARGETS vs_nav_sim_core simulator
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -24,7 +24,7 @@
   <depend>image_transport</depend>
   <depend>vs_nav_msgs</depend>
   <exec_depend>rospy</exec_depend>
-  <exec_depend>vs_nav_common</exec_depend>
+  <depend>vs_nav_common</depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rviz</exec_depend>
   <test_depend>rostest</test_depend>

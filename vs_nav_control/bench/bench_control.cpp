@@ -17,8 +17,10 @@
 #include <vector>
 
 #include "vs_nav_control/harness.h"
+#include "vs_nav_common/cli.h"
 
 using namespace vs_nav_control;
+namespace cli = vs_nav_common::cli;
 using vs_nav_obstacles::testing::Scene;
 
 namespace {
@@ -49,50 +51,34 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   std::string csv;
   NavigatorParams np = harness::defaultNavigatorParams();
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "bench_control: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    bool ok = true;
-    if (a == "--help" || a == "-h") {
-      std::printf(
-          "bench_control [--runs N (300)] [--seed S (1)] [--law IJP|...] [--method path_following|potential_field]\n"
-          "              [--switching smooth|direct] [--positioning axis|four_step|spherical|none]\n"
-          "              [--positioning-check S] [--force-distance M] [--csv FILE] [--trace RUN]\n"
-          "The navigator in the kinematic harness: random start poses 2.5-5.7 m from the goal with the\n"
-          "poster in view, 0-2 random boxes/cylinders between start and goal, a noisy laser; prints\n"
-          "success, errors, clearance, smoothness, avoidance episodes per obstacle and the cycle cost.\n");
-      return 0;
-    }
-    if (a == "--runs") runs = std::max(1, std::atoi(next().c_str()));
-    else if (a == "--seed") seed = static_cast<unsigned>(std::atoi(next().c_str()));
-    else if (a == "--csv") csv = next();
-    else if (a == "--trace") trace_run = std::atoi(next().c_str());
-    else if (a == "--law") np.servo.law = parseGoalLaw(next(), &ok);
-    else if (a == "--positioning") np.positioning = parsePositioning(next(), &ok);
-    else if (a == "--positioning-check") np.positioning_check_time = std::atof(next().c_str());
-    else if (a == "--force-distance") np.positioning_force_distance = std::atof(next().c_str());
-    else if (a == "--method") {
-      const std::string m = next();
-      ok = m == "path_following" || m == "potential_field";
-      np.avoidance.avoidance.method = m == "potential_field" ? AvoidanceMethod::kPotentialField : AvoidanceMethod::kPathFollowing;
-    } else if (a == "--switching") {
-      const std::string m = next();
-      ok = m == "smooth" || m == "direct";
-      np.avoidance.avoidance.switching = m == "direct" ? Switching::kDirect : Switching::kSmooth;
-    } else {
-      std::fprintf(stderr, "bench_control: unknown option %s\n", a.c_str());
-      return 2;
-    }
-    if (!ok) {
-      std::fprintf(stderr, "bench_control: bad value for %s\n", a.c_str());
-      return 2;
-    }
+  std::string law, positioning, method, switching;
+  cli::Command cmd("bench_control", "[options]",
+                   "The navigator in the kinematic harness: random start poses 2.5-5.7 m from the goal with the poster in\n"
+                   "view, 0-2 random boxes/cylinders between start and goal, a noisy laser; prints success, errors, clearance,\n"
+                   "smoothness, avoidance episodes per obstacle and the cycle cost.");
+  cmd.add()("runs", cli::po::value(&runs)->default_value(runs), "random runs")
+      ("seed", cli::po::value(&seed)->default_value(seed), "")
+      ("law", cli::po::value(&law), "IJP IJPU IJC IJCU PBVS HVS")
+      ("method", cli::po::value(&method), "path_following or potential_field")
+      ("switching", cli::po::value(&switching), "smooth or direct")
+      ("positioning", cli::po::value(&positioning), "axis, four_step, spherical or none")
+      ("positioning-check", cli::po::value(&np.positioning_check_time)->default_value(np.positioning_check_time), "s")
+      ("force-distance", cli::po::value(&np.positioning_force_distance)->default_value(np.positioning_force_distance), "m")
+      ("csv", cli::po::value(&csv), "a CSV line per run")
+      ("trace", cli::po::value(&trace_run)->default_value(trace_run), "print this run's every cycle");
+  cmd.parse(argc, argv);
+  if (runs < 1) cmd.fail("--runs must be >= 1");
+  bool ok = true;
+  if (!law.empty() && (np.servo.law = parseGoalLaw(law, &ok), !ok)) cmd.fail("--law: unknown law '" + law + "'");
+  if (!positioning.empty() && (np.positioning = parsePositioning(positioning, &ok), !ok))
+    cmd.fail("--positioning: unknown '" + positioning + "'");
+  if (!method.empty()) {
+    if (method != "path_following" && method != "potential_field") cmd.fail("--method: unknown '" + method + "'");
+    np.avoidance.avoidance.method = method == "potential_field" ? AvoidanceMethod::kPotentialField : AvoidanceMethod::kPathFollowing;
+  }
+  if (!switching.empty()) {
+    if (switching != "smooth" && switching != "direct") cmd.fail("--switching: unknown '" + switching + "'");
+    np.avoidance.avoidance.switching = switching == "direct" ? Switching::kDirect : Switching::kSmooth;
   }
 
   const Pose2D goal{5.0, 0.0, 0.0};

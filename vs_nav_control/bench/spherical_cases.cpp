@@ -9,6 +9,9 @@
 
 #include "vs_nav_control/spherical.h"
 #include "vs_nav_obstacles/collision.h"
+#include "vs_nav_common/cli.h"
+
+namespace cli = vs_nav_common::cli;
 
 using namespace vs_nav_control;
 using namespace vs_nav_control::spherical;
@@ -32,7 +35,13 @@ void writeCamera(const std::string& file, const CameraSimulation& s, double dt) 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string out = argc > 1 ? argv[1] : ".";
+  std::string out = ".";
+  cli::Command cmd("spherical_cases", "[OUT_DIR]",
+                   "Spherical IBVS (sec. 3.6): the Appendix C camera cases, conventional vs modified frame, the mobile-robot\n"
+                   "laws and the switching scheme; CSVs into OUT_DIR (tools/plot_spherical.py plots them).");
+  cmd.add()("out", cli::po::value(&out)->default_value(out), "the folder for the CSVs");
+  cmd.positional("out");
+  cmd.parse(argc, argv);
   const std::vector<Vec3> pts = {Vec3(-1, 0, -1), Vec3(-1, 0, 1), Vec3(1, 0, 1), Vec3(1, 0, -1)};
   const Vec3 c_goal(0, 2.5, 0);
   const Mat3 R_goal = rxyz(M_PI / 2, 0, M_PI);

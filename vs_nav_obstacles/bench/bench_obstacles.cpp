@@ -12,6 +12,9 @@
 #include "vs_nav_sim/geometry.h"
 #include "vs_nav_sim/physics.h"
 #include "vs_nav_sim/world_geometry.h"
+#include "vs_nav_common/cli.h"
+
+namespace cli = vs_nav_common::cli;
 
 namespace vo = vs_nav_obstacles;
 namespace vs = vs_nav_sim;
@@ -79,7 +82,13 @@ void timing(const char* label, const std::vector<Sample>& in) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string dir = argc > 1 ? argv[1] : "vs_nav_sim/worlds";
+  std::string dir = "vs_nav_sim/worlds";
+  cli::Command cmd("bench_obstacles", "[WORLDS_DIR]",
+                   "The laser obstacle pipeline on simulated scans (683/1081/1441 beams): us per stage and per scan, accuracy\n"
+                   "against the true geometry.");
+  cmd.add()("worlds", cli::po::value(&dir)->default_value(dir), "the folder of world files");
+  cmd.positional("worlds");
+  cmd.parse(argc, argv);
   const char* worlds[] = {"thesis_experiment", "corridor", "office"};
   std::printf("vs_nav_obstacles benchmark: whole pipeline per scan, 200 random poses per world x 5 runs, one thread\n");
   std::printf("times in us, median/p99:     points       filter       segment      merge        polygon      convex       spline       TOTAL\n");

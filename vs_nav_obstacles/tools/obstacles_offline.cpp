@@ -1,13 +1,7 @@
 // obstacles_offline: the LaserObstacles pipeline over every scan of a bag, or of a text
 // file (one scan per line), written as JSON with per-stage times.
 //
-//   rosrun vs_nav_obstacles obstacles_offline --bag IN.bag [--topic /scan] [--out OUT.json]
-//   rosrun vs_nav_obstacles obstacles_offline --scans FILE [--out OUT.json]
-//   options: --laser-pose x,y,yaw   the laser in the base frame (default 0,0,0)
-//            --set name=value       an ExtractorParams field (isolated_jump, sef_threshold,
-//                                   min_cluster_points, merge_angle_threshold,
-//                                   merge_small_distance, merge_large_distance,
-//                                   split_threshold, convex_threshold, refine_segments)
+// (rosrun vs_nav_obstacles obstacles_offline --help)
 //
 // Text scans: `angle_min angle_increment range_min range_max n r_0 ... r_{n-1}` (rad, m,
 // whitespace-separated, inf/nan allowed); lines starting with '#' are comments.
@@ -18,6 +12,7 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,17 +21,17 @@
 #include <sensor_msgs/LaserScan.h>
 
 #include "../src/ros/conversions.h"
+#include "vs_nav_common/cli.h"
 
 using namespace vs_nav_obstacles;
+namespace cli = vs_nav_common::cli;
 
 namespace {
 
-[[noreturn]] void usage(const std::string& why) {
-  std::cerr << "obstacles_offline: " << why << "\n"
-            << "usage: obstacles_offline (--bag IN.bag [--topic /scan] | --scans FILE) [--out OUT.json]\n"
-            << "                         [--laser-pose x,y,yaw] [--set name=value]...\n";
-  std::exit(2);
-}
+/// A file the tool cannot use (main reports it with the usage, exit 2).
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 struct Item {
   double stamp = 0.0;
@@ -47,7 +42,7 @@ struct Item {
 
 std::vector<Item> readText(const std::string& path) {
   std::ifstream in(path);
-  if (!in) usage("cannot open scans file '" + path + "'");
+  if (!in) throw InputError("cannot open scans file '" + path + "'");
   std::vector<Item> out;
   std::string line;
   int lineno = 0;
@@ -107,9 +102,9 @@ std::vector<Item> readBag(const std::string& path, const std::string& topic) {
       out.push_back(std::move(it));
     }
   } catch (const rosbag::BagException& e) {
-    usage(std::string("cannot read bag: ") + e.what());
+    throw InputError(std::string("cannot read bag: ") + e.what());
   }
-  if (out.empty()) usage("no sensor_msgs/LaserScan on '" + topic + "' in " + path);
+  if (out.empty()) throw InputError("no sensor_msgs/LaserScan on '" + topic + "' in " + path);
   return out;
 }
 
@@ -140,50 +135,56 @@ int main(int argc, char** argv) {
   std::string bag, topic = "/scan", scans, out_path;
   Pose2D laser;
   ExtractorParams params;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--bag") bag = next();
-    else if (a == "--topic") topic = next();
-    else if (a == "--scans") scans = next();
-    else if (a == "--out") out_path = next();
-    else if (a == "--laser-pose") {
-      if (std::sscanf(next().c_str(), "%lf,%lf,%lf", &laser.x, &laser.y, &laser.theta) != 3)
-        usage("--laser-pose wants x,y,yaw");
-    } else if (a == "--set") {
-      const std::string kv = next();
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos) usage("--set wants name=value");
-      const std::string k = kv.substr(0, eq);
-      const double v = std::atof(kv.c_str() + eq + 1);
-      if (k == "isolated_jump") params.isolated_jump = v;
-      else if (k == "sef_threshold") params.sef_threshold = v;
-      else if (k == "min_cluster_points") params.min_cluster_points = static_cast<int>(v);
-      else if (k == "merge_angle_threshold") params.merge.angle_threshold = v;
-      else if (k == "merge_small_distance") params.merge.small_distance = v;
-      else if (k == "merge_large_distance") params.merge.large_distance = v;
-      else if (k == "split_threshold") params.split_threshold = v;
-      else if (k == "convex_threshold") params.convex_threshold = v;
-      else if (k == "refine_segments") params.refine_segments = v != 0;
-      else usage("unknown parameter '" + k + "'");
-    } else if (a == "-h" || a == "--help") {
-      usage("help");
-    } else {
-      usage("unknown argument '" + a + "'");
-    }
+  std::string laser_text;
+  std::vector<std::string> sets;
+  cli::Command cmd("obstacles_offline", "(--bag IN.bag [--topic /scan] | --scans FILE) [--out OUT.json] [options]",
+                   "The LaserObstacles pipeline over every scan of a bag or of a text file (one scan per line:\n"
+                   "angle_min angle_increment range_min range_max n r_0 ... r_{n-1}, rad and m, inf/nan allowed, '#' comments),\n"
+                   "written as JSON with per-stage times.");
+  cmd.add()("bag", cli::po::value(&bag), "a bag with sensor_msgs/LaserScan")
+      ("topic", cli::po::value(&topic)->default_value(topic), "the scan topic in the bag")
+      ("scans", cli::po::value(&scans), "a text file of scans")
+      ("out", cli::po::value(&out_path), "the JSON file (default: stdout)")
+      ("laser-pose", cli::po::value(&laser_text), "x,y,yaw of the laser in the base frame, m and rad (default 0,0,0)")
+      ("set", cli::po::value(&sets)->composing(), "name=value of an ExtractorParams field (isolated_jump, sef_threshold, min_cluster_points, "
+       "merge_angle_threshold, merge_small_distance, merge_large_distance, split_threshold, convex_threshold, refine_segments); repeatable");
+  cmd.parse(argc, argv);
+  if (!laser_text.empty()) {
+    const auto v = cli::numbers(cmd, laser_text, 3, "--laser-pose");
+    laser.x = v[0], laser.y = v[1], laser.theta = v[2];
   }
-  if (bag.empty() == scans.empty()) usage("give exactly one of --bag and --scans");
+  for (const std::string& kv : sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) cmd.fail("--set wants name=value");
+    const std::string k = kv.substr(0, eq);
+    char* end;
+    const double v = std::strtod(kv.c_str() + eq + 1, &end);
+    if (end == kv.c_str() + eq + 1 || *end) cmd.fail("--set " + k + ": '" + kv.substr(eq + 1) + "' is not a number");
+    if (k == "isolated_jump") params.isolated_jump = v;
+    else if (k == "sef_threshold") params.sef_threshold = v;
+    else if (k == "min_cluster_points") params.min_cluster_points = static_cast<int>(v);
+    else if (k == "merge_angle_threshold") params.merge.angle_threshold = v;
+    else if (k == "merge_small_distance") params.merge.small_distance = v;
+    else if (k == "merge_large_distance") params.merge.large_distance = v;
+    else if (k == "split_threshold") params.split_threshold = v;
+    else if (k == "convex_threshold") params.convex_threshold = v;
+    else if (k == "refine_segments") params.refine_segments = v != 0;
+    else cmd.fail("unknown parameter '" + k + "'");
+  }
+  if (bag.empty() == scans.empty()) cmd.fail("give exactly one of --bag and --scans");
   const std::string err = validate(params);
-  if (!err.empty()) usage("bad parameters: " + err);
-  const std::vector<Item> items = bag.empty() ? readText(scans) : readBag(bag, topic);
+  if (!err.empty()) cmd.fail("bad parameters: " + err);
+  std::vector<Item> items;
+  try {
+    items = bag.empty() ? readText(scans) : readBag(bag, topic);
+  } catch (const InputError& e) {
+    cmd.fail(e.what());
+  }
 
   std::ofstream file;
   if (!out_path.empty()) {
     file.open(out_path);
-    if (!file) usage("cannot write '" + out_path + "'");
+    if (!file) cmd.fail("cannot write '" + out_path + "'");
   }
   std::ostream& os = out_path.empty() ? std::cout : file;
   os << std::setprecision(6) << "{\"source\":\"" << esc(bag.empty() ? scans : bag) << "\",\"scans\":[";

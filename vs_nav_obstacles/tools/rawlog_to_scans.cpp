@@ -4,7 +4,7 @@
 //   angle_min angle_increment range_min range_max n r_0 ... r_{n-1}
 // (counter-clockwise; invalid readings written as nan).
 //
-//   rosrun vs_nav_obstacles rawlog_to_scans IN.rawlog OUT.txt [--max N]
+//   rosrun vs_nav_obstacles rawlog_to_scans IN.rawlog OUT.txt [--max N]   (--help)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +15,10 @@
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/obs/CRawlog.h>
 #include <mrpt/obs/CSensoryFrame.h>
+
+#include "vs_nav_common/cli.h"
+
+namespace cli = vs_nav_common::cli;
 
 namespace {
 
@@ -36,24 +40,22 @@ bool write(std::ostream& os, const mrpt::obs::CObservation2DRangeScan& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    std::cerr << "usage: rawlog_to_scans IN.rawlog OUT.txt [--max N]\n";
-    return 2;
-  }
+  std::string in_path, out_path;
   std::size_t max = static_cast<std::size_t>(-1);
-  if (argc >= 5 && std::string(argv[3]) == "--max") max = static_cast<std::size_t>(std::atol(argv[4]));
+  cli::Command cmd("rawlog_to_scans", "IN.rawlog OUT.txt [--max N]",
+                   "The 2-D laser scans of an MRPT rawlog (real SICK and Hokuyo scans: /usr/share/mrpt/datasets) in the\n"
+                   "text format obstacles_offline --scans reads (counter-clockwise, invalid readings nan).");
+  cmd.add()("in", cli::po::value(&in_path)->required(), "the rawlog")
+      ("out", cli::po::value(&out_path)->required(), "the text file")
+      ("max", cli::po::value(&max), "write at most this many scans");
+  cmd.positional("in").positional("out");
+  cmd.parse(argc, argv);
   mrpt::obs::CRawlog log;
-  if (!log.loadFromRawLogFile(argv[1])) {
-    std::cerr << "rawlog_to_scans: cannot read " << argv[1] << "\n";
-    return 2;
-  }
-  std::ofstream out(argv[2]);
-  if (!out) {
-    std::cerr << "rawlog_to_scans: cannot write " << argv[2] << "\n";
-    return 2;
-  }
+  if (!log.loadFromRawLogFile(in_path)) cmd.fail("cannot read " + in_path);
+  std::ofstream out(out_path);
+  if (!out) cmd.fail("cannot write " + out_path);
   out.precision(9);
-  out << "# 2-D scans from " << argv[1] << "\n";
+  out << "# 2-D scans from " << in_path << "\n";
   std::size_t count = 0;
   for (std::size_t i = 0; i < log.size() && count < max; ++i) {
     if (log.getType(i) == mrpt::obs::CRawlog::etSensoryFrame) {
@@ -65,6 +67,6 @@ int main(int argc, char** argv) {
         if (write(out, *s)) ++count;
     }
   }
-  std::cerr << "rawlog_to_scans: " << count << " scans written to " << argv[2] << "\n";
+  std::cerr << "rawlog_to_scans: " << count << " scans written to " << out_path << "\n";
   return count > 0 ? 0 : 1;
 }

@@ -22,8 +22,10 @@
 
 #include "vs_nav_perception/detector.h"
 #include "vs_nav_perception/features.h"
+#include "vs_nav_common/cli.h"
 
 using namespace vs_nav_perception;
+namespace cli = vs_nav_common::cli;
 
 namespace {
 
@@ -169,31 +171,19 @@ int main(int argc, char** argv) {
   std::vector<std::string> names = featureNames();
   for (const char* n : {"surf", "brief", "freak"}) names.push_back(n);  // (said unavailable)
   std::string out_dir, poster = std::string(VS_NAV_SIM_WORLDS) + "/posters/starry_night_portrait.jpg";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::printf("usage: bench_features [--features a,b,...] [--poster IMAGE] [--out DIR]\n"
-                  "The thesis's feature study (sec. 1.5.1-1.5.2) on views with true homographies.\n"
-                  "features: all of sift orb brisk akaze kaze mser_sift by default (surf, brief, freak: not in\n"
-                  "Debian's OpenCV, which lacks xfeatures2d)\n");
-      return 0;
-    }
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "bench_features: %s needs a value (--help)\n", a.c_str());
-      return 2;
-    }
-    const std::string v = argv[++i];
-    if (a == "--features") {
-      names.clear();
-      for (std::size_t p = 0, q; p <= v.size(); p = q + 1) {
-        q = std::min(v.find(',', p), v.size());
-        if (q > p) names.push_back(v.substr(p, q - p));
-      }
-    } else if (a == "--poster") poster = v;
-    else if (a == "--out") out_dir = v;
-    else {
-      std::fprintf(stderr, "bench_features: unknown option %s (--help)\n", a.c_str());
-      return 2;
+  std::string list;
+  cli::Command cmd("bench_features", "[--features a,b,...] [--poster IMAGE] [--out DIR]",
+                   "The thesis's feature study (sec. 1.5.1-1.5.2) on views with true homographies. Features: all of sift orb\n"
+                   "brisk akaze kaze mser_sift by default (surf, brief, freak: not in Debian's OpenCV, which lacks xfeatures2d).");
+  cmd.add()("features", cli::po::value(&list), "comma-separated feature names")
+      ("poster", cli::po::value(&poster)->default_value(poster), "the poster image of the synthetic sequences")
+      ("out", cli::po::value(&out_dir), "a folder for features.csv");
+  cmd.parse(argc, argv);
+  if (!list.empty()) {
+    names.clear();
+    for (std::size_t p = 0, q; p <= list.size(); p = q + 1) {
+      q = std::min(list.find(',', p), list.size());
+      if (q > p) names.push_back(list.substr(p, q - p));
     }
   }
   std::vector<FeatureType> features;

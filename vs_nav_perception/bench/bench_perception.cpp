@@ -16,6 +16,7 @@
 #include "../test/wall_views.h"
 #include "vs_nav_perception/detector.h"
 #include "vs_nav_perception/tracker.h"
+#include "vs_nav_common/cli.h"
 
 #include <visp3/core/vpImageConvert.h>
 #include <visp3/tt/vpTemplateTrackerSSDESM.h>
@@ -24,6 +25,7 @@
 using namespace vs_nav_perception;
 using namespace vs_nav_perception::testing;
 using Clock = std::chrono::steady_clock;
+namespace cli = vs_nav_common::cli;
 
 namespace {
 
@@ -337,35 +339,21 @@ int main(int argc, char** argv) {
   std::string only;
   DetectorParams params;
   TrackerParams tracker;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::printf("usage: bench_perception [natural [--feature NAME] [--max-features N] [--grid CELLS] | tracking [--samples N] [--iterations N] [--levels N]]   (no argument: every section)\n");
-      return 0;
-    } else if (a == "natural" || a == "tracking") {
-      only = a;
-    } else if (a == "--max-features" && i + 1 < argc) {
-      params.max_features = std::atoi(argv[++i]);
-    } else if (a == "--feature" && i + 1 < argc) {
-      params.feature = argv[++i];
-    } else if (a == "--grid" && i + 1 < argc) {
-      params.keypoint_grid = std::atoi(argv[++i]);
-    } else if (a == "--samples" && i + 1 < argc) {
-      tracker.max_sample_points = std::atoi(argv[++i]);
-    } else if (a == "--iterations" && i + 1 < argc) {
-      tracker.max_iterations = std::atoi(argv[++i]);
-    } else if (a == "--levels" && i + 1 < argc) {
-      tracker.pyramid_levels = std::atoi(argv[++i]);
-    } else {
-      std::fprintf(stderr, "bench_perception: unknown argument '%s' (--help)\n", a.c_str());
-      return 2;
-    }
-  }
+  cli::Command cmd("bench_perception", "[natural | tracking] [options]   (no section: every section)",
+                   "Detection over rendered views, RANSAC, the posters never tuned on (natural), ESM tracking beside ViSP's\n"
+                   "(tracking); one thread.");
+  cmd.add()("section", cli::po::value(&only), "natural or tracking")
+      ("feature", cli::po::value(&params.feature)->default_value(params.feature), "natural: the local feature")
+      ("max-features", cli::po::value(&params.max_features)->default_value(params.max_features), "natural: keypoints per frame")
+      ("grid", cli::po::value(&params.keypoint_grid)->default_value(params.keypoint_grid), "natural: keypoint grid cells a side")
+      ("samples", cli::po::value(&tracker.max_sample_points)->default_value(tracker.max_sample_points), "tracking: template samples per level")
+      ("iterations", cli::po::value(&tracker.max_iterations)->default_value(tracker.max_iterations), "tracking: ESM iterations per level")
+      ("levels", cli::po::value(&tracker.pyramid_levels)->default_value(tracker.pyramid_levels), "tracking: pyramid levels");
+  cmd.positional("section");
+  cmd.parse(argc, argv);
+  if (!only.empty() && only != "natural" && only != "tracking") cmd.fail("unknown section '" + only + "'");
   const std::string bad = validate(params);
-  if (!bad.empty()) {
-    std::fprintf(stderr, "bench_perception: %s\n", bad.c_str());
-    return 2;
-  }
+  if (!bad.empty()) cmd.fail(bad);
   std::printf("vs_nav_perception benchmark (one thread)\n");
   if (only.empty()) {
     std::printf("detection over rendered views (poster 2.5-6 m away, >= 80 px wide, wholly in view):\n");
@@ -374,10 +362,7 @@ int main(int argc, char** argv) {
   }
   if (only == "tracking") {
     const std::string bad_tracker = validate(tracker);
-    if (!bad_tracker.empty()) {
-      std::fprintf(stderr, "bench_perception: %s\n", bad_tracker.c_str());
-      return 2;
-    }
+    if (!bad_tracker.empty()) cmd.fail(bad_tracker);
     tracking(tracker);
     trackingUnseen(tracker);
     return 0;

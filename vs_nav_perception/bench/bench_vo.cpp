@@ -26,6 +26,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "vs_nav_common/cli.h"
 #include "vs_nav_obstacles/laser_odometry.h"
 #include "vs_nav_perception/stereo_odometry.h"
 #include "vs_nav_sim/camera.h"
@@ -33,6 +34,7 @@
 #include "vs_nav_sim/world.h"
 
 using namespace vs_nav_perception;
+namespace cli = vs_nav_common::cli;
 
 namespace {
 
@@ -147,42 +149,38 @@ struct Sink : vs_nav_sim::SensorSink {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: bench_vo OUT_DIR [--noise GREY] [--runs NAME,...]\n");
-    return 2;
-  }
-  const std::string out = argv[1];
+  std::string out;
   double noise = 0.0;
   std::string only;
   StereoOdometryParams vp;
   StereoTrajectory::Params tp;
   vs_nav_obstacles::LaserOdometryParams lp;
   bool laser_only = false;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--noise" && i + 1 < argc) noise = std::atof(argv[++i]);
-    else if (a == "--runs" && i + 1 < argc) only = argv[++i];
-    else if (a == "--quality" && i + 1 < argc) vp.feature_quality = std::atof(argv[++i]);
-    else if (a == "--key-ratio" && i + 1 < argc) vp.key_min_inlier_ratio = std::atof(argv[++i]);
-    else if (a == "--key-distance" && i + 1 < argc) vp.key_max_distance = std::atof(argv[++i]);
-    else if (a == "--window" && i + 1 < argc) vp.klt_window = std::atoi(argv[++i]);
-    else if (a == "--circle" && i + 1 < argc) vp.circle_tolerance = std::atof(argv[++i]);
-    else if (a == "--per-bucket" && i + 1 < argc) vp.features_per_bucket = std::atoi(argv[++i]);
-    else if (a == "--planar-height" && i + 1 < argc) vp.planar_height_sigma = std::atof(argv[++i]);
-    else if (a == "--planar-tilt" && i + 1 < argc) vp.planar_tilt_sigma = std::atof(argv[++i]);
-    else if (a == "--planar-lateral" && i + 1 < argc) vp.planar_lateral_sigma = std::atof(argv[++i]);
-    else if (a == "--window-keys" && i + 1 < argc) vp.window_keys = std::atoi(argv[++i]);
-    else if (a == "--window-iterations" && i + 1 < argc) vp.window_iterations = std::atoi(argv[++i]);
-    else if (a == "--two-d-mode" && i + 1 < argc) tp.two_d_mode = std::atoi(argv[++i]) != 0;
-    else if (a == "--heading-gain" && i + 1 < argc) tp.heading_gain = std::atof(argv[++i]);
-    else if (a == "--laser-key-distance" && i + 1 < argc) lp.key_max_distance = std::atof(argv[++i]);
-    else if (a == "--laser-key-angle" && i + 1 < argc) lp.key_max_angle = std::atof(argv[++i]);
-    else if (a == "--laser-only") laser_only = true;
-    else {
-      std::fprintf(stderr, "bench_vo: unknown option %s\n", a.c_str());
-      return 2;
-    }
-  }
+  int two_d_mode = tp.two_d_mode ? 1 : 0;
+  cli::Command cmd("bench_vo", "OUT_DIR [options]",
+                   "Stereo VO on the simulator's core runs (TUM files and figures into OUT_DIR; tools/vo_bench.py scores them).");
+  cmd.add()("out", cli::po::value(&out)->required(), "the output folder")
+      ("noise", cli::po::value(&noise)->default_value(noise), "pixel noise, grey levels")
+      ("runs", cli::po::value(&only), "comma-separated run names (default: the short runs)")
+      ("quality", cli::po::value(&vp.feature_quality)->default_value(vp.feature_quality), "")
+      ("key-ratio", cli::po::value(&vp.key_min_inlier_ratio)->default_value(vp.key_min_inlier_ratio), "")
+      ("key-distance", cli::po::value(&vp.key_max_distance)->default_value(vp.key_max_distance), "m")
+      ("window", cli::po::value(&vp.klt_window)->default_value(vp.klt_window), "px")
+      ("circle", cli::po::value(&vp.circle_tolerance)->default_value(vp.circle_tolerance), "px")
+      ("per-bucket", cli::po::value(&vp.features_per_bucket)->default_value(vp.features_per_bucket), "")
+      ("planar-height", cli::po::value(&vp.planar_height_sigma)->default_value(vp.planar_height_sigma), "m")
+      ("planar-tilt", cli::po::value(&vp.planar_tilt_sigma)->default_value(vp.planar_tilt_sigma), "rad")
+      ("planar-lateral", cli::po::value(&vp.planar_lateral_sigma)->default_value(vp.planar_lateral_sigma), "m")
+      ("window-keys", cli::po::value(&vp.window_keys)->default_value(vp.window_keys), "")
+      ("window-iterations", cli::po::value(&vp.window_iterations)->default_value(vp.window_iterations), "")
+      ("two-d-mode", cli::po::value(&two_d_mode)->default_value(two_d_mode), "0 or 1")
+      ("heading-gain", cli::po::value(&tp.heading_gain)->default_value(tp.heading_gain), "")
+      ("laser-key-distance", cli::po::value(&lp.key_max_distance)->default_value(lp.key_max_distance), "m")
+      ("laser-key-angle", cli::po::value(&lp.key_max_angle)->default_value(lp.key_max_angle), "rad")
+      ("laser-only", cli::po::bool_switch(&laser_only), "the laser odometry only");
+  cmd.positional("out");
+  cmd.parse(argc, argv);
+  tp.two_d_mode = two_d_mode != 0;
   cv::setNumThreads(1);  // the figures are for one core
   for (const Run& run : runs()) {
     const bool listed = ("," + only + ",").find("," + run.name + ",") != std::string::npos;

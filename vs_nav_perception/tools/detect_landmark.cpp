@@ -1,7 +1,4 @@
-// detect_landmark: one detection, printed as JSON.
-//   rosrun vs_nav_perception detect_landmark --reference REF.png [--region x1,y1,...,x4,y4]
-//          --image IMG.png --K fx,fy,cx,cy [--method 2pt|4pt] [--iterations N]
-//          [--threshold PX] [--features N] [--ratio R] [--feature sift|orb|brisk|akaze|kaze|mser_sift]
+// detect_landmark: one detection, printed as JSON (rosrun vs_nav_perception detect_landmark --help).
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -11,29 +8,13 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "cli.h"
+#include "vs_nav_common/cli.h"
 #include "vs_nav_perception/detector.h"
 
 using namespace vs_nav_perception;
+namespace cli = vs_nav_common::cli;
 
 namespace {
-
-/// `why` empty: --help (the usage on stdout, exit 0); else the error, the usage, exit 2.
-[[noreturn]] void usage(const std::string& why) {
-  std::ostream& os = why.empty() ? std::cout : std::cerr;
-  if (!why.empty()) os << "detect_landmark: " << why << "\n";
-  os << "usage: detect_landmark --reference REF.png [--region x1,y1,...,x4,y4] --image IMG.png\n"
-            << "                       --K fx,fy,cx,cy [--method 2pt|4pt] [--iterations N] [--threshold PX]\n"
-            << "                       [--features N] [--ratio R] [--feature sift|orb|brisk|akaze|kaze|mser_sift]\n";
-  std::exit(why.empty() ? 0 : 2);
-}
-
-std::vector<double> numbers(const std::string& s, std::size_t n, const std::string& what) {
-  std::string error;
-  const std::vector<double> v = cli::numbers(s, n, what, error);
-  if (!error.empty()) usage(error);
-  return v;
-}
 
 std::string json(const Mat3& M) {
   std::ostringstream os;
@@ -46,46 +27,39 @@ std::string json(const Mat3& M) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string ref_path, img_path;
-  Quad region;
-  Intrinsics K;
-  bool have_K = false;
+  std::string ref_path, img_path, region_text, K_text, method = "2pt";
   DetectorParams params;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") usage("");
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--reference") ref_path = next();
-    else if (a == "--image") img_path = next();
-    else if (a == "--region") {
-      const auto v = numbers(next(), 8, "--region");
-      for (int k = 0; k < 4; ++k) region.emplace_back(v[2 * k], v[2 * k + 1]);
-    } else if (a == "--K") {
-      const auto v = numbers(next(), 4, "--K");
-      K.fx = v[0], K.fy = v[1], K.cx = v[2], K.cy = v[3];
-      have_K = true;
-    } else if (a == "--method") {
-      bool ok;
-      params.ransac.method = parseMethod(next(), &ok);
-      if (!ok) usage("--method is 2pt or 4pt");
-    } else if (a == "--iterations") params.ransac.max_iterations = std::atoi(next().c_str());
-    else if (a == "--threshold") params.ransac.threshold = std::atof(next().c_str());
-    else if (a == "--features") params.max_features = std::atoi(next().c_str());
-    else if (a == "--ratio") params.ratio = std::atof(next().c_str());
-    else if (a == "--feature") params.feature = next();
-    else usage("unknown argument '" + a + "'");
+  cli::Command cmd("detect_landmark", "--reference REF.png [--region x1,y1,...,x4,y4] --image IMG.png --K fx,fy,cx,cy [options]",
+                   "One detection of the reference's poster in the image, printed as JSON (exit 0 found, 1 not found).");
+  cmd.add()("reference", cli::po::value(&ref_path)->required(), "the goal's reference image")
+      ("region", cli::po::value(&region_text), "the poster's corners in the reference, TL TR BR BL, px (default: the whole image)")
+      ("image", cli::po::value(&img_path)->required(), "the image to search")
+      ("K", cli::po::value(&K_text)->required(), "the camera's fx,fy,cx,cy, px")
+      ("method", cli::po::value(&method)->default_value(method), "2pt (constrained) or 4pt")
+      ("iterations", cli::po::value(&params.ransac.max_iterations)->default_value(params.ransac.max_iterations), "RANSAC hypotheses")
+      ("threshold", cli::po::value(&params.ransac.threshold)->default_value(params.ransac.threshold), "inlier transfer error, px")
+      ("features", cli::po::value(&params.max_features)->default_value(params.max_features), "keypoints per image")
+      ("ratio", cli::po::value(&params.ratio)->default_value(params.ratio), "Lowe's ratio test")
+      ("feature", cli::po::value(&params.feature)->default_value(params.feature), "sift, orb, brisk, akaze, kaze or mser_sift");
+  cmd.parse(argc, argv);
+  Quad region;
+  if (!region_text.empty()) {
+    const auto v = cli::numbers(cmd, region_text, 8, "--region");
+    for (int k = 0; k < 4; ++k) region.emplace_back(v[2 * k], v[2 * k + 1]);
   }
-  if (ref_path.empty() || img_path.empty() || !have_K) usage("--reference, --image and --K are required");
+  Intrinsics K;
+  const auto k = cli::numbers(cmd, K_text, 4, "--K");
+  K.fx = k[0], K.fy = k[1], K.cx = k[2], K.cy = k[3];
+  bool ok;
+  params.ransac.method = parseMethod(method, &ok);
+  if (!ok) cmd.fail("--method is 2pt or 4pt");
   const cv::Mat ref = cv::imread(ref_path, cv::IMREAD_COLOR), img = cv::imread(img_path, cv::IMREAD_COLOR);
-  if (ref.empty()) usage("cannot read the reference image '" + ref_path + "'");
-  if (img.empty()) usage("cannot read the image '" + img_path + "'");
+  if (ref.empty()) cmd.fail("cannot read the reference image '" + ref_path + "'");
+  if (img.empty()) cmd.fail("cannot read the image '" + img_path + "'");
   K.width = img.cols;
   K.height = img.rows;
   const std::string kerr = validate(K);
-  if (!kerr.empty()) usage("--K: " + kerr);
+  if (!kerr.empty()) cmd.fail("--K: " + kerr);
   try {
     const LandmarkDetector det(ref, region, params);
     const Detection d = det.detect(img, K);
@@ -101,6 +75,6 @@ int main(int argc, char** argv) {
                 d.ms_total);
     return d.found ? 0 : 1;
   } catch (const std::invalid_argument& e) {
-    usage(e.what());
+    cmd.fail(e.what());
   }
 }

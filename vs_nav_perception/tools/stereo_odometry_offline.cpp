@@ -1,18 +1,6 @@
-// stereo_odometry_offline --bag IN.bag --out TRAJ.tum [options]
-// The stereo odometry of the StereoOdometry nodelet (same core, default parameters) over the
-// stereo pairs of a bag, written in the TUM format (t tx ty tz qx qy qz qw, base_link in the
-// VO's odometry frame), which evo and the other trajectory tools read. Odometry topics of the
-// same bag (the simulator's ground truth, the wheel odometry) can be written beside it.
-//   --left TOPIC        default /stereo/left/image_raw   (and /stereo/left/camera_info)
-//   --right TOPIC       default /stereo/right/image_raw  (and /stereo/right/camera_info)
-//   --base-frame F      default base_link: the left camera's mounting comes from the bag's /tf_static
-//   --ground-truth FILE also write /ground_truth/odom (--gt-topic) in TUM
-//   --wheel FILE        also write /odom (--wheel-topic) in TUM
-//   --bridge-topic T    default /odom: untrusted pairs are bridged by this wheel odometry (as the
-//                       nodelet's ~bridge_odom_topic); "" = none (hold, then standstill)
-//   --heading-topic T   default "": the heading of this odometry (the laser odometry's /laser_odom) is
-//                       the trajectory's, as the nodelet's ~heading_odom_topic
-//   --info FILE         a CSV line per pair: stamp, trusted, key points, circles, inliers, rms, ms, reason
+// stereo_odometry_offline --bag IN.bag --out TRAJ.tum [options] (--help): the StereoOdometry
+// nodelet's core over a bag's stereo pairs, in the TUM format evo and the other trajectory
+// tools read; the bag's ground truth and wheel odometry can be written beside it.
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -32,21 +20,13 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include "vs_nav_common/cli.h"
 #include "vs_nav_perception/stereo_odometry.h"
 
 using namespace vs_nav_perception;
+namespace cli = vs_nav_common::cli;
 
 namespace {
-
-int usage(const char* why) {
-  std::fprintf(stderr,
-               "stereo_odometry_offline: %s\n"
-               "usage: stereo_odometry_offline --bag IN.bag --out TRAJ.tum [--left TOPIC] [--right TOPIC]\n"
-               "       [--base-frame F] [--ground-truth FILE [--gt-topic T]] [--wheel FILE [--wheel-topic T]] [--info FILE]\n"
-               "       [--bridge-topic T] [--heading-topic T]\n",
-               why);
-  return 2;
-}
 
 std::string infoTopic(const std::string& image_topic) {
   const auto slash = image_topic.rfind('/');
@@ -67,25 +47,22 @@ int main(int argc, char** argv) {
   std::string left_topic = "/stereo/left/image_raw", right_topic = "/stereo/right/image_raw";
   std::string gt_topic = "/ground_truth/odom", wheel_topic = "/odom", base_frame = "base_link", bridge_topic = "/odom";
   std::string heading_topic;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) return usage(("'" + a + "' needs a value").c_str());
-    const std::string v = argv[++i];
-    if (a == "--bag") bag_file = v;
-    else if (a == "--out") out_file = v;
-    else if (a == "--left") left_topic = v;
-    else if (a == "--right") right_topic = v;
-    else if (a == "--base-frame") base_frame = v;
-    else if (a == "--ground-truth") gt_file = v;
-    else if (a == "--gt-topic") gt_topic = v;
-    else if (a == "--wheel") wheel_file = v;
-    else if (a == "--wheel-topic") wheel_topic = v;
-    else if (a == "--info") info_file = v;
-    else if (a == "--bridge-topic") bridge_topic = v;
-    else if (a == "--heading-topic") heading_topic = v;
-    else return usage(("unknown option '" + a + "'").c_str());
-  }
-  if (bag_file.empty() || out_file.empty()) return usage("--bag and --out are required");
+  cli::Command cmd("stereo_odometry_offline", "--bag IN.bag --out TRAJ.tum [options]",
+                   "The stereo odometry of the StereoOdometry nodelet (same core, default parameters) over the stereo pairs\n"
+                   "of a bag, written in the TUM format (t tx ty tz qx qy qz qw, base_link in the VO's odometry frame).");
+  cmd.add()("bag", cli::po::value(&bag_file)->required(), "the bag")
+      ("out", cli::po::value(&out_file)->required(), "the trajectory, TUM")
+      ("left", cli::po::value(&left_topic)->default_value(left_topic), "left image topic (and its camera_info beside)")
+      ("right", cli::po::value(&right_topic)->default_value(right_topic), "right image topic (and its camera_info beside)")
+      ("base-frame", cli::po::value(&base_frame)->default_value(base_frame), "the left camera's mounting comes from the bag's /tf_static")
+      ("ground-truth", cli::po::value(&gt_file), "also write --gt-topic in TUM to this file")
+      ("gt-topic", cli::po::value(&gt_topic)->default_value(gt_topic), "")
+      ("wheel", cli::po::value(&wheel_file), "also write --wheel-topic in TUM to this file")
+      ("wheel-topic", cli::po::value(&wheel_topic)->default_value(wheel_topic), "")
+      ("bridge-topic", cli::po::value(&bridge_topic)->default_value(bridge_topic), "untrusted pairs are bridged by this wheel odometry (the nodelet's ~bridge_odom_topic); \"\" = none")
+      ("heading-topic", cli::po::value(&heading_topic), "the heading of this odometry (the laser odometry's /laser_odom) is the trajectory's (~heading_odom_topic)")
+      ("info", cli::po::value(&info_file), "a CSV line per pair: stamp, trusted, key points, circles, inliers, rms, ms, reason");
+  cmd.parse(argc, argv);
 
   rosbag::Bag bag;
   try {

@@ -9,6 +9,9 @@
 #include <vector>
 
 #include "vs_nav_sim/simulation.h"
+#include "vs_nav_common/cli.h"
+
+namespace cli = vs_nav_common::cli;
 
 using namespace vs_nav_sim;
 using Clock = std::chrono::steady_clock;
@@ -94,8 +97,15 @@ void scanBench(const std::string& name, const World& w) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string dir = argc > 1 ? argv[1] : "vs_nav_sim/worlds";
-  const double seconds = argc > 2 ? std::atof(argv[2]) : 10.0;
+  std::string dir = "vs_nav_sim/worlds";
+  double seconds = 10.0;
+  cli::Command cmd("bench_sim", "[WORLDS_DIR [SECONDS]]",
+                   "The simulator's core: real-time factor per sensor set, ms per image, us per scan.");
+  cmd.add()("worlds", cli::po::value(&dir)->default_value(dir), "the folder of world files")
+      ("seconds", cli::po::value(&seconds)->default_value(seconds), "sim time per row, s");
+  cmd.positional("worlds").positional("seconds");
+  cmd.parse(argc, argv);
+  if (!(seconds > 0)) cmd.fail("SECONDS must be > 0");
   const World thesis = loadWorld(dir + "/thesis_experiment.yaml");
   std::printf("vs_nav_sim benchmark (thesis_experiment world, %.0f s of sim time per row, one thread)\n", seconds);
   std::printf("  %-34s %8s %12s %12s\n", "sensors", "RTF", "ms/image", "us/scan");

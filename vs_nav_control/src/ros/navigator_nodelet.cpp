@@ -21,6 +21,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <vs_nav_common/ros/node_health.h>
+#include <vs_nav_common/ros/param_reader.h>
 #include <vs_nav_msgs/GoalReference.h>
 #include <vs_nav_msgs/GoalReferenceStatus.h>
 #include <vs_nav_msgs/NavigateToReferenceAction.h>
@@ -30,97 +31,60 @@
 
 namespace vs_nav_control {
 
-namespace {
-
-/// Reads private parameters into the core's structs; collects every problem.
-class ParamReader {
- public:
-  explicit ParamReader(ros::NodeHandle& pnh) : pnh_(pnh) {}
-  void num(const std::string& name, double& v) {
-    if (!pnh_.hasParam(name)) return;
-    double d;
-    int i;
-    if (pnh_.getParam(name, d)) v = d;
-    else if (pnh_.getParam(name, i)) v = i;
-    else err_ << "~" << name << " must be a number; ";
-  }
-  void integer(const std::string& name, int& v) {
-    if (!pnh_.hasParam(name)) return;
-    if (!pnh_.getParam(name, v)) err_ << "~" << name << " must be an integer; ";
-  }
-  void flag(const std::string& name, bool& v) {
-    if (!pnh_.hasParam(name)) return;
-    if (!pnh_.getParam(name, v)) err_ << "~" << name << " must be true or false; ";
-  }
-  std::string text(const std::string& name, const std::string& def) {
-    std::string s = def;
-    if (pnh_.hasParam(name) && !pnh_.getParam(name, s)) err_ << "~" << name << " must be a string; ";
-    return s;
-  }
-  void error(const std::string& e) { err_ << e << "; "; }
-  std::string errors() const { return err_.str(); }
-
- private:
-  ros::NodeHandle& pnh_;
-  std::ostringstream err_;
-};
-
-}  // namespace
-
 class NavigatorNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     NavigatorParams p;
-    ParamReader r(pnh);
-    r.flag("camera/from_tf", camera_from_tf_);
-    r.num("camera/max_misalignment", camera_max_misalignment_);
+    vs_nav_common::ParamReader r(pnh);
+    r.read("camera/from_tf", camera_from_tf_);
+    r.read("camera/max_misalignment", camera_max_misalignment_);
     base_frame_ = r.text("base_frame", "base_link");
-    r.num("camera/t_x", p.mount.t_x);
-    r.num("camera/t_y", p.mount.t_y);
-    r.num("camera/height", p.mount.height);
-    r.num("half_fov", p.half_fov);
-    r.num("view_margin", p.view_margin);
+    r.read("camera/t_x", p.mount.t_x);
+    r.read("camera/t_y", p.mount.t_y);
+    r.read("camera/height", p.mount.height);
+    r.read("half_fov", p.half_fov);
+    r.read("view_margin", p.view_margin);
     bool ok = true;
     p.servo.law = parseGoalLaw(r.text("servo/law", "IJP"), &ok);
     if (!ok) r.error("~servo/law must be one of IJP IJPU IJC IJCU PBVS HVS");
-    r.num("servo/lambda", p.servo.lambda);
-    r.num("servo/v_max", p.servo.v_max);
-    r.flag("servo/profiled", p.servo.profiled);
-    r.num("servo/e_ref", p.servo.e_ref);
-    r.num("servo/z_bar", p.servo.z_bar);
-    r.num("servo/w_max", p.servo.w_max);
-    r.num("feature_tolerance", p.feature_tolerance);
-    r.num("reached/feature_tolerance", p.reached_feature_tolerance);
-    r.num("reached/wait", p.reached_wait);
-    r.num("reached/settle", p.reached_settle);
-    r.integer("reached/max_refusals", p.reached_max_refusals);
+    r.read("servo/lambda", p.servo.lambda);
+    r.read("servo/v_max", p.servo.v_max);
+    r.read("servo/profiled", p.servo.profiled);
+    r.read("servo/e_ref", p.servo.e_ref);
+    r.read("servo/z_bar", p.servo.z_bar);
+    r.read("servo/w_max", p.servo.w_max);
+    r.read("feature_tolerance", p.feature_tolerance);
+    r.read("reached/feature_tolerance", p.reached_feature_tolerance);
+    r.read("reached/wait", p.reached_wait);
+    r.read("reached/settle", p.reached_settle);
+    r.read("reached/max_refusals", p.reached_max_refusals);
     p.positioning = parsePositioning(r.text("positioning/scheme", "axis"), &ok);
     if (!ok) r.error("~positioning/scheme must be one of none axis four_step spherical");
-    r.num("positioning/distance", p.positioning_distance);
-    r.num("positioning/check_time", p.positioning_check_time);
-    r.num("positioning/force_distance", p.positioning_force_distance);
+    r.read("positioning/distance", p.positioning_distance);
+    r.read("positioning/check_time", p.positioning_check_time);
+    r.read("positioning/force_distance", p.positioning_force_distance);
     auto& pp = p.positioning_params;
-    r.num("positioning/k_rho", pp.k_rho);
-    r.num("positioning/v_min", pp.v_min);
-    r.num("positioning/v_max", pp.v_max);
-    r.num("positioning/w_max", pp.w_max);
-    r.num("positioning/lookahead", pp.lookahead);
-    r.num("positioning/max_heading", pp.max_heading);
-    r.num("positioning/k_theta", pp.k_theta);
-    r.num("positioning/backup_distance", pp.backup_distance);
-    r.num("positioning/max_backup_distance", pp.max_backup_distance);
-    r.integer("positioning/max_backups", pp.max_backups);
-    r.num("positioning/max_backup_lateral", pp.max_backup_lateral);
-    r.num("positioning/lambda", pp.lambda);
-    r.num("positioning/k_line", pp.k_line);
-    r.num("positioning/lateral_tolerance", pp.lateral_tolerance);
-    r.num("positioning/rotation_tolerance", pp.rotation_tolerance);
-    r.num("positioning/position_tolerance", pp.position_tolerance);
-    r.num("positioning/heading_tolerance", pp.heading_tolerance);
-    r.num("positioning/spherical_distance", pp.spherical_distance);
-    r.num("positioning/spherical_size", pp.spherical_size);
+    r.read("positioning/k_rho", pp.k_rho);
+    r.read("positioning/v_min", pp.v_min);
+    r.read("positioning/v_max", pp.v_max);
+    r.read("positioning/w_max", pp.w_max);
+    r.read("positioning/lookahead", pp.lookahead);
+    r.read("positioning/max_heading", pp.max_heading);
+    r.read("positioning/k_theta", pp.k_theta);
+    r.read("positioning/backup_distance", pp.backup_distance);
+    r.read("positioning/max_backup_distance", pp.max_backup_distance);
+    r.read("positioning/max_backups", pp.max_backups);
+    r.read("positioning/max_backup_lateral", pp.max_backup_lateral);
+    r.read("positioning/lambda", pp.lambda);
+    r.read("positioning/k_line", pp.k_line);
+    r.read("positioning/lateral_tolerance", pp.lateral_tolerance);
+    r.read("positioning/rotation_tolerance", pp.rotation_tolerance);
+    r.read("positioning/position_tolerance", pp.position_tolerance);
+    r.read("positioning/heading_tolerance", pp.heading_tolerance);
+    r.read("positioning/spherical_distance", pp.spherical_distance);
+    r.read("positioning/spherical_size", pp.spherical_size);
     auto& sp = p.avoidance;
     auto& ap = sp.avoidance;
     const std::string method = r.text("avoidance/method", "path_following");
@@ -131,66 +95,66 @@ class NavigatorNodelet : public nodelet::Nodelet {
     if (switching == "smooth") ap.switching = Switching::kSmooth;
     else if (switching == "direct") ap.switching = Switching::kDirect;
     else r.error("~avoidance/switching must be smooth or direct");
-    r.num("avoidance/d0", ap.d0);
-    r.num("avoidance/d_plus", ap.d_plus);
-    r.num("avoidance/d_e", ap.d_e);
-    r.num("avoidance/d_switch", ap.d_switch);
-    r.num("avoidance/k", ap.k);
-    r.num("avoidance/k_virtual", ap.k_virtual);
-    r.num("avoidance/v", ap.v);
-    r.num("avoidance/w_max", ap.w_max);
-    r.num("avoidance/k1", ap.k1);
-    r.num("avoidance/k2", ap.k2);
-    r.num("avoidance/kv", ap.kv);
-    r.num("avoidance/kw", ap.kw);
-    r.num("avoidance/Dx", ap.Dx);
-    r.num("avoidance/margin", sp.margin);
-    r.num("avoidance/horizon", sp.horizon);
-    r.num("avoidance/dt", sp.dt);
-    r.num("avoidance/reid_gate", sp.reid_gate);
-    r.num("avoidance/switch_margin", sp.switch_margin);
-    r.num("avoidance/end_clearance", sp.end_clearance);
-    r.num("avoidance/end_horizon", sp.end_horizon);
-    r.num("avoidance/side_memory", sp.side_memory);
-    r.num("avoidance/same_obstacle_gate", sp.same_obstacle_gate);
-    r.num("avoidance/model_free_horizon", sp.model_free_horizon);
-    r.num("avoidance/max_hull_extent", sp.max_hull_extent);
-    r.num("avoidance/handover_time", sp.handover_time);
-    r.num("avoidance/max_speed", sp.max_speed);
-    r.num("robot_radius", p.safety.robot_radius);
+    r.read("avoidance/d0", ap.d0);
+    r.read("avoidance/d_plus", ap.d_plus);
+    r.read("avoidance/d_e", ap.d_e);
+    r.read("avoidance/d_switch", ap.d_switch);
+    r.read("avoidance/k", ap.k);
+    r.read("avoidance/k_virtual", ap.k_virtual);
+    r.read("avoidance/v", ap.v);
+    r.read("avoidance/w_max", ap.w_max);
+    r.read("avoidance/k1", ap.k1);
+    r.read("avoidance/k2", ap.k2);
+    r.read("avoidance/kv", ap.kv);
+    r.read("avoidance/kw", ap.kw);
+    r.read("avoidance/Dx", ap.Dx);
+    r.read("avoidance/margin", sp.margin);
+    r.read("avoidance/horizon", sp.horizon);
+    r.read("avoidance/dt", sp.dt);
+    r.read("avoidance/reid_gate", sp.reid_gate);
+    r.read("avoidance/switch_margin", sp.switch_margin);
+    r.read("avoidance/end_clearance", sp.end_clearance);
+    r.read("avoidance/end_horizon", sp.end_horizon);
+    r.read("avoidance/side_memory", sp.side_memory);
+    r.read("avoidance/same_obstacle_gate", sp.same_obstacle_gate);
+    r.read("avoidance/model_free_horizon", sp.model_free_horizon);
+    r.read("avoidance/max_hull_extent", sp.max_hull_extent);
+    r.read("avoidance/handover_time", sp.handover_time);
+    r.read("avoidance/max_speed", sp.max_speed);
+    r.read("robot_radius", p.safety.robot_radius);
     sp.robot_radius = p.safety.robot_radius;
-    r.num("safety/v_max", p.safety.v_max);
-    r.num("safety/w_max", p.safety.w_max);
-    r.num("safety/acc_v", p.safety.acc_v);
-    r.num("safety/acc_w", p.safety.acc_w);
-    r.num("safety/stop_margin", p.safety.stop_margin);
-    r.num("safety/stop_time", p.safety.stop_time);
-    r.num("reacquisition/lambda_h", p.lambda_h);
-    r.num("reacquisition/thr_hc", p.thr_hc);
-    r.num("reacquisition/timeout", p.reacquisition_timeout);
-    r.num("reacquisition/max_sigma", p.reacquisition_max_sigma);
-    r.num("recognition_timeout", p.recognition_timeout);
-    r.num("estimation_grace", p.estimation_grace);
-    r.num("positioning_blind_time", p.positioning_blind_time);
-    r.num("search/speed", p.search_speed);
-    r.num("search/step", p.search_step);
-    r.num("search/pause", p.search_pause);
-    r.num("search/settle", p.search_settle);
-    r.num("search/max_angle", p.search_max_angle);
-    r.num("max_avoidance_time", p.max_avoidance_time);
-    r.integer("max_avoidances", p.max_avoidances);
-    r.num("max_mission_time", p.max_mission_time);
-    r.num("timeouts/odometry", p.odom_timeout);
-    r.num("timeouts/laser", p.laser_timeout);
-    r.num("timeouts/camera", p.camera_timeout);
-    r.num("max_missing_time", p.max_missing_time);
-    r.num("obstacle_memory", p.obstacle_memory);
-    r.num("memory_cell", p.memory_cell);
-    r.num("recovery_turn", p.recovery_turn);
-    r.num("rate", rate_);
-    r.flag("wait_for_goal", wait_for_goal_);
+    r.read("safety/v_max", p.safety.v_max);
+    r.read("safety/w_max", p.safety.w_max);
+    r.read("safety/acc_v", p.safety.acc_v);
+    r.read("safety/acc_w", p.safety.acc_w);
+    r.read("safety/stop_margin", p.safety.stop_margin);
+    r.read("safety/stop_time", p.safety.stop_time);
+    r.read("reacquisition/lambda_h", p.lambda_h);
+    r.read("reacquisition/thr_hc", p.thr_hc);
+    r.read("reacquisition/timeout", p.reacquisition_timeout);
+    r.read("reacquisition/max_sigma", p.reacquisition_max_sigma);
+    r.read("recognition_timeout", p.recognition_timeout);
+    r.read("estimation_grace", p.estimation_grace);
+    r.read("positioning_blind_time", p.positioning_blind_time);
+    r.read("search/speed", p.search_speed);
+    r.read("search/step", p.search_step);
+    r.read("search/pause", p.search_pause);
+    r.read("search/settle", p.search_settle);
+    r.read("search/max_angle", p.search_max_angle);
+    r.read("max_avoidance_time", p.max_avoidance_time);
+    r.read("max_avoidances", p.max_avoidances);
+    r.read("max_mission_time", p.max_mission_time);
+    r.read("timeouts/odometry", p.odom_timeout);
+    r.read("timeouts/laser", p.laser_timeout);
+    r.read("timeouts/camera", p.camera_timeout);
+    r.read("max_missing_time", p.max_missing_time);
+    r.read("obstacle_memory", p.obstacle_memory);
+    r.read("memory_cell", p.memory_cell);
+    r.read("recovery_turn", p.recovery_turn);
+    r.read("rate", rate_);
+    r.read("wait_for_goal", wait_for_goal_);
     double reference_timeout = 15.0;
-    r.num("reference_timeout", reference_timeout);
+    r.read("reference_timeout", reference_timeout);
     const std::string odom_topic = r.text("odom_topic", "odom");
     style_.frame = r.text("odom_frame", "odom");
     std::string errors = r.errors();

@@ -24,7 +24,7 @@ class LaserObstaclesNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     ExtractorParams p;
     ParamReader r(pnh);
-    auto num = [&](const char* name, double& v) { r.num(name, v); };
+    auto num = [&](const char* name, double& v) { r.read(name, v); };
     num("isolated_jump", p.isolated_jump);
     num("sef_threshold", p.sef_threshold);
     double min_points = p.min_cluster_points;

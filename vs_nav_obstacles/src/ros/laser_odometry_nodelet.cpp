@@ -36,8 +36,8 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     LaserOdometryParams p;
     ParamReader r(pnh);
-    auto num = [&](const char* name, double& v) { r.num(name, v); };
-    auto integer = [&](const char* name, int& v) { r.integer(name, v); };
+    auto num = [&](const char* name, double& v) { r.read(name, v); };
+    auto integer = [&](const char* name, int& v) { r.read(name, v); };
     num("match/max_correspondence", p.match.max_correspondence);
     integer("match/max_iterations", p.match.max_iterations);
     integer("match/search_beams", p.match.search_beams);

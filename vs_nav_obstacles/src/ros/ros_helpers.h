@@ -13,36 +13,13 @@
 
 #include <Eigen/Geometry>
 
+#include "vs_nav_common/ros/param_reader.h"
 #include "vs_nav_obstacles/laser_mounting.h"
 #include "vs_nav_obstacles/types.h"
 
 namespace vs_nav_obstacles {
 
-/// Reads optional private parameters into their defaults; a value of the wrong type is
-/// collected in errors() (naming the parameter) and leaves the default.
-class ParamReader {
- public:
-  explicit ParamReader(ros::NodeHandle& pnh) : pnh_(pnh) {}
-  void num(const char* name, double& v) {
-    if (!pnh_.hasParam(name)) return;
-    double d;
-    int i;
-    if (pnh_.getParam(name, d)) v = d;
-    else if (pnh_.getParam(name, i)) v = i;
-    else err_ << "~" << name << " must be a number; ";
-  }
-  void integer(const char* name, int& v) {
-    double d = v;
-    num(name, d);
-    if (d != std::floor(d)) err_ << "~" << name << " must be an integer; ";
-    else v = static_cast<int>(d);
-  }
-  std::string errors() const { return err_.str(); }
-
- private:
-  ros::NodeHandle& pnh_;
-  std::ostringstream err_;
-};
+using vs_nav_common::ParamReader;
 
 /// The laser's mounting in the base frame from tf (static: looked up once per scan frame and
 /// cached): its full 3-D rotation (an upside-down laser turned back, a tilted one refused).

@@ -26,7 +26,7 @@
 
 #include "conversions.h"
 #include "image_subscriber.h"
-#include "params.h"
+#include "vs_nav_common/ros/param_reader.h"
 
 namespace vs_nav_perception {
 
@@ -41,8 +41,8 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    ParamReader p(pnh);
-    reference_file_ = p.str("reference_image", "");
+    vs_nav_common::ParamReader p(pnh);
+    reference_file_ = p.text("reference_image", "");
     from_sim_ = p.flag("reference_from_simulator", reference_file_.empty());
     goal_ = p.list("reference_pose", 3, {0, 0, 0});
     // the launch's reference's printed size (a goal's comes with the goal)
@@ -53,27 +53,27 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
       else
         p.error("~poster_size must be [width, height] in m, both > 0, or [] (not given)");
     }
-    render_service_ = p.str("render_service", "/simulator/render_camera");
+    render_service_ = p.text("render_service", "/simulator/render_camera");
     const auto region = p.list("region", 8, {});
     for (std::size_t k = 0; k + 1 < region.size(); k += 2) region_.emplace_back(region[k], region[k + 1]);
-    method_name_ = p.str("method", "2pt");
+    method_name_ = p.text("method", "2pt");
     bool ok;
     params_.ransac.method = parseMethod(method_name_, &ok);
     if (!ok) p.error("~method must be 2pt or 4pt (got '" + method_name_ + "')");
-    params_.feature = p.str("feature", params_.feature);
-    params_.max_features = p.integer("max_features", params_.max_features);
-    params_.keypoint_grid = p.integer("keypoint_grid", params_.keypoint_grid);
-    params_.ratio = p.num("ratio", params_.ratio);
-    params_.ransac.max_iterations = p.integer("ransac/max_iterations", params_.ransac.max_iterations);
-    params_.ransac.confidence = p.num("ransac/confidence", params_.ransac.confidence);
-    params_.ransac.threshold = p.num("ransac/threshold", params_.ransac.threshold);
-    params_.min_inliers = p.integer("min_inliers", params_.min_inliers);
-    params_.verified_min_inliers = p.integer("verify/min_inliers", params_.verified_min_inliers);
-    params_.min_ncc = p.num("verify/min_ncc", params_.min_ncc);
-    params_.refine = p.flag("refine/enabled", params_.refine);
-    params_.refine_max_shift = p.num("refine/max_shift", params_.refine_max_shift);
-    params_.coarse_first = p.flag("coarse_first", params_.coarse_first);
-    params_.min_area = p.num("min_area", params_.min_area);
+    p.read("feature", params_.feature);
+    p.read("max_features", params_.max_features);
+    p.read("keypoint_grid", params_.keypoint_grid);
+    p.read("ratio", params_.ratio);
+    p.read("ransac/max_iterations", params_.ransac.max_iterations);
+    p.read("ransac/confidence", params_.ransac.confidence);
+    p.read("ransac/threshold", params_.ransac.threshold);
+    p.read("min_inliers", params_.min_inliers);
+    p.read("verify/min_inliers", params_.verified_min_inliers);
+    p.read("verify/min_ncc", params_.min_ncc);
+    p.read("refine/enabled", params_.refine);
+    p.read("refine/max_shift", params_.refine_max_shift);
+    p.read("coarse_first", params_.coarse_first);
+    p.read("min_area", params_.min_area);
     continuous_ = p.flag("continuous", false);
     camera_rectified_ = p.flag("camera_rectified", false);
     std::string errors = p.errors() + validate(params_);

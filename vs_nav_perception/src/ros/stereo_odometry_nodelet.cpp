@@ -31,7 +31,7 @@
 #include <vs_nav_common/ros/node_health.h>
 #include <vs_nav_msgs/StereoOdometryInfo.h>
 
-#include "params.h"
+#include "vs_nav_common/ros/param_reader.h"
 #include "vs_nav_perception/stereo_odometry.h"
 
 namespace vs_nav_perception {
@@ -40,56 +40,56 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    ParamReader r(pnh);
+    vs_nav_common::ParamReader r(pnh);
     auto& p = params_;
-    p.bucket_cols = r.integer("features/bucket_cols", p.bucket_cols);
-    p.bucket_rows = r.integer("features/bucket_rows", p.bucket_rows);
-    p.features_per_bucket = r.integer("features/per_bucket", p.features_per_bucket);
-    p.feature_quality = r.num("features/quality", p.feature_quality);
-    p.feature_min_distance = r.num("features/min_distance", p.feature_min_distance);
-    p.border = r.integer("features/border", p.border);
-    p.klt_window = r.integer("tracking/window", p.klt_window);
-    p.klt_levels = r.integer("tracking/levels", p.klt_levels);
-    p.stereo_levels = r.integer("tracking/stereo_levels", p.stereo_levels);
-    p.max_row_error = r.num("tracking/max_row_error", p.max_row_error);
-    p.min_disparity = r.num("tracking/min_disparity", p.min_disparity);
-    p.max_disparity = r.num("tracking/max_disparity", p.max_disparity);
-    p.circle_tolerance = r.num("tracking/circle_tolerance", p.circle_tolerance);
-    p.ransac_iterations = r.integer("motion/ransac_iterations", p.ransac_iterations);
-    p.inlier_threshold = r.num("motion/inlier_threshold", p.inlier_threshold);
-    p.gauss_newton_iterations = r.integer("motion/gauss_newton_iterations", p.gauss_newton_iterations);
-    p.min_inliers = r.integer("motion/min_inliers", p.min_inliers);
-    p.min_inlier_ratio = r.num("motion/min_inlier_ratio", p.min_inlier_ratio);
-    p.max_speed = r.num("motion/max_speed", p.max_speed);
-    p.max_turn_rate = r.num("motion/max_turn_rate", p.max_turn_rate);
-    p.max_dt = r.num("motion/max_dt", p.max_dt);
-    p.window_keys = r.integer("window/keys", p.window_keys);
-    p.window_gate = r.num("window/gate", p.window_gate);
-    p.window_iterations = r.integer("window/iterations", p.window_iterations);
-    p.key_min_inlier_ratio = r.num("key/min_inlier_ratio", p.key_min_inlier_ratio);
-    p.key_max_distance = r.num("key/max_distance", p.key_max_distance);
-    p.key_max_angle = r.num("key/max_angle", p.key_max_angle);
-    p.planar_height_sigma = r.num("planar_prior/height_sigma", p.planar_height_sigma);
-    p.planar_tilt_sigma = r.num("planar_prior/tilt_sigma", p.planar_tilt_sigma);
-    p.planar_lateral_sigma = r.num("planar_prior/lateral_sigma", p.planar_lateral_sigma);
-    traj_params_.hold_time = r.num("hold_time", traj_params_.hold_time);
-    traj_params_.velocity_noise = r.num("velocity_noise", traj_params_.velocity_noise);
-    traj_params_.bridge_noise = r.num("bridge_noise", traj_params_.bridge_noise);
-    traj_params_.calibrate_wheel = r.flag("bridge_calibration/enabled", traj_params_.calibrate_wheel);
+    r.read("features/bucket_cols", p.bucket_cols);
+    r.read("features/bucket_rows", p.bucket_rows);
+    r.read("features/per_bucket", p.features_per_bucket);
+    r.read("features/quality", p.feature_quality);
+    r.read("features/min_distance", p.feature_min_distance);
+    r.read("features/border", p.border);
+    r.read("tracking/window", p.klt_window);
+    r.read("tracking/levels", p.klt_levels);
+    r.read("tracking/stereo_levels", p.stereo_levels);
+    r.read("tracking/max_row_error", p.max_row_error);
+    r.read("tracking/min_disparity", p.min_disparity);
+    r.read("tracking/max_disparity", p.max_disparity);
+    r.read("tracking/circle_tolerance", p.circle_tolerance);
+    r.read("motion/ransac_iterations", p.ransac_iterations);
+    r.read("motion/inlier_threshold", p.inlier_threshold);
+    r.read("motion/gauss_newton_iterations", p.gauss_newton_iterations);
+    r.read("motion/min_inliers", p.min_inliers);
+    r.read("motion/min_inlier_ratio", p.min_inlier_ratio);
+    r.read("motion/max_speed", p.max_speed);
+    r.read("motion/max_turn_rate", p.max_turn_rate);
+    r.read("motion/max_dt", p.max_dt);
+    r.read("window/keys", p.window_keys);
+    r.read("window/gate", p.window_gate);
+    r.read("window/iterations", p.window_iterations);
+    r.read("key/min_inlier_ratio", p.key_min_inlier_ratio);
+    r.read("key/max_distance", p.key_max_distance);
+    r.read("key/max_angle", p.key_max_angle);
+    r.read("planar_prior/height_sigma", p.planar_height_sigma);
+    r.read("planar_prior/tilt_sigma", p.planar_tilt_sigma);
+    r.read("planar_prior/lateral_sigma", p.planar_lateral_sigma);
+    r.read("hold_time", traj_params_.hold_time);
+    r.read("velocity_noise", traj_params_.velocity_noise);
+    r.read("bridge_noise", traj_params_.bridge_noise);
+    r.read("bridge_calibration/enabled", traj_params_.calibrate_wheel);
     auto& cal = traj_params_.calibration;
-    cal.memory = r.num("bridge_calibration/memory", cal.memory);
-    cal.min_turn = r.num("bridge_calibration/min_turn", cal.min_turn);
-    cal.min_distance = r.num("bridge_calibration/min_distance", cal.min_distance);
-    cal.max_correction = r.num("bridge_calibration/max_correction", cal.max_correction);
-    bridge_topic_ = r.str("bridge_odom_topic", "odom");
-    heading_topic_ = r.str("heading_odom_topic", "");
-    traj_params_.heading_max_gap = r.num("heading_max_gap", traj_params_.heading_max_gap);
-    traj_params_.heading_gain = r.num("heading_gain", traj_params_.heading_gain);
-    traj_params_.two_d_mode = r.flag("two_d_mode", traj_params_.two_d_mode);
-    odom_frame_ = r.str("odom_frame", "vo_odom");
-    base_frame_ = r.str("base_frame", "base_link");
+    r.read("bridge_calibration/memory", cal.memory);
+    r.read("bridge_calibration/min_turn", cal.min_turn);
+    r.read("bridge_calibration/min_distance", cal.min_distance);
+    r.read("bridge_calibration/max_correction", cal.max_correction);
+    bridge_topic_ = r.text("bridge_odom_topic", "odom");
+    heading_topic_ = r.text("heading_odom_topic", "");
+    r.read("heading_max_gap", traj_params_.heading_max_gap);
+    r.read("heading_gain", traj_params_.heading_gain);
+    r.read("two_d_mode", traj_params_.two_d_mode);
+    odom_frame_ = r.text("odom_frame", "vo_odom");
+    base_frame_ = r.text("base_frame", "base_link");
     publish_tf_ = r.flag("publish_tf", false);
-    max_pair_offset_ = r.num("max_pair_offset", max_pair_offset_);
+    r.read("max_pair_offset", max_pair_offset_);
     std::string errors = r.errors() + validate(params_) + validate(traj_params_.calibration);
     if (!(traj_params_.hold_time >= 0)) errors += "~hold_time must be >= 0 s; ";
     if (!(traj_params_.velocity_noise >= 0)) errors += "~velocity_noise must be >= 0 m/s; ";

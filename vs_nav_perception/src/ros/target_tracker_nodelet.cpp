@@ -21,7 +21,7 @@
 
 #include "conversions.h"
 #include "image_subscriber.h"
-#include "params.h"
+#include "vs_nav_common/ros/param_reader.h"
 
 namespace vs_nav_perception {
 
@@ -29,31 +29,31 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    ParamReader p(pnh);
+    vs_nav_common::ParamReader p(pnh);
     auto& t = params_.tracker;
-    t.max_sample_points = p.integer("tracker/max_sample_points", t.max_sample_points);
-    t.pyramid_levels = p.integer("tracker/pyramid_levels", t.pyramid_levels);
-    t.finest_level = p.integer("tracker/finest_level", t.finest_level);
-    t.max_iterations = p.integer("tracker/max_iterations", t.max_iterations);
-    t.damping = p.num("tracker/damping", t.damping);
-    t.huber = p.num("tracker/huber", t.huber);
-    t.photometric = p.flag("tracker/photometric", t.photometric);
-    t.max_residual = p.num("tracker/max_residual", t.max_residual);
-    t.max_scale_change = p.num("tracker/max_scale_change", t.max_scale_change);
-    t.min_area = p.num("tracker/min_area", t.min_area);
-    t.margin = p.num("tracker/margin", t.margin);
-    t.crop_margin = p.num("tracker/crop_margin", t.crop_margin);
-    t.refresh_scale = p.num("tracker/refresh_scale", t.refresh_scale);
+    p.read("tracker/max_sample_points", t.max_sample_points);
+    p.read("tracker/pyramid_levels", t.pyramid_levels);
+    p.read("tracker/finest_level", t.finest_level);
+    p.read("tracker/max_iterations", t.max_iterations);
+    p.read("tracker/damping", t.damping);
+    p.read("tracker/huber", t.huber);
+    p.read("tracker/photometric", t.photometric);
+    p.read("tracker/max_residual", t.max_residual);
+    p.read("tracker/max_scale_change", t.max_scale_change);
+    p.read("tracker/min_area", t.min_area);
+    p.read("tracker/margin", t.margin);
+    p.read("tracker/crop_margin", t.crop_margin);
+    p.read("tracker/refresh_scale", t.refresh_scale);
     auto& e = params_.estimator;
-    e.min_baseline = p.num("estimation/min_baseline", e.min_baseline);
-    e.max_angle_error = p.num("estimation/max_angle_error", e.max_angle_error);
-    e.max_vertical_tilt = p.num("estimation/max_vertical_tilt", e.max_vertical_tilt);
-    e.max_estimates = p.integer("estimation/max_estimates", e.max_estimates);
-    const std::string plane_from = p.str("estimation/plane_from", "motion");
+    p.read("estimation/min_baseline", e.min_baseline);
+    p.read("estimation/max_angle_error", e.max_angle_error);
+    p.read("estimation/max_vertical_tilt", e.max_vertical_tilt);
+    p.read("estimation/max_estimates", e.max_estimates);
+    const std::string plane_from = p.text("estimation/plane_from", "motion");
     if (plane_from == "motion") e.plane_from = PlaneFrom::kMotion;
     else if (plane_from == "decomposition") e.plane_from = PlaneFrom::kDecomposition;
     else p.error("~estimation/plane_from must be motion or decomposition (got '" + plane_from + "')");
-    const std::string method = p.str("estimation/method", "auto");
+    const std::string method = p.text("estimation/method", "auto");
     if (method == "auto") params_.estimation = EstimationMethod::kPosterModel;
     else if (method == "homography") params_.estimation = EstimationMethod::kHomography;
     else if (method == "known_target")
@@ -61,27 +61,27 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
               "~poster_size), is checked against the size measured from the motion, and is measured when not given");
     else p.error("~estimation/method must be auto or homography (got '" + method + "')");
     auto& z = params_.size;
-    z.tolerance = p.num("size/tolerance", z.tolerance);
-    z.max_sigma = p.num("size/max_sigma", z.max_sigma);
-    z.given_sigma = p.num("size/given_sigma", z.given_sigma);
-    z.persist = p.integer("size/persist", z.persist);
-    z.view_margin = p.num("size/view_margin", z.view_margin);
-    z.structure.outlier_gate = p.num("size/outlier_gate", z.structure.outlier_gate);
-    z.structure.view_spacing = p.num("size/view_spacing", z.structure.view_spacing);
-    z.structure.max_views = p.integer("size/max_views", z.structure.max_views);
-    z.structure.min_baseline = p.num("size/min_baseline", z.structure.min_baseline);
-    z.structure.bearing_sigma_floor = p.num("size/bearing_sigma_floor", z.structure.bearing_sigma_floor);
-    z.structure.scale_sigma_floor = p.num("size/scale_sigma_floor", z.structure.scale_sigma_floor);
-    z.structure.min_view_spread = p.num("size/min_view_spread", z.structure.min_view_spread);
-    params_.frame_buffer = p.num("frame_buffer", params_.frame_buffer);
-    params_.redetect_margin = p.num("redetect_margin", params_.redetect_margin);
-    params_.blind_detection_period = p.num("blind_detection_period", params_.blind_detection_period);
-    params_.contradiction_distance = p.num("contradiction_distance", params_.contradiction_distance);
-    params_.motion_drift = p.num("estimation/motion_drift", params_.motion_drift);
-    params_.heading_drift = p.num("estimation/heading_drift", params_.heading_drift);
-    params_.turn_drift = p.num("estimation/turn_drift", params_.turn_drift);
-    odom_topic_ = p.str("odom_topic", "odom");
-    base_frame_ = p.str("base_frame", "base_link");
+    p.read("size/tolerance", z.tolerance);
+    p.read("size/max_sigma", z.max_sigma);
+    p.read("size/given_sigma", z.given_sigma);
+    p.read("size/persist", z.persist);
+    p.read("size/view_margin", z.view_margin);
+    p.read("size/outlier_gate", z.structure.outlier_gate);
+    p.read("size/view_spacing", z.structure.view_spacing);
+    p.read("size/max_views", z.structure.max_views);
+    p.read("size/min_baseline", z.structure.min_baseline);
+    p.read("size/bearing_sigma_floor", z.structure.bearing_sigma_floor);
+    p.read("size/scale_sigma_floor", z.structure.scale_sigma_floor);
+    p.read("size/min_view_spread", z.structure.min_view_spread);
+    p.read("frame_buffer", params_.frame_buffer);
+    p.read("redetect_margin", params_.redetect_margin);
+    p.read("blind_detection_period", params_.blind_detection_period);
+    p.read("contradiction_distance", params_.contradiction_distance);
+    p.read("estimation/motion_drift", params_.motion_drift);
+    p.read("estimation/heading_drift", params_.heading_drift);
+    p.read("estimation/turn_drift", params_.turn_drift);
+    odom_topic_ = p.text("odom_topic", "odom");
+    base_frame_ = p.text("base_frame", "base_link");
     max_odom_age_ = p.num("max_odom_age", 0.2);
     camera_rectified_ = p.flag("camera_rectified", false);
     if (pnh.hasParam("request_period") || pnh.hasParam("estimation/target_width"))

@@ -30,6 +30,7 @@
 #include <vs_nav_msgs/SetSensorEnabled.h>
 #include <vs_nav_msgs/SimulatorStats.h>
 
+#include "vs_nav_common/ros/param_reader.h"
 #include "vs_nav_sim/scenario.h"
 #include "vs_nav_sim/simulation.h"
 
@@ -37,96 +38,68 @@ namespace {
 
 using namespace vs_nav_sim;
 
-/// Reads private parameters with defaults and collects type errors by name.
-class Params {
- public:
-  explicit Params(ros::NodeHandle& pnh) : pnh_(pnh) {}
-  template <typename T>
-  T get(const std::string& name, T def) {
-    if (!pnh_.hasParam(name)) return def;
-    T v;
-    if (!pnh_.getParam(name, v)) {
-      errors_ << "~" << name << " has the wrong type; ";
-      return def;
-    }
-    return v;
-  }
-  double getD(const std::string& name, double def) {
-    if (!pnh_.hasParam(name)) return def;
-    double d;
-    int i;
-    if (pnh_.getParam(name, d)) return d;
-    if (pnh_.getParam(name, i)) return i;
-    errors_ << "~" << name << " must be a number; ";
-    return def;
-  }
-  std::string errors() const { return errors_.str(); }
-
- private:
-  ros::NodeHandle& pnh_;
-  std::ostringstream errors_;
-};
+using Params = vs_nav_common::ParamReader;
 
 void readIntrinsics(Params& p, const std::string& ns, PinholeIntrinsics& K) {
-  K.width = p.get<int>(ns + "/width", K.width);
-  K.height = p.get<int>(ns + "/height", K.height);
-  K.fx = p.getD(ns + "/fx", K.fx);
-  K.fy = p.getD(ns + "/fy", K.fy);
-  K.cx = p.getD(ns + "/cx", (K.width - 1) / 2.0);
-  K.cy = p.getD(ns + "/cy", (K.height - 1) / 2.0);
+  K.width = p.integer(ns + "/width", K.width);
+  K.height = p.integer(ns + "/height", K.height);
+  K.fx = p.num(ns + "/fx", K.fx);
+  K.fy = p.num(ns + "/fy", K.fy);
+  K.cx = p.num(ns + "/cx", (K.width - 1) / 2.0);
+  K.cy = p.num(ns + "/cy", (K.height - 1) / 2.0);
 }
 
 void readMount(Params& p, const std::string& ns, Mount& m) {
-  m.x = p.getD(ns + "/x", m.x);
-  m.y = p.getD(ns + "/y", m.y);
-  m.z = p.getD(ns + "/z", m.z);
-  m.yaw = p.getD(ns + "/yaw", m.yaw);
+  m.x = p.num(ns + "/x", m.x);
+  m.y = p.num(ns + "/y", m.y);
+  m.z = p.num(ns + "/z", m.z);
+  m.yaw = p.num(ns + "/yaw", m.yaw);
 }
 
 SimConfig readConfig(Params& p) {
   SimConfig c;
-  c.physics_rate = p.getD("physics_rate", c.physics_rate);
-  c.odom_rate = p.getD("odom_rate", c.odom_rate);
-  c.cmd_timeout = p.getD("cmd_timeout", c.cmd_timeout);
-  c.seed = p.get<int>("seed", -1);
-  c.near_clip = p.getD("near_clip", c.near_clip);
-  c.far_clip = p.getD("far_clip", c.far_clip);
-  c.limits.max_v = p.getD("robot/max_v", c.limits.max_v);
-  c.limits.max_w = p.getD("robot/max_w", c.limits.max_w);
-  c.limits.max_acc_v = p.getD("robot/max_acc_v", c.limits.max_acc_v);
-  c.limits.max_acc_w = p.getD("robot/max_acc_w", c.limits.max_acc_w);
-  c.odometry.linear_scale = p.getD("odometry/linear_scale", c.odometry.linear_scale);
-  c.odometry.angular_scale = p.getD("odometry/angular_scale", c.odometry.angular_scale);
-  c.odometry.heading_drift = p.getD("odometry/heading_drift", c.odometry.heading_drift);
-  c.odometry.linear_noise = p.getD("odometry/linear_noise", c.odometry.linear_noise);
-  c.odometry.angular_noise = p.getD("odometry/angular_noise", c.odometry.angular_noise);
-  c.camera.enabled = p.get<bool>("camera/enabled", c.camera.enabled);
-  c.camera.rate = p.getD("camera/rate", c.camera.rate);
-  c.camera.noise_stddev = p.getD("camera/noise_stddev", c.camera.noise_stddev);
-  c.camera.distortion = p.get<std::vector<double>>("camera/distortion", c.camera.distortion);
+  p.read("physics_rate", c.physics_rate);
+  p.read("odom_rate", c.odom_rate);
+  p.read("cmd_timeout", c.cmd_timeout);
+  c.seed = p.integer("seed", -1);
+  p.read("near_clip", c.near_clip);
+  p.read("far_clip", c.far_clip);
+  p.read("robot/max_v", c.limits.max_v);
+  p.read("robot/max_w", c.limits.max_w);
+  p.read("robot/max_acc_v", c.limits.max_acc_v);
+  p.read("robot/max_acc_w", c.limits.max_acc_w);
+  p.read("odometry/linear_scale", c.odometry.linear_scale);
+  p.read("odometry/angular_scale", c.odometry.angular_scale);
+  p.read("odometry/heading_drift", c.odometry.heading_drift);
+  p.read("odometry/linear_noise", c.odometry.linear_noise);
+  p.read("odometry/angular_noise", c.odometry.angular_noise);
+  p.read("camera/enabled", c.camera.enabled);
+  p.read("camera/rate", c.camera.rate);
+  p.read("camera/noise_stddev", c.camera.noise_stddev);
+  c.camera.distortion = p.list("camera/distortion", 0, c.camera.distortion);
   readIntrinsics(p, "camera", c.camera.K);
   readMount(p, "camera", c.camera.mount);
-  c.stereo.enabled = p.get<bool>("stereo/enabled", c.stereo.enabled);
-  c.stereo.rate = p.getD("stereo/rate", c.stereo.rate);
-  c.stereo.noise_stddev = p.getD("stereo/noise_stddev", c.stereo.noise_stddev);
-  c.stereo.baseline = p.getD("stereo/baseline", c.stereo.baseline);
-  c.stereo.mono = p.get<bool>("stereo/mono", c.stereo.mono);
-  c.stereo.right_stamp_offset = p.getD("stereo/right_stamp_offset", c.stereo.right_stamp_offset);
+  p.read("stereo/enabled", c.stereo.enabled);
+  p.read("stereo/rate", c.stereo.rate);
+  p.read("stereo/noise_stddev", c.stereo.noise_stddev);
+  p.read("stereo/baseline", c.stereo.baseline);
+  p.read("stereo/mono", c.stereo.mono);
+  p.read("stereo/right_stamp_offset", c.stereo.right_stamp_offset);
   readIntrinsics(p, "stereo", c.stereo.K);
   c.stereo.mount.y = c.stereo.baseline / 2;  // default: the pair centred on the robot's axis
   readMount(p, "stereo", c.stereo.mount);
-  c.laser.enabled = p.get<bool>("laser/enabled", c.laser.enabled);
-  c.laser.rate = p.getD("laser/rate", c.laser.rate);
+  p.read("laser/enabled", c.laser.enabled);
+  p.read("laser/rate", c.laser.rate);
   auto& L = c.laser.model;
-  L.beams = p.get<int>("laser/beams", L.beams);
-  L.angle_increment = p.getD("laser/angle_increment", L.angle_increment);
-  L.angle_min = p.getD("laser/angle_min", -0.5 * (L.beams - 1) * L.angle_increment);
-  L.range_min = p.getD("laser/range_min", L.range_min);
-  L.range_max = p.getD("laser/range_max", L.range_max);
-  L.range_noise = p.getD("laser/range_noise", L.range_noise);
-  L.outlier_rate = p.getD("laser/outlier_rate", L.outlier_rate);
+  p.read("laser/beams", L.beams);
+  p.read("laser/angle_increment", L.angle_increment);
+  L.angle_min = p.num("laser/angle_min", -0.5 * (L.beams - 1) * L.angle_increment);
+  p.read("laser/range_min", L.range_min);
+  p.read("laser/range_max", L.range_max);
+  p.read("laser/range_noise", L.range_noise);
+  p.read("laser/outlier_rate", L.outlier_rate);
   readMount(p, "laser", L.mount);
-  c.laser.upside_down = p.get<bool>("laser/upside_down", c.laser.upside_down);
+  p.read("laser/upside_down", c.laser.upside_down);
   return c;
 }
 
@@ -591,11 +564,11 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "simulator");
   ros::NodeHandle nh, pnh("~");
   Params p(pnh);
-  const std::string scenario_file = p.get<std::string>("scenario", "");
-  const std::string world_file = p.get<std::string>("world", "");
-  const double rate_factor = p.getD("rate_factor", 1.0);
-  const bool map_tf = p.get<bool>("publish_map_odom_tf", true);
-  const bool ground_truth = p.get<bool>("publish_ground_truth", true);
+  const std::string scenario_file = p.text("scenario", "");
+  const std::string world_file = p.text("world", "");
+  const double rate_factor = p.num("rate_factor", 1.0);
+  const bool map_tf = p.flag("publish_map_odom_tf", true);
+  const bool ground_truth = p.flag("publish_ground_truth", true);
   SimConfig config = readConfig(p);
   std::string errors = p.errors();
   if (world_file.empty() && scenario_file.empty())
