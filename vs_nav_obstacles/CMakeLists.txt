@@ -67,6 +67,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_obstacles_core
     test/main.cpp
     test/test_scan.cpp
+    test/test_pose2d.cpp
     test/test_laser_mounting.cpp
     test/test_chains.cpp
     test/test_bspline.cpp

@@ -3,8 +3,8 @@
   <name>vs_nav_perception</name>
   <version>0.1.0</version>
   <description>
-    Planar landmark detection (SIFT + constrained 2-point RANSAC homography), ESM template
-    tracking (ViSP), target estimation while the poster is out of view, after W. Fu's
+    Planar landmark detection (SIFT + constrained 2-point RANSAC homography, refined by ESM),
+    ESM template tracking (ours, SL(3) with the lighting's gain and bias), target estimation while the poster is out of view, after W. Fu's
     thesis; the LandmarkDetector and TargetTracker nodelets and offline tools.
   </description>
   <maintainer email="dev@vs-nav.invalid">vs_nav developers</maintainer>

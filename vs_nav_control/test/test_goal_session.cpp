@@ -168,3 +168,23 @@ TEST(GoalSession, FeedbackAt5HzWhileDrivingAnd2HzWhileWaitingNoneWhenIdle) {
   EXPECT_DOUBLE_EQ(e.distance, 5.0);
   EXPECT_DOUBLE_EQ(e.heading, 0.2);
 }
+
+TEST(GoalSession, AMissingPrerequisiteIsAwaitedThenFailsTheGoalNamingIt) {
+  // a goal accepted while the robot comes up: the camera's mounting not known yet. The goal
+  // waits (active, no end) up to max_wait from the detector's answer, then fails saying what
+  GoalSession s;
+  const auto id = s.begin(0.0);
+  s.onReferenceStatus(id, true, "", 1.0);
+  ASSERT_TRUE(s.active());
+  EXPECT_TRUE(s.awaitPrerequisite(1.5, 4.0, "the camera's mounting", "no camera_info with a frame yet"));
+  EXPECT_TRUE(s.awaitPrerequisite(4.9, 4.0, "the camera's mounting", "no camera_info with a frame yet"));
+  EXPECT_FALSE(s.cycle(4.9).ended);
+  EXPECT_FALSE(s.awaitPrerequisite(5.1, 4.0, "the camera's mounting", "no camera_info with a frame yet"));
+  const auto c = s.cycle(5.1);
+  ASSERT_TRUE(c.ended);
+  EXPECT_EQ(c.ended->outcome, GoalOutcome::kFailed);
+  EXPECT_EQ(c.ended->reason, "the camera's mounting is unknown after 4 s: no camera_info with a frame yet");
+  // nothing to await without an active goal
+  EXPECT_FALSE(s.awaitPrerequisite(6.0, 4.0, "the camera's mounting", ""));
+  EXPECT_FALSE(s.cycle(6.0).ended);
+}

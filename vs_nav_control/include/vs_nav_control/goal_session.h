@@ -65,6 +65,11 @@ class GoalSession {
   /// The goal cannot go on (a prerequisite is missing): it ends FAILED with `why`.
   void fail(const std::string& why);
 
+  /// The goal is active but the navigator cannot be made yet: `what` (e.g. "the camera's
+  /// mounting") is unknown, `why` says what is missing. True while the goal waits for it,
+  /// standing; once the goal has been active `max_wait` s it ends FAILED naming both (false).
+  bool awaitPrerequisite(double now, double max_wait, const std::string& what, const std::string& why);
+
   /// The navigator runs (is updated, its command published) only while this holds.
   bool active() const { return state_ == State::kActive; }
 

@@ -86,6 +86,15 @@ void GoalSession::onReferenceStatus(std::uint32_t id, bool accepted, const std::
   }
 }
 
+bool GoalSession::awaitPrerequisite(double now, double max_wait, const std::string& what, const std::string& why) {
+  if (state_ != State::kActive) return false;
+  if (now - active_since_ <= max_wait) return true;
+  std::ostringstream os;
+  os << what << " is unknown after " << std::lround(max_wait) << " s: " << why;
+  fail(os.str());
+  return false;
+}
+
 void GoalSession::cancel(const std::string& why) {
   if (state_ == State::kIdle) return;
   stop_owed_ = stop_owed_ || state_ == State::kActive;

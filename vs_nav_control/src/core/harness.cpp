@@ -7,6 +7,7 @@
 #include <deque>
 
 #include "vs_nav_obstacles/collision.h"
+#include "vs_nav_obstacles/pose2d.h"
 
 namespace vs_nav_control::harness {
 
@@ -69,9 +70,7 @@ bool Harness::inView(const Pose2D& robot) const {
 ObstacleObservation Harness::sense(const Pose2D& robot, double stamp) {
   // cast in the world from the laser's pose, then express the scan in the laser's frame
   LaserSpec L = p_.laser;
-  const double c = std::cos(robot.theta), s = std::sin(robot.theta);
-  const Vec2 origin(robot.x + c * p_.laser_in_base.x - s * p_.laser_in_base.y,
-                    robot.y + s * p_.laser_in_base.x + c * p_.laser_in_base.y);
+  const Vec2 origin = vs_nav_obstacles::transformPoint(robot, Vec2(p_.laser_in_base.x, p_.laser_in_base.y));
   L.angle_min = p_.laser.angle_min + robot.theta + p_.laser_in_base.theta;
   L.seed = static_cast<unsigned>(p_.laser.seed + std::lround(stamp * 1000));
   auto scan = vs_nav_obstacles::testing::scanOf(scene_, L, origin);

@@ -21,14 +21,9 @@ std::string fmt(double v, int digits = 2) {
   return os.str();
 }
 
+using vs_nav_obstacles::between;
 using vs_nav_obstacles::compose;
-/// the pose b in a's frame
-Pose2D relative(const Pose2D& a, const Pose2D& b) { return vs_nav_obstacles::between(a, b); }
-
-Vec2 transformPoint(const Pose2D& T, const Vec2& p) {
-  const double c = std::cos(T.theta), s = std::sin(T.theta);
-  return Vec2(T.x + c * p.x() - s * p.y(), T.y + s * p.x() + c * p.y());
-}
+using vs_nav_obstacles::transformPoint;
 
 bool isIdentity(const Pose2D& d) { return d.x == 0.0 && d.y == 0.0 && d.theta == 0.0; }
 
@@ -283,7 +278,7 @@ Command Navigator::goalCommand(const Pose2D& delta, PositioningController* pc, d
 
 Command Navigator::approachCommand(const Pose2D& q) const {
   if (!anchor_ || !servo_) return Command{};
-  const VisualState s = visualStateFrom(anchor_->target, relative(anchor_->robot, q));
+  const VisualState s = visualStateFrom(anchor_->target, between(anchor_->robot, q));
   if (s.x.empty()) {
     // behind the camera there: turning towards where it is believed to be
     if (!target_point_) return Command{};
@@ -319,7 +314,7 @@ bool Navigator::positioningClear(const Pose2D& robot, const Pose2D& goal_pose) c
       {near}, robot,
       [&](const Pose2D& q, double, double& v, double& w) {
         bool done = false;
-        const Command c = pc.compute(compose(goal_pose, relative(robot, q)), done);
+        const Command c = pc.compute(compose(goal_pose, between(robot, q)), done);
         v = c.v;
         w = c.w;
       },
@@ -458,7 +453,7 @@ NavigatorOutput Navigator::update(double now) {
   // from there (a turn during the image's latency is not a heading error), and odometry
   // carries it to now — and on while the poster cannot be projected
   if (seen) goal_odom_ = compose(seen_from, vs_nav_obstacles::inverse(*seen));
-  if (goal_odom_ && (seen || positioning_active_)) goal_pose_ = relative(*goal_odom_, robot);
+  if (goal_odom_ && (seen || positioning_active_)) goal_pose_ = between(*goal_odom_, robot);
   out.goal_pose = goal_pose_;
   if (target_point_) out.target_point = target_point_->head<2>();
 
@@ -563,7 +558,7 @@ NavigatorOutput Navigator::update(double now) {
             }
             auto pc = std::make_shared<PositioningController>(positioning_);
             predictor = [this, robot, pc](const Pose2D& q, double) {
-              return goalCommand(relative(robot, q), pc.get(), nullptr);
+              return goalCommand(between(robot, q), pc.get(), nullptr);
             };
           } else {
             // no target to servo on: the virtual straight line of §3.5.5.3

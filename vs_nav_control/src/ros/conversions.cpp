@@ -4,6 +4,8 @@
 
 #include <tf2/utils.h>
 
+#include "vs_nav_obstacles/pose2d.h"
+
 namespace vs_nav_control {
 
 OdometrySample fromMsg(const nav_msgs::Odometry& m) {
@@ -186,11 +188,8 @@ visualization_msgs::MarkerArray toMarkers(const NavigatorOutput& o, const ros::T
   }
   if (o.goal_pose) {
     // the goal in odom: robot ⊕ goal_pose⁻¹
-    const auto& g = *o.goal_pose;
-    const double c = std::cos(g.theta), s = std::sin(g.theta);
-    const double ix = -(c * g.x + s * g.y), iy = -(-s * g.x + c * g.y), ith = -g.theta;
-    const double cr = std::cos(o.robot.theta), sr = std::sin(o.robot.theta);
-    const double gx = o.robot.x + cr * ix - sr * iy, gy = o.robot.y + sr * ix + cr * iy, gth = o.robot.theta + ith;
+    const Pose2D g = vs_nav_obstacles::compose(o.robot, vs_nav_obstacles::inverse(*o.goal_pose));
+    const double gx = g.x, gy = g.y, gth = g.theta;
     auto arrow = marker(stamp, st.frame, "goal", Marker::ARROW, 0.1, 0.9, 0.1, 0.05);
     arrow.scale.x = 0.4;
     arrow.scale.y = arrow.scale.z = 0.06;

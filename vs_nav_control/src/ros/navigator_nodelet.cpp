@@ -299,10 +299,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
       return;
     }
     const std::string why = mount_problem_.empty() ? "no camera_info with a frame yet" : mount_problem_;
-    if (now - goal_started_ > params_.max_missing_time)
-      session_.fail("the camera's mounting is unknown after " + std::to_string(int(params_.max_missing_time)) +
-                    " s: " + why);
-    else
+    if (session_.awaitPrerequisite(now, params_.max_missing_time, "the camera's mounting", why))
       NODELET_WARN_THROTTLE(5.0, "Navigator: a goal, waiting for the camera's mounting: %s", why.c_str());
   }
 

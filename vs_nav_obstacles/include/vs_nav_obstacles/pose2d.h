@@ -22,6 +22,12 @@ inline Pose2D inverse(const Pose2D& a) {
 /// a⁻¹ ∘ b: the pose b in a's frame.
 inline Pose2D between(const Pose2D& a, const Pose2D& b) { return compose(inverse(a), b); }
 
+/// T p: the point p, given in T's frame, in T's parent frame.
+inline Vec2 transformPoint(const Pose2D& T, const Vec2& p) {
+  const double c = std::cos(T.theta), s = std::sin(T.theta);
+  return Vec2(T.x + c * p.x() - s * p.y(), T.y + s * p.x() + c * p.y());
+}
+
 /// The pose a fraction s in [0, 1] of the way from a to b (positions linearly, the heading on the short way).
 inline Pose2D interpolate(const Pose2D& a, const Pose2D& b, double s) {
   return Pose2D{a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), wrapAngle(a.theta + s * wrapAngle(b.theta - a.theta))};
