@@ -17,7 +17,7 @@ find_package(mrpt-obs REQUIRED)  # rawlog_to_scans only: real scans from Debian'
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES vs_nav_obstacles_core
-  CATKIN_DEPENDS roscpp nodelet sensor_msgs nav_msgs geometry_msgs visualization_msgs vs_nav_msgs
+  CATKIN_DEPENDS roscpp nodelet sensor_msgs nav_msgs geometry_msgs visualization_msgs vs_nav_msgs vs_nav_common
 )
 
 # ---- ROS-free core -------------------------------------------------------------------
@@ -31,7 +31,7 @@ set(CORE_SOURCES
   src/core/pipeline.cpp
   src/core/laser_odometry.cpp)
 add_library(vs_nav_obstacles_core ${CORE_SOURCES})
-target_include_directories(vs_nav_obstacles_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+target_include_directories(vs_nav_obstacles_core PUBLIC include ${vs_nav_common_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # ---- nodelet and offline tool ----------------------------------------------------------
 add_library(vs_nav_obstacles_nodelets src/ros/laser_obstacles_nodelet.cpp src/ros/laser_odometry_nodelet.cpp src/ros/conversions.cpp)

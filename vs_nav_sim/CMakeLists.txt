@@ -22,7 +22,7 @@ find_package(mrpt-img REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES vs_nav_sim_core
-  CATKIN_DEPENDS roscpp sensor_msgs nav_msgs geometry_msgs vs_nav_msgs
+  CATKIN_DEPENDS roscpp sensor_msgs nav_msgs geometry_msgs vs_nav_msgs vs_nav_common
 )
 
 # ---- ROS-free core -------------------------------------------------------------------
@@ -38,7 +38,7 @@ add_library(vs_nav_sim_core
   src/core/renderer.cpp
   src/core/simulation.cpp
 )
-target_include_directories(vs_nav_sim_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS})
+target_include_directories(vs_nav_sim_core PUBLIC include ${vs_nav_common_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS})
 target_link_libraries(vs_nav_sim_core PUBLIC
   ${OpenCV_LIBS} yaml-cpp ${BULLET_LIBRARIES} mrpt::opengl mrpt::poses mrpt::img)
 

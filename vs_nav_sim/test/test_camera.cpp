@@ -150,7 +150,7 @@ obstacles: [{type: box, center: [0.0, 0.0], size: [0.6, 0.4, 0.8], yaw_deg: 25, 
       }
   for (int k = 0; k < 8; ++k) {
     const double d = D(rng), a = A(rng);
-    const Pose2D robot{d * std::cos(a), d * std::sin(a), normalizeAngle(a + M_PI + Y(rng))};
+    const Pose2D robot{d * std::cos(a), d * std::sin(a), wrapAngle(a + M_PI + Y(rng))};
     const auto T = opticalInWorld(robot, Mount{0, 0, 0.9, 0});
     const cv::Mat im = r.render(K, T);
     std::vector<cv::Point2f> proj;

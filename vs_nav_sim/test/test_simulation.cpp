@@ -130,7 +130,7 @@ TEST(Simulation, CommandMovesTheRobotAsCommanded) {
   drive(sim, rec, {{1.0, 0.0, 0.0}});
   const double th0 = sim.truePose().theta;
   drive(sim, rec, {{2.0, 0.0, 0.5}});
-  EXPECT_NEAR(normalizeAngle(sim.truePose().theta - th0), 0.5 * (2.0 - 0.5 / 3.0 / 2 - 0.005), 0.01);
+  EXPECT_NEAR(wrapAngle(sim.truePose().theta - th0), 0.5 * (2.0 - 0.5 / 3.0 / 2 - 0.005), 0.01);
 }
 
 TEST(Simulation, StopsWhenCommandsStop) {

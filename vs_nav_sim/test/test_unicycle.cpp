@@ -15,7 +15,7 @@ TEST(Unicycle, RotationInPlace) {
   const Pose2D p = integrateUnicycle({1, 2, 0.3}, 0.0, -0.7, 2.0);
   EXPECT_NEAR(p.x, 1, 1e-15);
   EXPECT_NEAR(p.y, 2, 1e-15);
-  EXPECT_NEAR(p.theta, normalizeAngle(0.3 - 1.4), 1e-12);
+  EXPECT_NEAR(p.theta, wrapAngle(0.3 - 1.4), 1e-12);
 }
 
 TEST(Unicycle, ArcMatchesClosedForm) {
@@ -28,7 +28,7 @@ TEST(Unicycle, ArcMatchesClosedForm) {
     const double th = th0 + w * t;
     EXPECT_NEAR(p.x, cx + R * std::sin(th), 1e-12) << t;
     EXPECT_NEAR(p.y, cy - R * std::cos(th), 1e-12) << t;
-    EXPECT_NEAR(p.theta, normalizeAngle(th), 1e-12) << t;
+    EXPECT_NEAR(p.theta, wrapAngle(th), 1e-12) << t;
   }
 }
 
@@ -38,7 +38,7 @@ TEST(Unicycle, StepsComposeExactly) {
   const Pose2D b = integrateUnicycle({0.2, -0.1, -2.0}, 0.3, -0.45, 5.0);
   EXPECT_NEAR(a.x, b.x, 1e-10);
   EXPECT_NEAR(a.y, b.y, 1e-10);
-  EXPECT_NEAR(normalizeAngle(a.theta - b.theta), 0.0, 1e-10);
+  EXPECT_NEAR(wrapAngle(a.theta - b.theta), 0.0, 1e-10);
 }
 
 TEST(Unicycle, TinyTurnRateIsStable) {

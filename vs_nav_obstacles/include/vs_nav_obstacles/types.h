@@ -6,20 +6,16 @@
 
 #include <Eigen/Core>
 
+#include "vs_nav_common/pose2d.h"
+
 namespace vs_nav_obstacles {
 
 using Vec2 = Eigen::Vector2d;
 using Points = std::vector<Vec2, Eigen::aligned_allocator<Vec2>>;
 
 /// Planar pose (m, m, rad), REP 103.
-struct Pose2D {
-  double x = 0.0, y = 0.0, theta = 0.0;
-};
-
-inline double wrapAngle(double a) {
-  a = std::remainder(a, 2.0 * M_PI);
-  return a <= -M_PI ? a + 2.0 * M_PI : a;
-}
+using vs_nav_common::Pose2D;     // (vs_nav_common/pose2d.h: written once for every core)
+using vs_nav_common::wrapAngle;
 
 /// An axis-aligned box; empty (lo > hi) until a point is added.
 struct Box {

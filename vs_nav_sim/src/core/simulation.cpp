@@ -149,7 +149,7 @@ bool Simulation::setPose(const Pose2D& p, std::string* why) {
     return false;
   }
   // poses in between steps: re-anchor the integration at now
-  pose_ = Pose2D{p.x, p.y, normalizeAngle(p.theta)};
+  pose_ = Pose2D{p.x, p.y, wrapAngle(p.theta)};
   step_time_ = now_;
   twist_ = Twist2D{};
   cmd_ = Twist2D{};

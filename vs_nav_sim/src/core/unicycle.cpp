@@ -13,7 +13,7 @@ Pose2D integrateUnicycle(const Pose2D& p, double v, double w, double dt) {
   const double sinc = std::abs(half) < 1e-6 ? 1.0 - half * half / 6.0 : std::sin(half) / half;
   const double chord = v * dt * sinc;
   const double mid = p.theta + half;
-  return {p.x + chord * std::cos(mid), p.y + chord * std::sin(mid), normalizeAngle(p.theta + w * dt)};
+  return {p.x + chord * std::cos(mid), p.y + chord * std::sin(mid), wrapAngle(p.theta + w * dt)};
 }
 
 std::string validate(const VelocityLimits& l) {

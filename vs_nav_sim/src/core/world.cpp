@@ -119,7 +119,7 @@ Surface surface(const Ctx& c, const YAML::Node& n, const std::string& field, Col
 
 Pose2D pose(const Ctx& c, const YAML::Node& n, const std::string& field) {
   const auto v = vec(c, n, field, 3);
-  return {v[0], v[1], normalizeAngle(deg2rad(v[2]))};
+  return {v[0], v[1], wrapAngle(deg2rad(v[2]))};
 }
 
 }  // namespace
@@ -179,7 +179,7 @@ World parseWorld(const std::string& yaml_text, const std::string& origin, const 
       p.image_bgr = readImage(c, p.image, join(f, "image"));
       const auto ctr = vec(c, n["center"], join(f, "center"), 3);
       p.center = {ctr[0], ctr[1], ctr[2]};
-      p.yaw = normalizeAngle(deg2rad(required(c, n, "yaw_deg", f)));
+      p.yaw = wrapAngle(deg2rad(required(c, n, "yaw_deg", f)));
       p.width = positive(c, required(c, n, "width", f), join(f, "width"));
       p.height = positive(c, required(c, n, "height", f), join(f, "height"));
       if (p.center.z() - p.height / 2 < 0.0) c.fail(join(f, "center"), "poster reaches below the floor");
@@ -203,7 +203,7 @@ World parseWorld(const std::string& yaml_text, const std::string& origin, const 
         const auto s = vec(c, n["size"], join(f, "size"), 3);
         for (std::size_t k = 0; k < 3; ++k) positive(c, s[k], idx(join(f, "size"), k));
         o.size = {s[0], s[1], s[2]};
-        o.yaw = normalizeAngle(deg2rad(optional(c, n, "yaw_deg", f, 0.0)));
+        o.yaw = wrapAngle(deg2rad(optional(c, n, "yaw_deg", f, 0.0)));
       } else if (type == "cylinder") {
         checkKeys(c, n, f, {"type", "center", "radius", "height", "color"});
         o.type = ObstacleType::Cylinder;
