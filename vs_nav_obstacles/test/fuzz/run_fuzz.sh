@@ -10,7 +10,8 @@ log="$out/fuzz.log"
 bin="$out/fuzz_pipeline"
 status=0; message=""
 sources=("$src"/src/core/*.cpp "$src"/test/fuzz/fuzz_pipeline.cpp)
-newest=$(ls -t "${sources[@]}" "$src"/include/vs_nav_obstacles/*.h 2>/dev/null | head -n1)
+common="$src/../vs_nav_common/include"  # vs_nav_common/pose2d.h
+newest=$(ls -t "${sources[@]}" "$src"/include/vs_nav_obstacles/*.h "$common"/vs_nav_common/*.h 2>/dev/null | head -n1)
 if [ ! -x "$bin" ] || [ "$newest" -nt "$bin" ]; then
   # one object per source, two compiles at a time (the machine's two cores), then the link
   flags=(-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
@@ -19,7 +20,7 @@ if [ ! -x "$bin" ] || [ "$newest" -nt "$bin" ]; then
   : >"$log"
   if ! printf '%s\n' "${sources[@]}" | xargs -P 2 -I{} sh -c \
          'clang++ "$@" -c "{}" -o "'"$out"'/obj/$(basename "{}" .cpp).o"' _ "${flags[@]}" \
-         -I"$src/include" -I/usr/include/eigen3 >>"$log" 2>&1 ||
+         -I"$src/include" -I"$common" -I/usr/include/eigen3 >>"$log" 2>&1 ||
      ! clang++ "${flags[@]}" "$out"/obj/*.o -o "$bin" >>"$log" 2>&1; then
     status=1; message="the fuzz target did not build (see $log)"
   fi
