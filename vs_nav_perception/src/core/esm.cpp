@@ -25,20 +25,34 @@ namespace {
 
 constexpr double kMinTexture = 0.5;  // grey levels per pixel, the template's mean gradient
 
-/// Inside the convex quadrilateral q (either orientation), at least `margin` from its edges.
-bool insideQuad(const Quad& q, double x, double y, double margin) {
-  double orient = 0;
-  for (int k = 0; k < 4; ++k) orient += q[k].x() * q[(k + 1) % 4].y() - q[(k + 1) % 4].x() * q[k].y();
-  const double s = orient >= 0 ? 1.0 : -1.0;
-  for (int k = 0; k < 4; ++k) {
-    const Vec2 e = q[(k + 1) % 4] - q[k];
-    const double len = e.norm();
-    if (len <= 0) return false;
-    const double cross = s * (e.x() * (y - q[k].y()) - e.y() * (x - q[k].x())) / len;
-    if (cross < margin) return false;
+/// The inside of a convex quadrilateral (either orientation), at least `margin` from its
+/// edges; the edges are taken once, the test runs for every pixel of a template.
+class QuadInterior {
+ public:
+  explicit QuadInterior(const Quad& q) : q_(q) {
+    double orient = 0;
+    for (int k = 0; k < 4; ++k) orient += q[k].x() * q[(k + 1) % 4].y() - q[(k + 1) % 4].x() * q[k].y();
+    s_ = orient >= 0 ? 1.0 : -1.0;
+    for (int k = 0; k < 4; ++k) {
+      e_[k] = q[(k + 1) % 4] - q[k];
+      len_[k] = e_[k].norm();
+    }
   }
-  return true;
-}
+  bool contains(double x, double y, double margin) const {
+    for (int k = 0; k < 4; ++k) {
+      if (len_[k] <= 0) return false;
+      const double cross = s_ * (e_[k].x() * (y - q_[k].y()) - e_[k].y() * (x - q_[k].x())) / len_[k];
+      if (cross < margin) return false;
+    }
+    return true;
+  }
+
+ private:
+  Quad q_;
+  Vec2 e_[4];
+  double len_[4];
+  double s_ = 1.0;
+};
 
 /// Bilinear read of three float images at (x, y), 0 <= x < cols - 1, 0 <= y < rows - 1.
 inline void bilinear3(const cv::Mat& I, const cv::Mat& Ix, const cv::Mat& Iy, double x, double y, double* v,
@@ -100,6 +114,7 @@ bool EsmTemplate::build(const cv::Mat& image, const Quad& region, int max_sample
     if (std::sqrt(area) / scale < 8 || level.cols < 4 || level.rows < 4) break;
     Quad q;
     for (const auto& c : region) q.emplace_back((c.x() - ox) / scale, (c.y() - oy) / scale);
+    const QuadInterior inside(q);
     const int step = std::max(1, int(std::ceil(std::sqrt(area / (scale * scale) / max_samples))));
     // in each step x step cell, the pixel with the strongest gradient: the most information
     // per sample, spread over the whole poster
@@ -115,7 +130,7 @@ bool EsmTemplate::build(const cv::Mat& image, const Quad& region, int max_sample
           for (int j = cj; j < std::min(cj + step, level.cols - 1); ++j) {
             const double gx = 0.5 * (r[j + 1] - r[j - 1]), gy = 0.5 * (down[j] - up[j]);
             const double g2 = gx * gx + gy * gy;
-            if (g2 <= best || !insideQuad(q, j, i, 0.5)) continue;
+            if (g2 <= best || !inside.contains(j, i, 0.5)) continue;
             best = g2;
             const double x = ox + scale * j, y = oy + scale * i;
             smp.xn = float((x - cx) / s);

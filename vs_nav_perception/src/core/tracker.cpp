@@ -74,11 +74,11 @@ bool PlanarTracker::init(const cv::Mat& image, const Quad& reference_region, con
   reference_region_ = reference_region;
   G_ = G;
   last_area_ = area;
-  std::string why;
   if (anchor(area)) return initialised_ = true;
   G_init_ = G;
   H_ = Mat3::Identity();
   template_area_ = area;
+  std::string why;
   if (!take(image, q, &why)) return fail("the template cannot be taken: " + why);
   return initialised_ = true;
 }
