@@ -9,6 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS roscpp diagnostic_updater diagnostic_msgs)
+find_package(Eigen3 REQUIRED)  # the header-only primitives (pose2d.h, pinhole.h, ...)
 catkin_python_setup()
 
 catkin_package(
@@ -31,7 +32,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_param_reader test/param_reader.test test/test_param_reader.cpp)
   target_include_directories(test_param_reader PRIVATE include ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_param_reader ${catkin_LIBRARIES})
-  catkin_add_gtest(test_common_core test/test_input_stats.cpp)
+  catkin_add_gtest(test_common_core test/test_input_stats.cpp test/test_pose2d.cpp test/test_unicycle.cpp
+    test/test_stamped_buffer.cpp)
+  target_include_directories(test_common_core PRIVATE ${EIGEN3_INCLUDE_DIRS})
   target_link_libraries(test_common_core vs_nav_common_core gtest_main)
   catkin_run_tests_target("rosunit" "reference" "rosunit-reference.xml"
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_reference.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-reference.xml"
@@ -39,5 +42,9 @@ if(CATKIN_ENABLE_TESTING)
   # every offline tool and benchmark of the workspace (built before the tests run)
   catkin_run_tests_target("rosunit" "cli" "rosunit-cli.xml"
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_cli.py ${CATKIN_DEVEL_PREFIX}/lib --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-cli.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  # the libraries a robot loads link nothing of the simulator (MRPT, Bullet, EGL, ViSP)
+  catkin_run_tests_target("rosunit" "robot_libraries" "rosunit-robot_libraries.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_robot_libraries.py ${CATKIN_DEVEL_PREFIX}/lib --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-robot_libraries.xml"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endif()

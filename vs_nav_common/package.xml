@@ -11,6 +11,7 @@
   <depend>diagnostic_updater</depend>
   <depend>diagnostic_msgs</depend>
   <depend>boost</depend>  <!-- program_options: cli.h -->
+  <depend>eigen</depend>  <!-- pose2d.h, pinhole.h -->
   <exec_depend>rospy</exec_depend>
   <exec_depend>actionlib</exec_depend>
   <exec_depend>cv_bridge</exec_depend>

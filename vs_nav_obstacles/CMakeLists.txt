@@ -9,10 +9,11 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp nodelet pluginlib sensor_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros rosbag vs_nav_msgs vs_nav_common vs_nav_sim)
+  roscpp nodelet pluginlib sensor_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros rosbag vs_nav_msgs vs_nav_common)
 find_package(Eigen3 REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)  # the tools' command line (vs_nav_common/cli.h)
-find_package(mrpt-obs REQUIRED)  # rawlog_to_scans only: real scans from Debian's mrpt-common
+# rawlog_to_scans only (real scans from Debian's mrpt-common's rawlogs): optional
+find_package(mrpt-obs QUIET)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -44,16 +45,17 @@ target_include_directories(obstacles_offline PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(obstacles_offline vs_nav_obstacles_core ${catkin_LIBRARIES} Boost::program_options)
 add_dependencies(obstacles_offline ${catkin_EXPORTED_TARGETS})
 
-add_executable(rawlog_to_scans tools/rawlog_to_scans.cpp)
-target_include_directories(rawlog_to_scans PRIVATE ${vs_nav_common_INCLUDE_DIRS})
-target_link_libraries(rawlog_to_scans mrpt::obs Boost::program_options)
+set(INSTALLED_TOOLS obstacles_offline)
+if(mrpt-obs_FOUND)
+  add_executable(rawlog_to_scans tools/rawlog_to_scans.cpp)
+  target_include_directories(rawlog_to_scans PRIVATE ${vs_nav_common_INCLUDE_DIRS})
+  target_link_libraries(rawlog_to_scans mrpt::obs Boost::program_options)
+  list(APPEND INSTALLED_TOOLS rawlog_to_scans)
+else()
+  message(STATUS "vs_nav_obstacles: no mrpt-obs, rawlog_to_scans is not built")
+endif()
 
-# ---- benchmark (realistic scans from the simulator's core) ----------------------------
-add_executable(bench_obstacles bench/bench_obstacles.cpp)
-target_include_directories(bench_obstacles PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(bench_obstacles vs_nav_obstacles_core ${catkin_LIBRARIES} Boost::program_options)
-
-install(TARGETS vs_nav_obstacles_core vs_nav_obstacles_nodelets obstacles_offline rawlog_to_scans
+install(TARGETS vs_nav_obstacles_core vs_nav_obstacles_nodelets ${INSTALLED_TOOLS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -62,12 +64,18 @@ install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---- tests -----------------------------------------------------------------------------
+# ---- benchmark and tests: realistic scans cast by the simulator's core (a test_depend: a
+# robot install builds neither and has no simulator) -------------------------------------
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  find_package(vs_nav_sim REQUIRED)
+  add_executable(bench_obstacles bench/bench_obstacles.cpp)
+  target_include_directories(bench_obstacles PRIVATE ${catkin_INCLUDE_DIRS} ${vs_nav_sim_INCLUDE_DIRS})
+  target_link_libraries(bench_obstacles vs_nav_obstacles_core ${vs_nav_sim_LIBRARIES} Boost::program_options)
+
   catkin_add_gtest(test_obstacles_core
     test/main.cpp
     test/test_scan.cpp
-    test/test_pose2d.cpp
     test/test_laser_mounting.cpp
     test/test_chains.cpp
     test/test_bspline.cpp
@@ -78,7 +86,10 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(test_obstacles_ros test/main.cpp test/test_conversions.cpp test/test_offline.cpp src/ros/conversions.cpp)
   target_compile_definitions(test_obstacles_ros PRIVATE VS_NAV_OBSTACLES_BIN="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}")
-  add_dependencies(test_obstacles_ros obstacles_offline rawlog_to_scans)
+  add_dependencies(test_obstacles_ros obstacles_offline)
+  if(TARGET rawlog_to_scans)
+    add_dependencies(test_obstacles_ros rawlog_to_scans)
+  endif()
   target_include_directories(test_obstacles_ros PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_obstacles_ros vs_nav_obstacles_core ${catkin_LIBRARIES})
   add_dependencies(test_obstacles_ros ${catkin_EXPORTED_TARGETS})

@@ -24,10 +24,13 @@
   <depend>rosbag</depend>
   <depend>vs_nav_msgs</depend>
   <depend>vs_nav_common</depend>
-  <!-- benchmark and tests cast realistic scans with the simulator's core -->
-  <build_depend>vs_nav_sim</build_depend>
+  <depend>eigen</depend>
+  <depend>boost</depend>
+  <!-- benchmark and tests cast realistic scans with the simulator's core; the rawlog tool
+       and the tests read real SICK scans with MRPT (optional: without it the tool is not built) -->
+  <test_depend>vs_nav_sim</test_depend>
+  <test_depend>mrpt2</test_depend>
   <test_depend>rostest</test_depend>
-  <exec_depend>vs_nav_sim</exec_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

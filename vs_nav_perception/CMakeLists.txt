@@ -10,11 +10,11 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib std_msgs sensor_msgs nav_msgs geometry_msgs visualization_msgs tf2 tf2_ros tf2_eigen
-  tf2_msgs cv_bridge image_transport rosbag message_filters vs_nav_msgs vs_nav_common vs_nav_sim vs_nav_obstacles)
+  tf2_msgs cv_bridge image_transport rosbag message_filters vs_nav_msgs vs_nav_common)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d video)
-find_package(VISP REQUIRED COMPONENTS visp_core visp_tt)
 find_package(Ceres REQUIRED)
+find_package(yaml-cpp REQUIRED)  # stereo_odometry_offline's --config
 find_package(Boost REQUIRED COMPONENTS program_options)  # the tools' command line (vs_nav_common/cli.h)
 
 catkin_package(
@@ -36,14 +36,27 @@ add_library(vs_nav_perception_core
   src/core/estimation.cpp
   src/core/poster_structure.cpp
   src/core/poster_size.cpp
+  src/core/odometry_history.cpp
   src/core/target.cpp)
-target_include_directories(vs_nav_perception_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+target_include_directories(vs_nav_perception_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${vs_nav_common_INCLUDE_DIRS})
 target_link_libraries(vs_nav_perception_core PUBLIC ${OpenCV_LIBS})
 
 # stereo visual odometry: its own core library (OpenCV, Eigen; Ceres for the windowed refinement)
-add_library(vs_nav_stereo_odometry_core src/core/stereo_odometry.cpp src/core/stereo_window.cpp)
+add_library(vs_nav_stereo_odometry_core
+  src/core/stereo_camera.cpp
+  src/core/stereo_odometry_params.cpp
+  src/core/motion_fit.cpp
+  src/core/stereo_window.cpp
+  src/core/stereo_features.cpp
+  src/core/stereo_odometry.cpp
+  src/core/pose_history.cpp
+  src/core/wheel_calibration.cpp
+  src/core/stereo_trajectory.cpp
+  src/core/stereo_pipeline.cpp
+  src/core/stereo_config.cpp)
 target_include_directories(vs_nav_stereo_odometry_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
-target_link_libraries(vs_nav_stereo_odometry_core PUBLIC ${OpenCV_LIBS} PRIVATE Ceres::ceres)
+target_include_directories(vs_nav_stereo_odometry_core PUBLIC ${vs_nav_common_INCLUDE_DIRS})
+target_link_libraries(vs_nav_stereo_odometry_core PUBLIC ${OpenCV_LIBS} PRIVATE Ceres::ceres yaml-cpp)
 
 # ---- nodelets and tools ----------------------------------------------------------------
 add_library(vs_nav_perception_nodelets
@@ -78,22 +91,6 @@ add_executable(track_sequence tools/track_sequence.cpp)
 target_include_directories(track_sequence PRIVATE ${vs_nav_common_INCLUDE_DIRS})
 target_link_libraries(track_sequence vs_nav_perception_core Boost::program_options)
 
-# ---- benchmark -------------------------------------------------------------------------
-add_executable(bench_perception bench/bench_perception.cpp test/views.cpp test/wall_views.cpp)
-target_compile_definitions(bench_perception PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
-target_include_directories(bench_perception PRIVATE ${catkin_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
-target_link_libraries(bench_perception vs_nav_perception_core ${catkin_LIBRARIES} ${VISP_LIBRARIES} Boost::program_options)  # ViSP: its plain ESM beside ours
-
-add_executable(bench_features bench/bench_features.cpp)
-target_compile_definitions(bench_features PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
-target_include_directories(bench_features PRIVATE ${vs_nav_common_INCLUDE_DIRS})
-target_link_libraries(bench_features vs_nav_perception_core Boost::program_options)
-
-add_executable(bench_vo bench/bench_vo.cpp)
-target_compile_definitions(bench_vo PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
-target_include_directories(bench_vo PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(bench_vo vs_nav_stereo_odometry_core ${catkin_LIBRARIES} Boost::program_options)
-
 install(TARGETS vs_nav_perception_core vs_nav_perception_nodelets vs_nav_image_codec vs_nav_image_transport_plugins detect_landmark track_sequence
   vs_nav_stereo_odometry_core vs_nav_stereo_odometry_nodelet stereo_odometry_offline
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -104,9 +101,30 @@ install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS scripts/capture_reference DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-# ---- tests -----------------------------------------------------------------------------
+# ---- benchmarks and tests: views and runs rendered by the simulator's core (test_depends: a
+# robot install builds neither, and has no simulator, MRPT, Bullet or ViSP) ----------------
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  find_package(vs_nav_sim REQUIRED)
+  find_package(vs_nav_obstacles REQUIRED)
+  find_package(VISP REQUIRED COMPONENTS visp_core visp_tt)  # bench_perception: ViSP's plain ESM beside ours
+  add_executable(bench_perception bench/bench_perception.cpp test/views.cpp test/wall_views.cpp)
+  target_compile_definitions(bench_perception PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
+  target_include_directories(bench_perception PRIVATE ${catkin_INCLUDE_DIRS} ${vs_nav_sim_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
+  target_link_libraries(bench_perception vs_nav_perception_core ${vs_nav_sim_LIBRARIES} ${catkin_LIBRARIES} ${VISP_LIBRARIES}
+    Boost::program_options)
+
+  add_executable(bench_features bench/bench_features.cpp)
+  target_compile_definitions(bench_features PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
+  target_include_directories(bench_features PRIVATE ${vs_nav_common_INCLUDE_DIRS})
+  target_link_libraries(bench_features vs_nav_perception_core Boost::program_options)
+
+  add_executable(bench_vo bench/bench_vo.cpp)
+  target_compile_definitions(bench_vo PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
+  target_include_directories(bench_vo PRIVATE ${catkin_INCLUDE_DIRS} ${vs_nav_sim_INCLUDE_DIRS} ${vs_nav_obstacles_INCLUDE_DIRS})
+  target_link_libraries(bench_vo vs_nav_stereo_odometry_core ${vs_nav_sim_LIBRARIES} ${vs_nav_obstacles_LIBRARIES} ${catkin_LIBRARIES}
+    Boost::program_options)  # the laser odometry: the bridge over untrusted pairs
+
   catkin_add_gtest(test_perception_core
     test/main.cpp
     test/views.cpp
@@ -117,6 +135,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_esm.cpp
     test/test_tracker.cpp
     test/test_estimation.cpp
+    test/test_odometry_history.cpp
     test/test_target.cpp
     test/test_poster_size.cpp
     test/test_rectifier.cpp
@@ -125,15 +144,17 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_perception_core PRIVATE
     VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds"
     VS_NAV_PERCEPTION_BIN="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}")
-  target_include_directories(test_perception_core PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_perception_core vs_nav_perception_core vs_nav_image_codec ${catkin_LIBRARIES})
+  target_include_directories(test_perception_core PRIVATE ${catkin_INCLUDE_DIRS} ${vs_nav_sim_INCLUDE_DIRS})
+  target_link_libraries(test_perception_core vs_nav_perception_core vs_nav_image_codec ${vs_nav_sim_LIBRARIES} ${catkin_LIBRARIES})
   add_dependencies(test_perception_core detect_landmark track_sequence)
 
-  catkin_add_gtest(test_stereo_odometry test/main.cpp test/test_stereo_odometry.cpp
+  catkin_add_gtest(test_stereo_odometry test/main.cpp test/test_stereo_geometry.cpp test/test_stereo_matching.cpp
+    test/test_stereo_odometry.cpp test/test_stereo_trajectory.cpp test/test_stereo_pipeline.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
-  target_compile_definitions(test_stereo_odometry PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
-  target_include_directories(test_stereo_odometry PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_stereo_odometry vs_nav_stereo_odometry_core ${catkin_LIBRARIES})
+  target_compile_definitions(test_stereo_odometry PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds"
+    VS_NAV_PERCEPTION_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  target_include_directories(test_stereo_odometry PRIVATE ${catkin_INCLUDE_DIRS} ${vs_nav_sim_INCLUDE_DIRS})
+  target_link_libraries(test_stereo_odometry vs_nav_stereo_odometry_core ${vs_nav_sim_LIBRARIES} ${catkin_LIBRARIES})
 
   add_rostest(test/perception_sim.test)
   add_rostest(test/detector_inputs.test)

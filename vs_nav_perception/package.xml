@@ -29,12 +29,15 @@
   <depend>message_filters</depend>
   <depend>rosbag</depend>
   <depend>tf2_msgs</depend>
+  <depend>eigen</depend>
+  <depend>opencv</depend>
   <depend>libceres-dev</depend>
-  <!-- tests and benchmarks render views and sequences with the simulator's core -->
-  <build_depend>vs_nav_sim</build_depend>
-  <!-- bench_vo: the laser odometry as the bridge over untrusted pairs -->
-  <build_depend>vs_nav_obstacles</build_depend>
-  <exec_depend>vs_nav_sim</exec_depend>
+  <depend>boost</depend>
+  <!-- tests and benchmarks render views and sequences with the simulator's core; bench_vo
+       bridges with the laser odometry; bench_perception compares with ViSP's ESM -->
+  <test_depend>vs_nav_sim</test_depend>
+  <test_depend>vs_nav_obstacles</test_depend>
+  <test_depend>visp</test_depend>
   <test_depend>rostest</test_depend>
 
   <export>

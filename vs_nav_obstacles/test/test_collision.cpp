@@ -6,13 +6,6 @@
 
 using namespace vs_nav_obstacles;
 
-TEST(Collision, UnicycleStepIsTheExactArc) {
-  const Pose2D p = unicycleStep({0, 0, 0}, 1.0, 1.0, M_PI / 2);
-  EXPECT_NEAR(p.x, 1.0, 1e-12);
-  EXPECT_NEAR(p.y, 1.0, 1e-12);
-  EXPECT_NEAR(p.theta, M_PI / 2, 1e-12);
-}
-
 TEST(Collision, StraightIntoAWallAtTheExpectedTime) {
   Points wall;
   for (int i = -20; i <= 20; ++i) wall.emplace_back(2.0, 0.05 * i);

@@ -206,7 +206,12 @@ TEST(LaserOdometry, RejectsBadParameters) {
 }
 
 TEST(LaserOdometry, WheelPoseAtAScanStamp) {
-  const std::deque<StampedPose> poses{{1.0, {0, 0, 3.1}}, {1.02, {0.02, 0, -3.1}}, {1.04, {0.04, 0.01, -3.0}}};
+  WheelPoses poses;
+  ASSERT_TRUE(poses.add(1.0, {0, 0, 3.1}));
+  ASSERT_TRUE(poses.add(1.02, {0.02, 0, -3.1}));
+  ASSERT_TRUE(poses.add(1.04, {0.04, 0.01, -3.0}));
+  EXPECT_FALSE(poses.add(1.03, {0, 0, 0}));  // before the newest: refused, nothing kept
+  EXPECT_EQ(poses.size(), 3u);
   const auto mid = poseAtStamp(poses, 1.01);
   ASSERT_TRUE(mid.has_value());
   EXPECT_NEAR(mid->x, 0.01, 1e-12);
@@ -215,5 +220,5 @@ TEST(LaserOdometry, WheelPoseAtAScanStamp) {
   EXPECT_NEAR(poseAtStamp(poses, 1.0)->theta, 3.1, 1e-12);
   EXPECT_FALSE(poseAtStamp(poses, 0.99).has_value());
   EXPECT_FALSE(poseAtStamp(poses, 1.05).has_value());
-  EXPECT_FALSE(poseAtStamp({}, 1.0).has_value());
+  EXPECT_FALSE(poseAtStamp(WheelPoses{}, 1.0).has_value());
 }

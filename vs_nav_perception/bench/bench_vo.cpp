@@ -28,7 +28,7 @@
 
 #include "vs_nav_common/cli.h"
 #include "vs_nav_obstacles/laser_odometry.h"
-#include "vs_nav_perception/stereo_odometry.h"
+#include "vs_nav_perception/stereo_pipeline.h"
 #include "vs_nav_sim/camera.h"
 #include "vs_nav_sim/simulation.h"
 #include "vs_nav_sim/world.h"
@@ -94,9 +94,10 @@ Pose3 planar(const vs_nav_sim::Pose2D& p) {
 
 struct Sink : vs_nav_sim::SensorSink {
   vs_nav_sim::Simulation* sim = nullptr;
-  StereoOdometry* vo = nullptr;
-  StereoTrajectory *traj = nullptr, *bridged = nullptr, *bridged_laser = nullptr;  ///< held velocity, the wheel odometry, the laser odometry over untrusted pairs
-  StereoTrajectory* aided = nullptr;  ///< the wheel odometry over untrusted pairs, the laser odometry's heading
+  /// the shipped configuration: the wheel odometry over untrusted pairs, the laser odometry's heading
+  StereoOdometryPipeline* pipeline = nullptr;
+  /// the same pairs' trajectories by the held velocity, the wheel odometry, the laser odometry over untrusted pairs
+  StereoTrajectory *traj = nullptr, *bridged = nullptr, *bridged_laser = nullptr;
   vs_nav_obstacles::LaserOdometry* laser = nullptr;
   vs_nav_obstacles::ScanInput scan;  ///< the laser's geometry; ranges filled per scan
   std::ofstream gt, est, est_bridged, est_laser, est_aided, wheel, laser_tum, timing;
@@ -119,20 +120,21 @@ struct Sink : vs_nav_sim::SensorSink {
   int untrusted = 0, pairs = 0, keys = 0, heading_aided = 0;
   void onStereo(std::int64_t t_ns, const cv::Mat& left, const cv::Mat& right) override {
     const double t = 1e-9 * static_cast<double>(t_ns);
-    const StereoFrame f = vo->process(left, right, t);
-    const auto& s = traj->add(f, t);
-    writeTum(est_bridged, t, bridged->add(f, t, planar(sim->odometry().pose())).T_odom_base);
     const auto& w = sim->odometry().pose();
     const auto lp = laser->poseAt(vs_nav_obstacles::Pose2D{w.x, w.y, w.theta});
     const std::optional<Pose3> laser_pose =
         lp ? std::optional<Pose3>(planar(vs_nav_sim::Pose2D{lp->x, lp->y, lp->theta})) : std::nullopt;
-    writeTum(est_laser, t, bridged_laser->add(f, t, laser_pose).T_odom_base);
+    pipeline->addWheelPose(t, planar(w));
     // the heading source as the nodelets have it: /laser_odom at the pair's stamp while the
     // last scan matched and is at most max_scan_age (0.5 s) old
-    std::optional<StampedPose3> fix;
-    if (laser_pose && laser_matched && t - last_scan <= 0.5) fix = StampedPose3{t, *laser_pose};
-    const auto& a = aided->add(f, t, planar(w), fix);
+    if (laser_pose && laser_matched && t - last_scan <= 0.5) pipeline->addHeadingPose(t, *laser_pose);
+    const auto out = pipeline->process(left, right, t);
+    const StereoFrame& f = out.frame;
+    const auto& a = out.state;
     writeTum(est_aided, t, a.T_odom_base);
+    const auto& s = traj->add(f, t);
+    writeTum(est_bridged, t, bridged->add(f, t, planar(w)).T_odom_base);
+    writeTum(est_laser, t, bridged_laser->add(f, t, laser_pose).T_odom_base);
     heading_aided += a.heading_aided;
     ++pairs;
     untrusted += !f.trusted;
@@ -194,15 +196,11 @@ int main(int argc, char** argv) {
     config.stereo.enabled = !laser_only;
     vs_nav_sim::Simulation sim(world, config);
     StereoCamera cam;
-    cam.fx = config.stereo.K.fx;
-    cam.fy = config.stereo.K.fy;
-    cam.cx = config.stereo.K.cx;
-    cam.cy = config.stereo.K.cy;
-    cam.width = config.stereo.K.width;
-    cam.height = config.stereo.K.height;
+    static_cast<vs_nav_common::PinholeIntrinsics&>(cam) = config.stereo.K;
     cam.baseline = config.stereo.baseline;
     const Pose3 T_base_cam = vs_nav_sim::opticalInWorld({0, 0, 0}, config.stereo.mount);
-    StereoOdometry vo(cam, vp, T_base_cam);
+    StereoOdometryPipeline pipeline(StereoPipelineParams{vp, tp, true, true});
+    pipeline.start(cam, T_base_cam);
     StereoTrajectory traj(T_base_cam, tp);
     StereoTrajectory bridged(T_base_cam, tp);
     // no bridge calibration: the laser odometry's turns have no scale error to learn, and its
@@ -216,8 +214,6 @@ int main(int argc, char** argv) {
     Sink sink;
     sink.laser = &laser;
     sink.bridged_laser = &bridged_laser;
-    StereoTrajectory aided(T_base_cam, tp);
-    sink.aided = &aided;
     sink.scan.angle_min = lm.angle_min;
     sink.scan.angle_increment = lm.angle_increment;
     sink.scan.angle_max = lm.angleMax();
@@ -225,7 +221,7 @@ int main(int argc, char** argv) {
     sink.scan.range_max = lm.range_max;
     sink.sim = &sim;
     sink.laser_only = laser_only;
-    sink.vo = &vo;
+    sink.pipeline = &pipeline;
     sink.traj = &traj;
     sink.bridged = &bridged;
     sink.gt.open(out + "/" + run.name + "_gt.tum");

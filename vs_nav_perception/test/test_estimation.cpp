@@ -112,7 +112,7 @@ TEST(Estimation, DriftingOdometryOnATwoMetreDetour) {
     return vs_nav_sim::compose(odo0, o);
   };
   auto step = [&](double v, double w, double dt) {
-    truth_pose = vs_nav_sim::integrateUnicycle(truth_pose, v, w, dt);
+    truth_pose = vs_nav_sim::unicycleStep(truth_pose, v, w, dt);
     odo.update(v * dt, w * dt);
   };
   // approach 1.2 m tracking

@@ -74,7 +74,7 @@ TEST(Rectifier, ARealLensIsUndoneSoAPlaneIsAHomographyAgain) {
 }
 
 TEST(Rectifier, TheSimulatorsLensIsUndoneToItsPinholeView) {
-  vs_nav_sim::PinholeIntrinsics K;
+  const vs_nav_sim::PinholeIntrinsics K = vs_nav_sim::simulatedCamera();
   const std::vector<double> D{-0.28, 0.09, 0.0008, -0.0005, 0.0};
   cv::Mat pinhole = cv::imread(kData + "graf1.png", cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(pinhole.empty());

@@ -10,6 +10,7 @@ import threading
 import unittest
 
 import rosbag
+import rospkg
 import rospy
 import rostest
 from geometry_msgs.msg import Twist
@@ -144,9 +145,11 @@ class StereoOdometryInSim(unittest.TestCase):
         d_off = math.hypot(t_off[0], t_off[1])
         self.assertGreater(d_off, 1.5)
         self.assertLess(math.hypot(e_off[0] - t_off[0], e_off[1] - t_off[1]), 0.02 * d_off + 0.01, res.stdout)
-        # ... and with the laser odometry's heading from the bag, as the node had it
+        # ... and with the laser odometry's heading from the bag and the node's own yaml, as the node had it
+        config = os.path.join(rospkg.RosPack().get_path("vs_nav_perception"), "config", "stereo_odometry.yaml")
         res = subprocess.run(["rosrun", "vs_nav_perception", "stereo_odometry_offline", "--bag", self.bag_path,
-                              "--out", out, "--heading-topic", "/laser_odom"], capture_output=True, text=True, timeout=240)
+                              "--out", out, "--heading-topic", "/laser_odom", "--config", config],
+                             capture_output=True, text=True, timeout=240)
         self.assertEqual(res.returncode, 0, res.stdout + res.stderr)
         aided = [l for l in res.stdout.splitlines() if "pairs with the heading of /laser_odom" in l]
         self.assertEqual(len(aided), 1, res.stdout)

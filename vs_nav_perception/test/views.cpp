@@ -9,12 +9,7 @@ PosterScene::PosterScene(const std::string& world_file, int poster) : poster_(po
   geometry_ = vs_nav_sim::buildGeometry(world_);
   renderer_ = std::make_unique<vs_nav_sim::SceneRenderer>(geometry_);
   physics_ = std::make_unique<vs_nav_sim::PhysicsWorld>(geometry_, world_.robot.radius, world_.robot.height);
-  K_.fx = sim_K_.fx;
-  K_.fy = sim_K_.fy;
-  K_.cx = sim_K_.cx;
-  K_.cy = sim_K_.cy;
-  K_.width = sim_K_.width;
-  K_.height = sim_K_.height;
+  K_ = sim_K_;
 }
 
 cv::Mat PosterScene::render(double x, double y, double yaw) {

@@ -44,7 +44,7 @@ class PosterScene {
   vs_nav_sim::SceneGeometry geometry_;
   std::unique_ptr<vs_nav_sim::SceneRenderer> renderer_;
   std::unique_ptr<vs_nav_sim::PhysicsWorld> physics_;
-  vs_nav_sim::PinholeIntrinsics sim_K_;
+  vs_nav_sim::PinholeIntrinsics sim_K_ = vs_nav_sim::simulatedCamera();
   vs_nav_sim::Mount mount_;
   Intrinsics K_;
   int poster_;

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iomanip>
 #include <map>
+#include <memory>
 #include <optional>
 #include <vector>
 #include <string>
@@ -21,7 +22,7 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include "vs_nav_common/cli.h"
-#include "vs_nav_perception/stereo_odometry.h"
+#include "vs_nav_perception/stereo_pipeline.h"
 
 using namespace vs_nav_perception;
 namespace cli = vs_nav_common::cli;
@@ -46,11 +47,12 @@ int main(int argc, char** argv) {
   std::string bag_file, out_file, gt_file, wheel_file, info_file;
   std::string left_topic = "/stereo/left/image_raw", right_topic = "/stereo/right/image_raw";
   std::string gt_topic = "/ground_truth/odom", wheel_topic = "/odom", base_frame = "base_link", bridge_topic = "/odom";
-  std::string heading_topic;
+  std::string heading_topic, config_file;
   cli::Command cmd("stereo_odometry_offline", "--bag IN.bag --out TRAJ.tum [options]",
-                   "The stereo odometry of the StereoOdometry nodelet (same core, default parameters) over the stereo pairs\n"
+                   "The stereo odometry of the StereoOdometry nodelet (the same core and parameters) over the stereo pairs\n"
                    "of a bag, written in the TUM format (t tx ty tz qx qy qz qw, base_link in the VO's odometry frame).");
   cmd.add()("bag", cli::po::value(&bag_file)->required(), "the bag")
+      ("config", cli::po::value(&config_file), "the nodelet's parameters (vs_nav_perception/config/stereo_odometry.yaml's form); default: its defaults")
       ("out", cli::po::value(&out_file)->required(), "the trajectory, TUM")
       ("left", cli::po::value(&left_topic)->default_value(left_topic), "left image topic (and its camera_info beside)")
       ("right", cli::po::value(&right_topic)->default_value(right_topic), "right image topic (and its camera_info beside)")
@@ -63,6 +65,23 @@ int main(int argc, char** argv) {
       ("heading-topic", cli::po::value(&heading_topic), "the heading of this odometry (the laser odometry's /laser_odom) is the trajectory's (~heading_odom_topic)")
       ("info", cli::po::value(&info_file), "a CSV line per pair: stamp, trusted, key points, circles, inliers, rms, ms, reason");
   cmd.parse(argc, argv);
+  StereoPipelineParams params;
+  if (!config_file.empty()) {
+    const std::string bad = loadStereoConfig(config_file, params);
+    if (!bad.empty()) {
+      std::fprintf(stderr, "stereo_odometry_offline: %s\n", bad.c_str());
+      return 2;
+    }
+  }
+  params.bridge = !bridge_topic.empty();
+  params.heading = !heading_topic.empty();
+  std::unique_ptr<StereoOdometryPipeline> pipeline;
+  try {
+    pipeline = std::make_unique<StereoOdometryPipeline>(params);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "stereo_odometry_offline: %s\n", e.what());
+    return 2;
+  }
 
   rosbag::Bag bag;
   try {
@@ -103,8 +122,12 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  StereoOdometry vo(cam, StereoOdometryParams{}, T_base_cam);
-  StereoTrajectory traj(T_base_cam, StereoTrajectory::Params{});
+  try {
+    pipeline->start(cam, T_base_cam);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "stereo_odometry_offline: %s\n", e.what());
+    return 1;
+  }
   std::ofstream out(out_file), gt, wheel, info;
   if (!out) {
     std::fprintf(stderr, "stereo_odometry_offline: cannot write %s\n", out_file.c_str());
@@ -117,7 +140,6 @@ int main(int argc, char** argv) {
     info << "stamp,trusted,key_points,circle_matches,inliers,rms,ms,reason\n";
   }
   std::map<ros::Time, sensor_msgs::Image::ConstPtr> lefts, rights;
-  PoseHistory wheel_poses, heading_poses;
   int pairs = 0, untrusted = 0, refused = 0, heading_aided = 0;
   auto process = [&](const sensor_msgs::Image::ConstPtr& l, const sensor_msgs::Image::ConstPtr& r) {
     cv_bridge::CvImageConstPtr a, b;
@@ -129,14 +151,14 @@ int main(int argc, char** argv) {
       return;
     }
     const double t = l->header.stamp.toSec();
-    const StereoFrame f = vo.process(a->image, b->image, t);
+    const auto result = pipeline->process(a->image, b->image, t);
+    const StereoFrame& f = result.frame;
     if (f.refused) {
       ++refused;
       std::fprintf(stderr, "stereo_odometry_offline: pair at %.3f refused: %s\n", t, f.reason.c_str());
       return;
     }
-    const auto& s = traj.add(f, t, bridge_topic.empty() ? std::nullopt : wheel_poses.at(t),
-                             heading_topic.empty() ? std::nullopt : heading_poses.stampedAt(t));
+    const auto& s = result.state;
     heading_aided += s.heading_aided;
     ++pairs;
     untrusted += !f.trusted;
@@ -151,15 +173,18 @@ int main(int argc, char** argv) {
     return T;
   };
   auto odomToTum = [&](std::ofstream& f, const nav_msgs::Odometry& o) { writeTum(f, o.header.stamp.toSec(), poseOf(o)); };
-  auto addTo = [&](PoseHistory& h, const rosbag::MessageInstance& m) {
-    if (const auto o = m.instantiate<nav_msgs::Odometry>()) h.add(o->header.stamp.toSec(), poseOf(*o));
+  auto addTo = [&](bool wheel_pose, const rosbag::MessageInstance& m) {
+    if (const auto o = m.instantiate<nav_msgs::Odometry>()) {
+      if (wheel_pose) pipeline->addWheelPose(o->header.stamp.toSec(), poseOf(*o));
+      else pipeline->addHeadingPose(o->header.stamp.toSec(), poseOf(*o));
+    }
   };
   std::vector<std::string> topics{left_topic, right_topic, gt_topic, wheel_topic};
   if (!bridge_topic.empty()) topics.push_back(bridge_topic);
   if (!heading_topic.empty()) topics.push_back(heading_topic);
   for (const auto& m : rosbag::View(bag, rosbag::TopicQuery(topics))) {
-    if (!heading_topic.empty() && m.getTopic() == heading_topic) addTo(heading_poses, m);
-    if (m.getTopic() == bridge_topic) addTo(wheel_poses, m);
+    if (!heading_topic.empty() && m.getTopic() == heading_topic) addTo(false, m);
+    if (m.getTopic() == bridge_topic) addTo(true, m);
     if (m.getTopic() == gt_topic) {
       if (gt)
         if (const auto o = m.instantiate<nav_msgs::Odometry>()) odomToTum(gt, *o);

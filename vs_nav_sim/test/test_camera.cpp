@@ -40,7 +40,7 @@ Hue hue(const cv::Vec3b& bgr) {
   return Hue::Other;
 }
 
-PinholeIntrinsics defaultK() { return PinholeIntrinsics{}; }
+PinholeIntrinsics defaultK() { return simulatedCamera(); }
 
 }  // namespace
 
@@ -236,9 +236,9 @@ TEST(Render, SameViewSameImage) {
   const SceneGeometry g = buildGeometry(w);
   SceneRenderer r(g);
   const auto T = opticalInWorld({0.3, 0.1, 0.05}, Mount{});
-  const cv::Mat a = r.render(PinholeIntrinsics{}, T);
-  r.render(PinholeIntrinsics{}, opticalInWorld({1, 1, 1}, Mount{}));
-  const cv::Mat b = r.render(PinholeIntrinsics{}, T);
+  const cv::Mat a = r.render(simulatedCamera(), T);
+  r.render(simulatedCamera(), opticalInWorld({1, 1, 1}, Mount{}));
+  const cv::Mat b = r.render(simulatedCamera(), T);
   EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
   // the poster is in view from the start and textured
   cv::Scalar mean, sd;
@@ -247,7 +247,7 @@ TEST(Render, SameViewSameImage) {
 }
 
 TEST(Camera, ProjectionAndValidation) {
-  PinholeIntrinsics K;
+  PinholeIntrinsics K = simulatedCamera();
   const auto T = opticalInWorld({0, 0, 0}, Mount{0, 0, 1.0, 0});
   const auto p = project(K, T, {2.0, 0.0, 1.0});
   ASSERT_TRUE(p);

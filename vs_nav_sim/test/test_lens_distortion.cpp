@@ -30,7 +30,7 @@ cv::Point2d centroid(const cv::Mat& grey, cv::Point2d around, int r) {
 }  // namespace
 
 TEST(LensDistortion, PutsEveryPointWhereThePlumbBobModelImagesIt) {
-  const PinholeIntrinsics K;  // 640x480, f 554
+  const PinholeIntrinsics K = simulatedCamera();  // 640x480, f 554
   const cv::Matx33d Km(K.fx, 0, K.cx, 0, K.fy, K.cy, 0, 0, 1);
   for (const std::vector<double>& D : {std::vector<double>{-0.28, 0.09, 0.0008, -0.0005, 0.0},  // a USB webcam's barrel
                                        std::vector<double>{0.12, -0.05, 0.0, 0.0, 0.01}}) {   // a pincushion
@@ -56,8 +56,8 @@ TEST(LensDistortion, PutsEveryPointWhereThePlumbBobModelImagesIt) {
 }
 
 TEST(LensDistortion, ALensThatFoldsOverInTheImageIsRefused) {
-  EXPECT_THROW(LensDistortion(PinholeIntrinsics{}, {-2.0, 0, 0, 0, 0}), std::invalid_argument);
-  EXPECT_THROW(LensDistortion(PinholeIntrinsics{}, {-0.2, 0, 0, 0}), std::invalid_argument);
+  EXPECT_THROW(LensDistortion(simulatedCamera(), {-2.0, 0, 0, 0, 0}), std::invalid_argument);
+  EXPECT_THROW(LensDistortion(simulatedCamera(), {-0.2, 0, 0, 0}), std::invalid_argument);
   SimConfig c;
   c.camera.distortion = {-2.0, 0, 0, 0, 0};
   EXPECT_NE(validate(c).find("camera/distortion"), std::string::npos) << validate(c);

@@ -26,7 +26,7 @@ TEST(Odometry, ExactWhenPerfect) {
   Pose2D truth;
   for (int i = 0; i < 2000; ++i) {
     odo.update(0.3 * 0.005, -0.4 * 0.005);
-    truth = integrateUnicycle(truth, 0.3, -0.4, 0.005);
+    truth = unicycleStep(truth, 0.3, -0.4, 0.005);
   }
   EXPECT_NEAR(odo.pose().x, truth.x, 1e-9);
   EXPECT_NEAR(odo.pose().y, truth.y, 1e-9);

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "vs_nav_common/pinhole.h"
 #include "vs_nav_control/navigator.h"
 #include "vs_nav_obstacles/analytic_scene.h"
 #include "vs_nav_obstacles/pipeline.h"
@@ -26,10 +27,10 @@ struct Poster {
   std::vector<Vec3> corners() const;
 };
 
-struct CameraModel {
-  double fx = 554, fy = 554, cx = 319.5, cy = 239.5;
-  int width = 640, height = 480;
-  bool inImage(const Vec2& x_normalized) const;
+/// The harness's camera: the simulator's default (640x480, 554 px), without the simulator.
+struct CameraModel : vs_nav_common::PinholeIntrinsics {
+  CameraModel() : PinholeIntrinsics{554, 554, 319.5, 239.5, 640, 480} {}
+  bool inImage(const Vec2& x_normalized) const { return contains(denormalize(x_normalized)); }
 };
 
 /// The obstacle extraction the navigator is meant to run with: knots every 0.3 m along

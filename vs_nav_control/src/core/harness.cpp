@@ -21,11 +21,6 @@ std::vector<Vec3> Poster::corners() const {
           center - hw * right - hh * up};
 }
 
-bool CameraModel::inImage(const Vec2& x) const {
-  const double u = fx * x.x() + cx, v = fy * x.y() + cy;
-  return u >= 0 && u <= width - 1 && v >= 0 && v <= height - 1;
-}
-
 vs_nav_obstacles::testing::Scene thesisRoom() {
   vs_nav_obstacles::testing::Scene s;
   s.polyline({{-1.5, -2.5}, {6.5, -2.5}, {6.5, 2.5}, {-1.5, 2.5}, {-1.5, -2.5}});

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "vs_nav_common/unicycle.h"
 #include "vs_nav_obstacles/collision.h"
 
 namespace vs_nav_control {
@@ -19,15 +20,12 @@ std::string validate(const SafetyParams& p) {
 }
 
 Command limitCommand(const Command& desired, const Command& last, double dt, const SafetyParams& p) {
-  Command target = desired.finite() ? desired : Command{};
-  target.v = std::clamp(target.v, -p.v_max, p.v_max);
-  target.w = std::clamp(target.w, -p.w_max, p.w_max);
-  Command prev = last.finite() ? last : Command{};
+  const Command target = desired.finite() ? desired : Command{};
+  const Command prev = last.finite() ? last : Command{};
   dt = std::isfinite(dt) ? std::clamp(dt, 0.0, 1.0) : 0.0;
-  Command out;
-  out.v = prev.v + std::clamp(target.v - prev.v, -p.acc_v * dt, p.acc_v * dt);
-  out.w = prev.w + std::clamp(target.w - prev.w, -p.acc_w * dt, p.acc_w * dt);
-  return out;
+  const vs_nav_common::Twist2D t =
+      vs_nav_common::limitTwist({prev.v, prev.w}, {target.v, target.w}, {p.v_max, p.w_max, p.acc_v, p.acc_w}, dt);
+  return Command{t.v, t.w};
 }
 
 bool emergencyStop(const std::vector<Vec2>& points, const Command& c, const SafetyParams& p) {

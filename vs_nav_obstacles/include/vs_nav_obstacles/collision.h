@@ -6,12 +6,13 @@
 #include <functional>
 #include <vector>
 
+#include "vs_nav_common/unicycle.h"
 #include "vs_nav_obstacles/types.h"
 
 namespace vs_nav_obstacles {
 
-/// Exact step of the unicycle (2.9) with constant (v, w) over dt.
-Pose2D unicycleStep(const Pose2D& p, double v, double w, double dt);
+/// Exact step of the unicycle (2.9) with constant (v, w) over dt (vs_nav_common/unicycle.h).
+using vs_nav_common::unicycleStep;
 
 /// Velocity command (v m/s, w rad/s) for a predicted pose at time t s into the horizon.
 using VelocityFunction = std::function<void(const Pose2D& pose, double t, double& v, double& w)>;

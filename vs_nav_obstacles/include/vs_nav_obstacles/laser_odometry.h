@@ -10,13 +10,13 @@
 // the bridge the stereo odometry uses over pairs it cannot trust (a blank wall, §B.6).
 #pragma once
 
-#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "vs_nav_common/stamped_buffer.h"
 #include "vs_nav_obstacles/pose2d.h"
 #include "vs_nav_obstacles/scan.h"
 #include "vs_nav_obstacles/types.h"
@@ -108,12 +108,10 @@ class LaserOdometry {
   Pose2D T_key_last_;    ///< the last match (laser frames), the next one's guess with the wheels' step
 };
 
-struct StampedPose {
-  double t = 0.0;  ///< s
-  Pose2D pose;
-};
-/// The pose at `t` from poses in time order: interpolated between the two around it, or one
-/// stamped exactly t; std::nullopt outside them.
-std::optional<Pose2D> poseAtStamp(const std::deque<StampedPose>& poses, double t);
+/// The wheel odometry's recent poses.
+using WheelPoses = vs_nav_common::StampedBuffer<Pose2D>;
+/// The pose at `t`: interpolated between the two around it, or the one stamped exactly t;
+/// std::nullopt outside them.
+std::optional<Pose2D> poseAtStamp(const WheelPoses& poses, double t);
 
 }  // namespace vs_nav_obstacles

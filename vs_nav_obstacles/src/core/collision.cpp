@@ -5,14 +5,6 @@
 
 namespace vs_nav_obstacles {
 
-Pose2D unicycleStep(const Pose2D& p, double v, double w, double dt) {
-  // (2.9) integrated exactly: chord v dt sinc(w dt / 2) along θ + w dt / 2
-  const double half = 0.5 * w * dt;
-  const double sinc = std::abs(half) < 1e-6 ? 1.0 - half * half / 6.0 : std::sin(half) / half;
-  const double chord = v * dt * sinc;
-  return {p.x + chord * std::cos(p.theta + half), p.y + chord * std::sin(p.theta + half), wrapAngle(p.theta + w * dt)};
-}
-
 CollisionPrediction predictCollision(const std::vector<Points>& obstacles, const Pose2D& start,
                                      const VelocityFunction& velocity, double horizon, double dt, double clearance) {
   CollisionPrediction out;

@@ -10,15 +10,12 @@
 
 namespace vs_nav_obstacles {
 
-std::optional<Pose2D> poseAtStamp(const std::deque<StampedPose>& poses, double t) {
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    if (poses[i].t < t) continue;
-    if (poses[i].t == t) return poses[i].pose;
-    if (i == 0) return std::nullopt;  // before the first
-    const StampedPose &a = poses[i - 1], &b = poses[i];
-    return interpolate(a.pose, b.pose, (t - a.t) / (b.t - a.t));
-  }
-  return std::nullopt;  // after the last
+std::optional<Pose2D> poseAtStamp(const WheelPoses& poses, double t) {
+  const auto [before, after] = poses.around(t);
+  if (!before) return std::nullopt;  // before the first
+  if (before->stamp == t) return before->value;
+  if (!after) return std::nullopt;  // after the last
+  return interpolate(before->value, after->value, vs_nav_common::fractionBetween(*before, *after, t));
 }
 
 std::string validate(const ScanMatchParams& p) {

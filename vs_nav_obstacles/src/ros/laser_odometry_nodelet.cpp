@@ -7,7 +7,6 @@
 // over refused or missing scans, the wheels' heading carrying it). The stereo odometry's
 // heading source (its ~heading_odom_topic). No tf (the odom -> base_link tree stays the
 // wheels'). Parameters, conversions and publishing only.
-#include <deque>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -105,16 +104,15 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
       return;
     }
     const double stamp = odom->header.stamp.toSec();
-    if (!wheel_.empty() && stamp < wheel_.back().t) {
+    if (!wheel_.add(stamp, w)) {
       NODELET_WARN("LaserOdometry: the wheel odometry went back in time (a reset, a bag looping): starting again");
       wheel_.clear();
       pending_.reset();
       odometry_.reset();
       scan_matched_ = false;
       last_scan_stamp_ = -1e9;
+      wheel_.add(stamp, w);
     }
-    wheel_.push_back(StampedPose{stamp, w});
-    while (wheel_.size() > 2 && stamp - wheel_[1].t > 2.0) wheel_.pop_front();
     tryPending();
     if (!odometry_ || !odometry_->started()) return;
     if (!publish_unmatched_) {
@@ -143,7 +141,7 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
   void tryPending() {
     if (!pending_ || wheel_.empty()) return;
     const double t = pending_->header.stamp.toSec();
-    if (wheel_.back().t < t) return;  // not yet
+    if (wheel_.newest().stamp < t) return;  // not yet
     const std::optional<Pose2D> at = poseAtStamp(wheel_, t);
     const auto scan = pending_;
     pending_.reset();
@@ -186,7 +184,7 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   LaserOdometryParams params_;
   std::optional<LaserOdometry> odometry_;  ///< made at the first scan (the laser's mount from tf)
-  std::deque<StampedPose> wheel_;  ///< the wheel odometry's last 2 s
+  WheelPoses wheel_{1000, 2.0};  ///< the wheel odometry's last 2 s
   sensor_msgs::LaserScan::ConstPtr pending_;
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;

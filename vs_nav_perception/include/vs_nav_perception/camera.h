@@ -6,29 +6,16 @@
 
 #include <Eigen/Dense>
 
+#include "vs_nav_common/pinhole.h"
+
 namespace vs_nav_perception {
 
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
-struct Intrinsics {
-  double fx = 0, fy = 0, cx = 0, cy = 0;  ///< px (ROS convention: pixel centres at integers)
-  int width = 0, height = 0;              ///< px
-
-  Mat3 K() const;
-  Mat3 Kinv() const;
-  /// A pinhole camera of focal length f (px) with its principal point at the image's centre.
-  static Intrinsics centred(double f, int width, int height) {
-    return Intrinsics{f, f, (width - 1) / 2.0, (height - 1) / 2.0, width, height};
-  }
-  /// m -> x = K⁻¹ m (1.13)
-  Vec2 normalize(const Vec2& m) const { return Vec2((m.x() - cx) / fx, (m.y() - cy) / fy); }
-  Vec2 denormalize(const Vec2& x) const { return Vec2(fx * x.x() + cx, fy * x.y() + cy); }
-};
-
-/// "" when usable, else why not (all-zero K, non-positive focal lengths, bad size).
-std::string validate(const Intrinsics& K);
+/// Pinhole intrinsics, normalize / denormalize (1.13), validate: vs_nav_common/pinhole.h.
+using Intrinsics = vs_nav_common::PinholeIntrinsics;
 
 /// The four corners of a region, in image order: top-left, top-right, bottom-right,
 /// bottom-left (pixels).

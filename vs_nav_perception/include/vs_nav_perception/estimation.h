@@ -59,14 +59,6 @@ std::optional<Plane> planeFromModel(const Quad& corners, const Intrinsics& K, co
 
 enum class PlaneFrom { kMotion, kDecomposition };
 
-/// The pose at time t between poses a (at ta) and b (at tb): translation linearly, rotation
-/// by slerp; t outside [ta, tb] extrapolates the same way.
-Pose3 interpolatePose(const Pose3& a, double ta, const Pose3& b, double tb, double t);
-
-/// A base pose moved on by a planar twist (v m/s forward, w rad/s about z) for dt s: the
-/// unicycle (2.9) integrated exactly. For odometry that is a little older than an image.
-Pose3 extrapolatePlanar(const Pose3& T_odom_base, double v, double w, double dt);
-
 /// The doubt of an estimated poster (§3.5.5 with its uncertainty): the 1-sigma of its centre
 /// (horizontal, in odom) seen from the camera now, from the scale's relative sigma (along the
 /// line of sight of the last tracked frame, where a wrong distance moves it) and from the

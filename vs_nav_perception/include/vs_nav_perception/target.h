@@ -17,6 +17,7 @@
 
 #include "vs_nav_perception/detector.h"
 #include "vs_nav_perception/estimation.h"
+#include "vs_nav_perception/odometry_history.h"
 #include "vs_nav_perception/poster_size.h"
 #include "vs_nav_perception/tracker.h"
 
@@ -48,13 +49,6 @@ struct TargetParams {
 };
 
 std::string validate(const TargetParams& p);
-
-/// The odometry's own accumulated uncertainty at a frame (nav_msgs/Odometry's pose
-/// covariance): variance of x (and y), m², and of the yaw, rad². Its growth while the
-/// poster is out of view is the estimate's motion uncertainty.
-struct OdometryVariance {
-  double xy = 0.0, yaw = 0.0;
-};
 
 struct TargetOutput {
   TargetStatus status = TargetStatus::kLost;

@@ -7,31 +7,6 @@
 
 namespace vs_nav_perception {
 
-Mat3 Intrinsics::K() const {
-  Mat3 k;
-  k << fx, 0, cx, 0, fy, cy, 0, 0, 1;
-  return k;
-}
-
-Mat3 Intrinsics::Kinv() const {
-  Mat3 k;
-  k << 1 / fx, 0, -cx / fx, 0, 1 / fy, -cy / fy, 0, 0, 1;
-  return k;
-}
-
-std::string validate(const Intrinsics& K) {
-  std::ostringstream os;
-  if (K.fx == 0 && K.fy == 0 && K.cx == 0 && K.cy == 0)
-    os << "K is all zero (an uncalibrated camera_info)";
-  else if (!(K.fx > 0) || !(K.fy > 0) || !std::isfinite(K.fx) || !std::isfinite(K.fy))
-    os << "focal lengths fx=" << K.fx << ", fy=" << K.fy << " must be finite and > 0";
-  else if (!std::isfinite(K.cx) || !std::isfinite(K.cy))
-    os << "principal point is not finite";
-  else if (K.width <= 0 || K.height <= 0)
-    os << "image size " << K.width << "x" << K.height << " is not positive";
-  return os.str();
-}
-
 Vec2 transfer(const Mat3& G, const Vec2& m, double* w) {
   const Vec3 p = G * Vec3(m.x(), m.y(), 1.0);
   if (w) *w = p.z();

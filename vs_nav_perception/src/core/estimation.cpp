@@ -130,24 +130,6 @@ std::optional<Plane> planeFromModel(const Quad& corners, const Intrinsics& K, co
   return p;
 }
 
-Pose3 interpolatePose(const Pose3& a, double ta, const Pose3& b, double tb, double t) {
-  const double s = tb - ta != 0 ? (t - ta) / (tb - ta) : 0.0;
-  Pose3 out = Pose3::Identity();
-  out.translation() = a.translation() + s * (b.translation() - a.translation());
-  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
-  out.linear() = qa.slerp(s, qb).toRotationMatrix();
-  return out;
-}
-
-Pose3 extrapolatePlanar(const Pose3& T, double v, double w, double dt) {
-  const double half = 0.5 * w * dt;
-  const double sinc = std::abs(half) < 1e-6 ? 1.0 - half * half / 6.0 : std::sin(half) / half;
-  Pose3 step = Pose3::Identity();
-  step.translation() = Vec3(v * dt * sinc * std::cos(half), v * dt * sinc * std::sin(half), 0.0);
-  step.linear() = Eigen::AngleAxisd(w * dt, Vec3::UnitZ()).toRotationMatrix();
-  return T * step;
-}
-
 EstimateDoubt estimateDoubt(const Vec3& P, const Pose3& T_last, const Pose3& T_now, double scale_sigma, double var_xy,
                             double var_yaw) {
   using V2 = Eigen::Vector2d;

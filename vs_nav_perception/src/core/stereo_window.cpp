@@ -6,7 +6,7 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
-#include "vs_nav_perception/stereo_odometry.h"
+#include "vs_nav_perception/stereo_window.h"
 
 namespace vs_nav_perception {
 namespace {

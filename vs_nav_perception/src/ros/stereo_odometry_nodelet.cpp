@@ -32,7 +32,7 @@
 #include <vs_nav_msgs/StereoOdometryInfo.h>
 
 #include "vs_nav_common/ros/param_reader.h"
-#include "vs_nav_perception/stereo_odometry.h"
+#include "vs_nav_perception/stereo_pipeline.h"
 
 namespace vs_nav_perception {
 
@@ -41,62 +41,16 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     vs_nav_common::ParamReader r(pnh);
-    auto& p = params_;
-    r.read("features/bucket_cols", p.bucket_cols);
-    r.read("features/bucket_rows", p.bucket_rows);
-    r.read("features/per_bucket", p.features_per_bucket);
-    r.read("features/quality", p.feature_quality);
-    r.read("features/min_distance", p.feature_min_distance);
-    r.read("features/border", p.border);
-    r.read("tracking/window", p.klt_window);
-    r.read("tracking/levels", p.klt_levels);
-    r.read("tracking/stereo_levels", p.stereo_levels);
-    r.read("tracking/max_row_error", p.max_row_error);
-    r.read("tracking/min_disparity", p.min_disparity);
-    r.read("tracking/max_disparity", p.max_disparity);
-    r.read("tracking/circle_tolerance", p.circle_tolerance);
-    r.read("motion/ransac_iterations", p.ransac_iterations);
-    r.read("motion/inlier_threshold", p.inlier_threshold);
-    r.read("motion/gauss_newton_iterations", p.gauss_newton_iterations);
-    r.read("motion/min_inliers", p.min_inliers);
-    r.read("motion/min_inlier_ratio", p.min_inlier_ratio);
-    r.read("motion/max_speed", p.max_speed);
-    r.read("motion/max_turn_rate", p.max_turn_rate);
-    r.read("motion/max_dt", p.max_dt);
-    r.read("window/keys", p.window_keys);
-    r.read("window/gate", p.window_gate);
-    r.read("window/iterations", p.window_iterations);
-    r.read("key/min_inlier_ratio", p.key_min_inlier_ratio);
-    r.read("key/max_distance", p.key_max_distance);
-    r.read("key/max_angle", p.key_max_angle);
-    r.read("planar_prior/height_sigma", p.planar_height_sigma);
-    r.read("planar_prior/tilt_sigma", p.planar_tilt_sigma);
-    r.read("planar_prior/lateral_sigma", p.planar_lateral_sigma);
-    r.read("hold_time", traj_params_.hold_time);
-    r.read("velocity_noise", traj_params_.velocity_noise);
-    r.read("bridge_noise", traj_params_.bridge_noise);
-    r.read("bridge_calibration/enabled", traj_params_.calibrate_wheel);
-    auto& cal = traj_params_.calibration;
-    r.read("bridge_calibration/memory", cal.memory);
-    r.read("bridge_calibration/min_turn", cal.min_turn);
-    r.read("bridge_calibration/min_distance", cal.min_distance);
-    r.read("bridge_calibration/max_correction", cal.max_correction);
+    forEachParameter(params_, [&r](const char* key, auto& value) { r.read(key, value); });
     bridge_topic_ = r.text("bridge_odom_topic", "odom");
     heading_topic_ = r.text("heading_odom_topic", "");
-    r.read("heading_max_gap", traj_params_.heading_max_gap);
-    r.read("heading_gain", traj_params_.heading_gain);
-    r.read("two_d_mode", traj_params_.two_d_mode);
+    params_.bridge = !bridge_topic_.empty();
+    params_.heading = !heading_topic_.empty();
     odom_frame_ = r.text("odom_frame", "vo_odom");
     base_frame_ = r.text("base_frame", "base_link");
     publish_tf_ = r.flag("publish_tf", false);
     r.read("max_pair_offset", max_pair_offset_);
-    std::string errors = r.errors() + validate(params_) + validate(traj_params_.calibration);
-    if (!(traj_params_.hold_time >= 0)) errors += "~hold_time must be >= 0 s; ";
-    if (!(traj_params_.velocity_noise >= 0)) errors += "~velocity_noise must be >= 0 m/s; ";
-    if (!(traj_params_.bridge_noise >= 0)) errors += "~bridge_noise must be >= 0; ";
-    if (!(traj_params_.heading_max_gap > 0) || !std::isfinite(traj_params_.heading_max_gap))
-      errors += "~heading_max_gap must be > 0 rad and finite; ";
-    if (!(traj_params_.heading_gain > 0 && traj_params_.heading_gain <= 1)) errors += "~heading_gain must be in (0, 1]; ";
+    std::string errors = r.errors() + validate(params_);
     if (!heading_topic_.empty() && heading_topic_ == bridge_topic_)
       errors += "~heading_odom_topic must differ from ~bridge_odom_topic (the wheel odometry's heading is what it corrects); ";
     if (odom_frame_.empty() || base_frame_.empty()) errors += "~odom_frame and ~base_frame must not be empty; ";
@@ -112,6 +66,7 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
       });
       return;
     }
+    pipeline_ = std::make_unique<StereoOdometryPipeline>(params_);  // validated above
     health_->addInput("left image", 1.0);
     health_->addInput("right image", 1.0);
     health_->addInput("pairs", 1.0);
@@ -139,11 +94,11 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     if (!heading_topic_.empty())
       heading_sub_ = nh.subscribe(heading_topic_, 100, &StereoOdometryNodelet::onHeadingOdom, this);
     NODELET_INFO("StereoOdometry: %s -> %s, key pair renewed below %.0f %% inliers or beyond %.2f m / %.2f rad",
-                 odom_frame_.c_str(), base_frame_.c_str(), 100 * p.key_min_inlier_ratio, p.key_max_distance,
-                 p.key_max_angle);
+                 odom_frame_.c_str(), base_frame_.c_str(), 100 * params_.vo.key_min_inlier_ratio,
+                 params_.vo.key_max_distance, params_.vo.key_max_angle);
     if (!heading_topic_.empty())
       NODELET_INFO("StereoOdometry: the heading from %s (turns more than %.3f rad off the VO's per pair not believed)",
-                   heading_topic_.c_str(), traj_params_.heading_max_gap);
+                   heading_topic_.c_str(), params_.trajectory.heading_max_gap);
   }
 
   void onLeftInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
@@ -156,11 +111,13 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
   }
   void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
     health_->tick("wheel odometry");
-    addPose(wheel_, *m);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (pipeline_) pipeline_->addWheelPose(m->header.stamp.toSec(), poseOf(*m));
   }
   void onHeadingOdom(const nav_msgs::Odometry::ConstPtr& m) {
     health_->tick("heading odometry");
-    addPose(heading_, *m);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (pipeline_) pipeline_->addHeadingPose(m->header.stamp.toSec(), poseOf(*m));
   }
 
   /// /diagnostics: trusted or not, and why; an error that stops the output.
@@ -172,15 +129,14 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     s.add("reason", reason_);
     if (!last_complaint_.empty() && (ros::WallTime::now() - last_complaint_time_).toSec() < 5.0)
       s.summary(DiagnosticStatus::ERROR, last_complaint_ + ": nothing published");
-    else if (!vo_) s.summary(DiagnosticStatus::WARN, "no pair yet");
+    else if (!pipeline_ || !pipeline_->started()) s.summary(DiagnosticStatus::WARN, "no pair yet");
     else if (!trusted_) s.summary(DiagnosticStatus::WARN, "not trusted: " + reason_);
     else s.summary(DiagnosticStatus::OK, "trusted");
   }
-  void addPose(PoseHistory& history, const nav_msgs::Odometry& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
+  static Pose3 poseOf(const nav_msgs::Odometry& m) {
     Pose3 T;
     tf2::fromMsg(m.pose.pose, T);
-    history.add(m.header.stamp.toSec(), T);
+    return T;
   }
 
   // every image, paired or not: a side far apart from the other, twice in a row (once is a
@@ -225,7 +181,7 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     const double offset = (right->header.stamp - left->header.stamp).toSec();
     if (std::abs(offset) > max_pair_offset_) return;  // the policy's interval bounds the set, say it of the pair too
     pair_offset_ = offset;
-    if (!vo_) {
+    if (!pipeline_->started()) {
       StereoCamera c;
       const std::string why = cameraFromInfo(c);
       if (!why.empty()) {
@@ -242,11 +198,8 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
       }
       const Pose3 T_base_cam = tf2::transformToEigen(T);
       try {
-        vo_ = std::make_unique<StereoOdometry>(c, params_, T_base_cam);
-        traj_ = std::make_unique<StereoTrajectory>(T_base_cam, traj_params_);
+        pipeline_->start(c, T_base_cam);
       } catch (const std::invalid_argument& e) {
-        vo_.reset();
-        traj_.reset();
         complain(e.what());
         return;
       }
@@ -261,19 +214,17 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
       return;
     }
     const double stamp = left->header.stamp.toSec();
-    const StereoFrame f = vo_->process(l->image, r->image, stamp);
+    const StereoOdometryPipeline::Output out = pipeline_->process(l->image, r->image, stamp);
+    const StereoFrame& f = out.frame;
     if (f.refused) {
       complain("pair refused: " + f.reason);
       return;
     }
-    // the wheel odometry's pose, for bridging untrusted pairs, and the heading source's, at
-    // the pair's stamp or its newest before
-    const std::optional<StampedPose3> fix = heading_topic_.empty() ? std::nullopt : heading_.stampedAt(stamp);
-    const auto& s = traj_->add(f, stamp, bridge_topic_.empty() ? std::nullopt : wheel_.at(stamp), fix);
+    const auto& s = out.state;
     if (!f.trusted) NODELET_WARN_THROTTLE(5.0, "StereoOdometry: not trusted: %s", s.reason.c_str());
     if (!heading_topic_.empty() && !s.heading_aided)
       NODELET_WARN_THROTTLE(5.0, "StereoOdometry: heading from the VO alone: %s",
-                            !fix ? ("no recent pose on " + heading_topic_).c_str()
+                            !out.fix ? ("no recent pose on " + heading_topic_).c_str()
                             : s.reason.empty() ? "the heading source anchored to the VO's pose"
                                                : s.reason.c_str());
     trusted_ = f.trusted;
@@ -323,18 +274,15 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
   }
 
   std::mutex mutex_;
-  StereoOdometryParams params_;
-  StereoTrajectory::Params traj_params_;
+  StereoPipelineParams params_;
+  std::unique_ptr<StereoOdometryPipeline> pipeline_;
   std::string odom_frame_, base_frame_, bridge_topic_, heading_topic_;
   std::string last_complaint_;
   bool trusted_ = false;
   std::string reason_;
   std::unique_ptr<vs_nav_common::NodeHealth> health_;
   ros::WallTime last_complaint_time_;
-  PoseHistory wheel_, heading_;
   bool publish_tf_ = false;
-  std::unique_ptr<StereoOdometry> vo_;
-  std::unique_ptr<StereoTrajectory> traj_;
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;

@@ -203,8 +203,16 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
     health_->tick("odometry");
     std::lock_guard<std::mutex> lock(mutex_);
-    odom_.push_back(m);
-    while (odom_.size() > 200) odom_.pop_front();
+    const OdometrySample o{toPose3(m->pose.pose), m->twist.twist.linear.x, m->twist.twist.angular.z, varianceOf(*m)};
+    if (!o.T_odom_base.matrix().allFinite()) {
+      NODELET_WARN_THROTTLE(5.0, "TargetTracker: non-finite odometry ignored");
+      return;
+    }
+    if (!odom_.add(m->header.stamp.toSec(), o)) {
+      NODELET_WARN_THROTTLE(5.0, "TargetTracker: the odometry went back in time (a reset, a bag looping): starting again");
+      odom_.clear();
+      odom_.add(m->header.stamp.toSec(), o);
+    }
   }
 
   /// The odometry's variances (x/y, yaw) from its covariance; nothing when it gives none.
@@ -230,27 +238,9 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
         return std::nullopt;
       }
     }
-    // the odometry at the image's stamp, interpolated between the two messages around it
-    // (50 Hz odometry is up to 20 ms away from a 30 Hz image: a degree at 1 rad/s)
-    nav_msgs::Odometry::ConstPtr before, after;
-    for (const auto& o : odom_) {
-      if (o->header.stamp <= stamp && (!before || o->header.stamp > before->header.stamp)) before = o;
-      if (o->header.stamp >= stamp && (!after || o->header.stamp < after->header.stamp)) after = o;
-    }
-    if (before) *var = varianceOf(*before);
-    if (before && after) {
-      if ((after->header.stamp - before->header.stamp).toSec() > 2 * max_odom_age_) return std::nullopt;
-      return interpolatePose(toPose3(before->pose.pose), before->header.stamp.toSec(), toPose3(after->pose.pose),
-                             after->header.stamp.toSec(), stamp.toSec()) *
-             *T_base_cam_;
-    }
-    // the newest odometry is older than the image (it usually is, by up to a period):
-    // move it on with its own twist
-    if (before && (stamp - before->header.stamp).toSec() <= max_odom_age_)
-      return extrapolatePlanar(toPose3(before->pose.pose), before->twist.twist.linear.x, before->twist.twist.angular.z,
-                               (stamp - before->header.stamp).toSec()) *
-             *T_base_cam_;
-    return std::nullopt;
+    const auto T = odometryAt(odom_, stamp.toSec(), 2 * max_odom_age_, max_odom_age_, var);
+    if (!T) return std::nullopt;
+    return *T * *T_base_cam_;
   }
 
   void onImage(const sensor_msgs::Image::ConstPtr& m) {
@@ -305,7 +295,7 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::optional<Pose3> T_base_cam_;
-  std::deque<nav_msgs::Odometry::ConstPtr> odom_;
+  OdometryHistory odom_{200};
   ros::Publisher target_pub_, overlay_pub_, request_pub_;
   std::unique_ptr<image_transport::ImageTransport> image_transport_;
   image_transport::Subscriber image_sub_;

@@ -6,18 +6,16 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "vs_nav_common/pinhole.h"
 #include "vs_nav_sim/types.h"
 
 namespace vs_nav_sim {
 
-/// Pinhole intrinsics in the ROS / OpenCV convention: pixel (0,0) is the *centre* of the
-/// top-left pixel, u to the right, v down.
-struct PinholeIntrinsics {
-  int width = 640;
-  int height = 480;
-  double fx = 554.0, fy = 554.0;  ///< px
-  double cx = 319.5, cy = 239.5;  ///< px
-};
+/// Pinhole intrinsics in the ROS / OpenCV convention (vs_nav_common/pinhole.h).
+using vs_nav_common::PinholeIntrinsics;
+
+/// The simulated camera unless configured: 640x480, 554 px focal length (60° across).
+inline PinholeIntrinsics simulatedCamera() { return PinholeIntrinsics{554.0, 554.0, 319.5, 239.5, 640, 480}; }
 
 /// A sensor fixed on the robot: position in base_link (m) and yaw about z (rad). Cameras
 /// look horizontally (zero pitch and roll).
@@ -41,7 +39,7 @@ Eigen::Isometry3d opticalInWorld(const Pose2D& robot, const Mount& m);
 std::optional<Eigen::Vector2d> project(const PinholeIntrinsics& K, const Eigen::Isometry3d& T_world_optical,
                                        const Eigen::Vector3d& p_world);
 
-/// Checks intrinsics; returns an error message, or "" when valid.
-std::string validate(const PinholeIntrinsics& K);
+/// `validate`'s reasons, and an image size the renderer can take (16..8192 px).
+std::string validateForRendering(const PinholeIntrinsics& K);
 
 }  // namespace vs_nav_sim

@@ -27,7 +27,7 @@ namespace vs_nav_sim {
 struct CameraSensor {
   bool enabled = true;
   double rate = 30.0;  ///< Hz
-  PinholeIntrinsics K;
+  PinholeIntrinsics K = simulatedCamera();
   Mount mount{0.0, 0.0, 0.9, 0.0};  ///< on the robot's axis, 0.9 m up, looking forward
   double noise_stddev = 0.0;        ///< Gaussian pixel noise, grey levels (0 = off)
   /// plumb_bob k1 k2 p1 p2 k3 applied to the image and published in camera_info (all zero: a pinhole)
@@ -37,7 +37,7 @@ struct CameraSensor {
 struct StereoSensor {
   bool enabled = true;
   double rate = 15.0;  ///< Hz
-  PinholeIntrinsics K;
+  PinholeIntrinsics K = simulatedCamera();
   double baseline = 0.12;            ///< m, left -> right along the optical x axis
   Mount mount{0.0, 0.06, 0.9, 0.0};  ///< the *left* camera; the pair is centred on the axis
   double noise_stddev = 0.0;         ///< grey levels

@@ -3,13 +3,13 @@
 
 #include <string>
 
+#include "vs_nav_common/unicycle.h"
 #include "vs_nav_sim/types.h"
 
 namespace vs_nav_sim {
 
-/// Exact integration of the unicycle (2.9)  x' = v cos θ, y' = v sin θ, θ' = ω  over `dt`
-/// seconds with constant (v, ω): the closed-form arc, stable as ω -> 0.
-Pose2D integrateUnicycle(const Pose2D& p, double v, double w, double dt);
+/// (2.9) integrated exactly (vs_nav_common/unicycle.h).
+using vs_nav_common::unicycleStep;
 
 struct VelocityLimits {
   double max_v = 0.6;      ///< m/s, |v|
@@ -22,10 +22,7 @@ std::string validate(const VelocityLimits& l);
 
 /// What the base does with a command: saturate it, then move towards it no faster than
 /// the acceleration limits allow over `dt`.
-struct Twist2D {
-  double v = 0.0;
-  double w = 0.0;
-};
+using vs_nav_common::Twist2D;
 Twist2D applyLimits(const Twist2D& current, const Twist2D& commanded, const VelocityLimits& l, double dt);
 
 }  // namespace vs_nav_sim

@@ -37,16 +37,13 @@ std::optional<Eigen::Vector2d> project(const PinholeIntrinsics& K, const Eigen::
   return Eigen::Vector2d(K.fx * p.x() / p.z() + K.cx, K.fy * p.y() / p.z() + K.cy);
 }
 
-std::string validate(const PinholeIntrinsics& K) {
-  std::ostringstream os;
-  if (K.width < 16 || K.height < 16 || K.width > 8192 || K.height > 8192)
+std::string validateForRendering(const PinholeIntrinsics& K) {
+  if (K.width < 16 || K.height < 16 || K.width > 8192 || K.height > 8192) {
+    std::ostringstream os;
     os << "image size " << K.width << "x" << K.height << " must be within 16..8192 px";
-  else if (!(K.fx > 0) || !(K.fy > 0) || !std::isfinite(K.fx) || !std::isfinite(K.fy))
-    os << "focal lengths fx=" << K.fx << ", fy=" << K.fy << " must be finite and > 0";
-  else if (!std::isfinite(K.cx) || !std::isfinite(K.cy) || K.cx < 0 || K.cy < 0 || K.cx > K.width ||
-           K.cy > K.height)
-    os << "principal point (" << K.cx << ", " << K.cy << ") must lie inside the image";
-  return os.str();
+    return os.str();
+  }
+  return validate(K);
 }
 
 }  // namespace vs_nav_sim

@@ -34,7 +34,7 @@ void WheelOdometry::update(double ds, double dtheta) {
   const double ds_o = ds * model_.linear_scale + n_s;
   const double dth_o = dtheta * model_.angular_scale + model_.heading_drift * std::abs(ds) + n_t;
   // integrate the increment as an arc, as a differential drive's odometry does
-  pose_ = integrateUnicycle(pose_, ds_o, dth_o, 1.0);
+  pose_ = unicycleStep(pose_, ds_o, dth_o, 1.0);
   distance_ += std::abs(ds_o);
 }
 

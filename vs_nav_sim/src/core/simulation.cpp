@@ -48,12 +48,12 @@ std::string validate(const SimConfig& c) {
   if (!odo.empty()) os << "odometry/" << odo;
   if (c.camera.enabled) {
     checkRate(os, c.camera.rate, "camera/rate", 200);
-    const auto k = validate(c.camera.K);
+    const auto k = validateForRendering(c.camera.K);
     if (!k.empty()) os << "camera: " << k << "; ";
     checkMount(os, c.camera.mount, "camera");
   }
   if (!(c.camera.noise_stddev >= 0 && c.camera.noise_stddev < 100)) os << "camera/noise_stddev must be in [0, 100); ";
-  if (c.camera.enabled && hasDistortion(c.camera.distortion) && validate(c.camera.K).empty()) {
+  if (c.camera.enabled && hasDistortion(c.camera.distortion) && validateForRendering(c.camera.K).empty()) {
     try {
       LensDistortion(c.camera.K, c.camera.distortion);
     } catch (const std::invalid_argument& e) {
@@ -64,7 +64,7 @@ std::string validate(const SimConfig& c) {
   }
   if (c.stereo.enabled) {
     checkRate(os, c.stereo.rate, "stereo/rate", 200);
-    const auto k = validate(c.stereo.K);
+    const auto k = validateForRendering(c.stereo.K);
     if (!k.empty()) os << "stereo: " << k << "; ";
     if (!(c.stereo.baseline > 0.005 && c.stereo.baseline < 2.0)) os << "stereo/baseline must be in (0.005, 2) m (got " << c.stereo.baseline << "); ";
     checkMount(os, c.stereo.mount, "stereo");
@@ -125,7 +125,7 @@ std::int64_t Simulation::nextEventTime() const {
 }
 
 Pose2D Simulation::poseAt(std::int64_t t) const {
-  return integrateUnicycle(pose_, twist_.v, twist_.w, 1e-9 * static_cast<double>(t - step_time_));
+  return unicycleStep(pose_, twist_.v, twist_.w, 1e-9 * static_cast<double>(t - step_time_));
 }
 
 bool Simulation::command(double v, double w) {
@@ -159,7 +159,7 @@ bool Simulation::setPose(const Pose2D& p, std::string* why) {
 
 void Simulation::physicsStep(std::int64_t t, SensorSink& sink) {
   const double dt = 1e-9 * static_cast<double>(t - step_time_);
-  const Pose2D next = integrateUnicycle(pose_, twist_.v, twist_.w, dt);
+  const Pose2D next = unicycleStep(pose_, twist_.v, twist_.w, dt);
   const Contact c = physics_->contact(next, 0.02);
   if (c.hit) {
     // stop at the last free pose; one event per contact episode

@@ -4,9 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include "vs_nav_obstacles/pose2d.h"
+#include "vs_nav_common/pose2d.h"
 
-using namespace vs_nav_obstacles;
+using namespace vs_nav_common;
+using Vec2 = Eigen::Vector2d;
 
 namespace {
 void expectPose(const Pose2D& a, const Pose2D& b, double tol = 1e-12) {

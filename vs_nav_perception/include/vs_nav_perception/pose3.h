@@ -1,0 +1,38 @@
+// The 3-D pose types of the stereo odometry and the SO(3) maps its fits perturb rotations by.
+#pragma once
+
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+
+namespace vs_nav_perception {
+
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using Pose3 = Eigen::Isometry3d;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+/// [v]×
+inline Mat3 skew(const Vec3& v) {
+  Mat3 S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+/// exp([w]×), the rotation by |w| about w
+inline Mat3 expSO3(const Vec3& w) {
+  const double a = w.norm();
+  if (a < 1e-12) return Mat3::Identity() + skew(w);
+  return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
+}
+
+/// the rotation vector of R
+inline Vec3 logSO3(const Mat3& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+}  // namespace vs_nav_perception
