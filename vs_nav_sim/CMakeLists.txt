@@ -18,6 +18,7 @@ find_package(Bullet REQUIRED)
 find_package(mrpt-opengl REQUIRED)
 find_package(mrpt-poses REQUIRED)
 find_package(mrpt-img REQUIRED)
+catkin_python_setup()  # src/vs_nav_sim: world and scenario files, geometry, scoring, the monitor
 
 catkin_package(
   INCLUDE_DIRS include
@@ -76,6 +77,16 @@ if(CATKIN_ENABLE_TESTING)
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_compile_definitions(test_sim_core PRIVATE VS_NAV_SIM_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(test_sim_core vs_nav_sim_core)
+  # the Python package: the file formats against world.h and scenario.h, the scoring, the monitor's bookkeeping (no master)
+  catkin_run_tests_target("rosunit" "world_format" "rosunit-world_format.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_world_format.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-world_format.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  catkin_run_tests_target("rosunit" "scoring" "rosunit-scoring.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_scoring.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-scoring.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  catkin_run_tests_target("rosunit" "monitor" "rosunit-monitor.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_monitor.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-monitor.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 
   add_rostest(test/sim_topics.test)
   add_rostest(test/sim_drive.test)

@@ -10,6 +10,7 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <buildtool_depend>python3-setuptools</buildtool_depend>
   <depend>roscpp</depend>
   <depend>rosgraph_msgs</depend>
   <depend>std_msgs</depend>
@@ -24,6 +25,7 @@
   <depend>image_transport</depend>
   <depend>vs_nav_msgs</depend>
   <exec_depend>rospy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <depend>vs_nav_common</depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rviz</exec_depend>

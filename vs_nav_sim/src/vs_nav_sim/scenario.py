@@ -1,0 +1,168 @@
+"""A navigation scenario (vs_nav_sim/README.md, "Scenario files"): a world, a start and a goal,
+how the benchmark runs and randomizes it, the faults it injects. The simulator reads the same
+files in C++ (include/vs_nav_sim/scenario.h, src/core/scenario.cpp: the defaults below are
+its, held to it by test/test_world_format.py). Values are kept as the file gives them."""
+import math
+import os
+import random
+from dataclasses import dataclass, field
+
+from vs_nav_sim import geometry
+from vs_nav_sim.world import WorldError, absolute_paths, load_world, read_document
+
+UNKNOWN = "unknown"  # poster_size: no size is given, the tracker measures it
+KEYS = {"name", "description", "world", "start", "goal", "poster_size", "runs", "timeout_s", "randomize", "faults"}
+RANDOMIZE = {"start": {"dx", "dy", "dyaw_deg"}, "obstacles": {"index", "dx", "dy"}}
+
+
+@dataclass
+class Scenario:
+    world: str  # the world file
+    start: list  # [x, y, yaw_deg] in map
+    goal: list   # [x, y, yaw_deg]: where the reference is rendered
+    name: str = ""  # a file's: its name without .yaml unless it says
+    file: str = ""  # absolute, when read from a file
+    poster_size: object = None  # [w, h] m, UNKNOWN, or None (silent)
+    runs: int = 10
+    timeout_s: float = 180  # s of sim time
+    randomize: dict = field(default_factory=dict)  # start: {dx, dy, dyaw_deg}, obstacles: [{index, dx, dy}]
+    faults: list = field(default_factory=list)  # "SENSOR@S"
+    description: str = ""
+
+    def goal_pose(self):
+        """The goal as (x, y, yaw rad)."""
+        return (self.goal[0], self.goal[1], math.radians(self.goal[2]))
+
+
+def fault(text):
+    """(sensor, s) from "SENSOR@S": the sensor falls silent S s into the run."""
+    sensor, _, seconds = str(text).partition("@")
+    try:
+        return sensor, float(seconds)
+    except ValueError:
+        raise WorldError("a fault is SENSOR@SECONDS, got %r" % (text,)) from None
+
+
+def _pose(v, where):
+    if not (isinstance(v, list) and len(v) == 3 and all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v)):
+        raise WorldError("%s: must be [x, y, yaw_deg]" % where)
+    return v
+
+
+def _randomize(r, path):
+    """The randomize mapping, checked: its keys, the distances >= 0, each obstacle's index."""
+    r = r or {}
+    if not isinstance(r, dict):
+        raise WorldError("%s: randomize: must be a mapping" % path)
+    for k in r:
+        if k not in RANDOMIZE:
+            raise WorldError("%s: randomize: unknown key '%s'" % (path, k))
+    parts = [("start", "randomize.start", r.get("start") or {})]
+    parts += [("obstacles", "randomize.obstacles[%d]" % i, j) for i, j in enumerate(r.get("obstacles") or [])]
+    for kind, where, d in parts:
+        if not isinstance(d, dict):
+            raise WorldError("%s: %s: must be a mapping" % (path, where))
+        for k, v in d.items():
+            if k not in RANDOMIZE[kind]:
+                raise WorldError("%s: %s: unknown key '%s'" % (path, where, k))
+            ok = isinstance(v, int) if k == "index" else (isinstance(v, (int, float)) and v >= 0)
+            if isinstance(v, bool) or not ok:
+                raise WorldError("%s: %s.%s: must be %s" % (path, where, k, "an index" if k == "index" else ">= 0"))
+        if kind == "obstacles" and "index" not in d:
+            raise WorldError("%s: %s.index: missing" % (path, where))
+    return r
+
+
+def parse_scenario(doc, path, base_dir):
+    """A Scenario from a scenario file's mapping; `path` names it in errors, `world` is
+    relative to `base_dir`."""
+    if not isinstance(doc, dict):
+        raise WorldError("%s: a scenario is a YAML mapping" % path)
+    bad = set(doc) - KEYS
+    if bad:
+        raise WorldError("%s: unknown keys %s" % (path, sorted(bad)))
+    for k in ("world", "start", "goal"):
+        if k not in doc:
+            raise WorldError("%s: '%s' is required" % (path, k))
+    ps = doc.get("poster_size")
+    if ps is not None and ps != UNKNOWN and not (
+            isinstance(ps, list) and len(ps) == 2 and all(isinstance(v, (int, float)) and v > 0 for v in ps)):
+        raise WorldError("%s: poster_size must be [width, height] in m or 'unknown'" % path)
+    s = Scenario(name=doc.get("name") or "", world=os.path.normpath(os.path.join(base_dir, str(doc["world"]))),
+                 start=_pose(doc["start"], path + ": start"), goal=_pose(doc["goal"], path + ": goal"),
+                 poster_size=ps, description=doc.get("description") or "",
+                 randomize=_randomize(doc.get("randomize"), path), faults=doc.get("faults") or [])
+    s.runs = doc.get("runs", s.runs)
+    if not (isinstance(s.runs, int) and s.runs >= 1):
+        raise WorldError("%s: runs must be >= 1" % path)
+    s.timeout_s = doc.get("timeout_s", s.timeout_s)
+    if not (isinstance(s.timeout_s, (int, float)) and s.timeout_s > 0):
+        raise WorldError("%s: timeout_s must be > 0" % path)
+    if not isinstance(doc.get("faults") or [], list):
+        raise WorldError("%s: faults must be a list of SENSOR@SECONDS" % path)
+    for i, f in enumerate(s.faults):
+        try:
+            fault(f)
+        except WorldError as e:
+            raise WorldError("%s: faults[%d]: %s" % (path, i, e)) from None
+    return s
+
+
+def load_scenario(path):
+    """Reads and checks a scenario file."""
+    s = parse_scenario(read_document(path), path, os.path.dirname(os.path.abspath(path)))
+    s.file = os.path.abspath(path)
+    s.name = s.name or os.path.splitext(os.path.basename(path))[0]
+    return s
+
+
+def scenario_files(paths):
+    """Scenario files from files and directories (a directory's *.yaml, sorted by name)."""
+    files = []
+    for p in paths:
+        if os.path.isdir(p):
+            files += sorted(os.path.join(p, f) for f in os.listdir(p) if f.endswith(".yaml"))
+        else:
+            files.append(p)
+    return files
+
+
+def goal_poster_size(s):
+    """The poster size the goal gives ([w, h] m, or None) and where it comes from: the
+    scenario's; silent, the size of the world's poster the reference shows."""
+    if s.poster_size == UNKNOWN:
+        return None, "not given"
+    if s.poster_size is not None:
+        return list(s.poster_size), "the scenario"
+    seen = geometry.poster_in_view(load_world(s.world).posters, s.goal_pose())
+    if seen is None:
+        return None, "not given (no poster wholly in the reference view)"
+    i, p, _ = seen
+    return [p.width, p.height], "the world's poster %d seen in the reference" % i
+
+
+def run_world(s, k, seed):
+    """The world document of run k: the scenario's start, randomized from run 1 on (the start,
+    and the obstacles the scenario names), seeded with `seed`; image paths absolute."""
+    n = len(load_world(s.world).obstacles)  # checked: the copy is the simulator's to read
+    for j in s.randomize.get("obstacles") or []:
+        if not 0 <= j["index"] < n:
+            raise WorldError("%s: randomize.obstacles: index %d but the world has %d obstacles" % (
+                s.file, j["index"], n))
+    rng = random.Random(seed)
+    world = absolute_paths(read_document(s.world), os.path.dirname(s.world))
+    r = s.randomize
+    st = r.get("start", {}) or {}
+    x, y, yaw = s.start
+    if k > 0:  # run 0 is the nominal scenario
+        x += rng.uniform(-1, 1) * st.get("dx", 0.0)
+        y += rng.uniform(-1, 1) * st.get("dy", 0.0)
+        yaw += rng.uniform(-1, 1) * st.get("dyaw_deg", 0.0)
+        for j in r.get("obstacles", []) or []:
+            o = world["obstacles"][j["index"]]
+            o["center"] = [o["center"][0] + rng.uniform(-1, 1) * j.get("dx", 0.0),
+                           o["center"][1] + rng.uniform(-1, 1) * j.get("dy", 0.0)]
+    world["robot"] = dict(world.get("robot") or {}, start=[round(x, 4), round(y, 4), round(yaw, 3)])
+    world["seed"] = seed
+    return world
