@@ -17,10 +17,8 @@ import csv
 import json
 import math
 import os
-import random
 import signal
 import socket
-import statistics
 import subprocess
 import sys
 import time
@@ -29,10 +27,14 @@ import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MONITOR = os.path.join(ROOT, "vs_nav_sim", "scripts", "nav_monitor.py")
-sys.path.insert(0, os.path.dirname(MONITOR))
-from nav_monitor import poster_in_view  # noqa: E402
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from loop_measures import LIVELOCK_EPISODES, loop_measures  # noqa: E402
+try:
+    import vs_nav_sim  # noqa: F401 (the devel space's, catkin_python_setup)
+except ImportError:  # a source tree without a built devel space
+    sys.path.insert(0, os.path.join(ROOT, "vs_nav_sim", "src"))
+from vs_nav_sim import scenario  # noqa: E402
+from vs_nav_sim.scoring import loop_measures  # noqa: E402
+from vs_nav_sim.world import WorldError, load_world  # noqa: E402
+from nav_summary import summary  # noqa: E402
 COLUMNS = ["scenario", "run", "seed", "success", "collision", "timeout", "final_position_error",
            "final_heading_error_deg", "min_clearance", "time_within_d0_pct", "path_length", "time",
            "mean_abs_dw", "w_sign_changes", "lambda_switches", "target_losses", "recoveries", "re_detections",
@@ -42,80 +44,21 @@ COLUMNS = ["scenario", "run", "seed", "success", "collision", "timeout", "final_
            "livelock", "time_per_metre", "model_free_steps"]
 
 
-def load_scenario(path):
-    s = yaml.safe_load(open(path))
-    known = {"name", "description", "world", "start", "goal", "poster_size", "runs", "timeout_s", "randomize", "faults"}
-    bad = set(s) - known
-    if bad:
-        sys.exit("%s: unknown keys %s" % (path, sorted(bad)))
-    for k in ("world", "start", "goal"):
-        if k not in s:
-            sys.exit("%s: '%s' is required" % (path, k))
-    s["world"] = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(path)), s["world"]))
-    s.setdefault("runs", 10)
-    s.setdefault("timeout_s", 180)
-    s.setdefault("randomize", {})
-    s["name"] = s.get("name") or os.path.splitext(os.path.basename(path))[0]
-    ps = s.get("poster_size")
-    if ps is not None and ps != "unknown" and not (
-            isinstance(ps, list) and len(ps) == 2 and all(isinstance(v, (int, float)) and v > 0 for v in ps)):
-        sys.exit("%s: poster_size must be [width, height] in m or 'unknown'" % path)
-    return s
-
-
 def goal_poster_size(s, args):
     """The size the goal gives (m, m), or None, and where it came from."""
-    ps = s.get("poster_size")
-    if args.poster_size == "none" or ps == "unknown":
+    if args.poster_size == "none":
         return None, "not given"
+    ps, where = scenario.goal_poster_size(s)
     if ps is None:
-        world = yaml.safe_load(open(s["world"]))
-        gx, gy, gyaw = s["goal"]
-        seen = poster_in_view(world, (gx, gy, math.radians(gyaw)))
-        if seen is None:
-            return None, "not given (no poster wholly in the reference view)"
-        i, p, _ = seen
-        ps, where = [p["width"], p["height"]], "the world's poster %d seen in the reference" % i
-    else:
-        where = "the scenario"
+        return None, where
     f = args.poster_size_factor
     return [f * ps[0], f * ps[1]], where + ("" if f == 1 else ", x%g" % f)
 
 
-def absolute_paths(world, base):
-    """Image paths in a world are relative to its file: make them absolute for a copy."""
-    def fix(d, key):
-        v = d.get(key)
-        if isinstance(v, str) and v != "noise" and not os.path.isabs(v):
-            d[key] = os.path.normpath(os.path.join(base, v))
-    for p in world.get("posters", []) or []:
-        fix(p, "image")
-    for w in world.get("walls", []) or []:
-        fix(w, "texture")
-    if isinstance(world.get("floor"), dict):
-        fix(world["floor"], "texture")
-    return world
-
-
 def make_run(s, k, seed, tmp):
-    """The world file of run k (randomized start and obstacles) and its start pose."""
-    rng = random.Random(seed)
-    world = absolute_paths(yaml.safe_load(open(s["world"])), os.path.dirname(s["world"]))
-    r = s["randomize"] or {}
-    st = r.get("start", {}) or {}
-    x, y, yaw = s["start"]
-    if k > 0:  # run 0 is the nominal scenario
-        x += rng.uniform(-1, 1) * st.get("dx", 0.0)
-        y += rng.uniform(-1, 1) * st.get("dy", 0.0)
-        yaw += rng.uniform(-1, 1) * st.get("dyaw_deg", 0.0)
-        for j in r.get("obstacles", []) or []:
-            o = world["obstacles"][j["index"]]
-            o["center"] = [o["center"][0] + rng.uniform(-1, 1) * j.get("dx", 0.0),
-                           o["center"][1] + rng.uniform(-1, 1) * j.get("dy", 0.0)]
-    world["robot"] = dict(world.get("robot") or {}, start=[round(x, 4), round(y, 4), round(yaw, 3)])
-    world["seed"] = seed
-    path = os.path.join(tmp, "%s_run%02d_world.yaml" % (s["name"], k))
-    yaml.safe_dump(world, open(path, "w"), default_flow_style=None, sort_keys=False)
+    """The world file of run k (randomized start and obstacles)."""
+    path = os.path.join(tmp, "%s_run%02d_world.yaml" % (s.name, k))
+    yaml.safe_dump(scenario.run_world(s, k, seed), open(path, "w"), default_flow_style=None, sort_keys=False)
     return path
 
 
@@ -127,10 +70,10 @@ def free_port():
 
 def run_one(s, k, seed, args, tmp, log_dir):
     world = make_run(s, k, seed, log_dir)
-    gx, gy, gyaw = s["goal"]
+    gx, gy, gyaw = s.goal
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
-    log = open(os.path.join(log_dir, "%s_run%02d.log" % (s["name"], k)), "w")
+    log = open(os.path.join(log_dir, "%s_run%02d.log" % (s.name, k)), "w")
     # the master first, then the scorer, then the nodes: the scorer sees every message
     master = subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=log, stderr=subprocess.STDOUT,
                               start_new_session=True)
@@ -140,13 +83,13 @@ def run_one(s, k, seed, args, tmp, log_dir):
             break
         except OSError:
             time.sleep(0.1)
-    out = os.path.join(log_dir, "%s_run%02d.json" % (s["name"], k))
+    out = os.path.join(log_dir, "%s_run%02d.json" % (s.name, k))
     cmd = [sys.executable, MONITOR, "--world", world, "--goal", str(gx), str(gy), str(gyaw),
-           "--timeout", str(s["timeout_s"]), "--out", out,
-           "--trace", os.path.join(log_dir, "%s_run%02d_trace.txt" % (s["name"], k))]
+           "--timeout", str(s.timeout_s), "--out", out,
+           "--trace", os.path.join(log_dir, "%s_run%02d_trace.txt" % (s.name, k))]
     if args.snapshots:
         cmd += ["--snapshots", args.snapshots]
-    for f in s.get("faults", []) or []:
+    for f in s.faults:
         cmd += ["--fault", f]
     if os.path.exists(out):
         os.remove(out)  # never report an earlier invocation's run
@@ -173,7 +116,7 @@ def run_one(s, k, seed, args, tmp, log_dir):
     t0 = time.time()
     died = False
     try:
-        limit = t0 + 60 + 3 * s["timeout_s"] / max(args.rate, 0.25)
+        limit = t0 + 60 + 3 * s.timeout_s / max(args.rate, 0.25)
         while mon.poll() is None:
             if launch.poll() is not None and not died:
                 died = True  # a required node died: let the monitor write what it saw
@@ -208,15 +151,15 @@ def run_one(s, k, seed, args, tmp, log_dir):
         log.close()
     wall = time.time() - t0
     if not os.path.exists(out):
-        r = {"scenario": s["name"], "run": k, "seed": seed, "success": False, "collision": False, "timeout": False,
+        r = {"scenario": s.name, "run": k, "seed": seed, "success": False, "collision": False, "timeout": False,
              "behaviour": "NO_RESULT", "failure": "the monitor wrote nothing (see the log)", "wall": wall,
              "survivors": survivors}
         json.dump(r, open(out, "w"), indent=1)
         return r
     r = json.load(open(out))
-    r.update(scenario=s["name"], run=k, seed=seed, wall=wall, world_file=world,
+    r.update(scenario=s.name, run=k, seed=seed, wall=wall, world_file=world,
              poster_size_given="%gx%g" % tuple(size) if size else "no")
-    loop_measures(r, world)
+    loop_measures(r, load_world(world))
     r["survivors"] = survivors
     if died:
         r["success"] = False
@@ -246,111 +189,6 @@ def kill_survivors(groups):
     return found
 
 
-def wilson(successes, n, z=1.96):
-    if n == 0:
-        return (float("nan"), float("nan"))
-    p = successes / n
-    d = 1 + z * z / n
-    c = (p + z * z / (2 * n)) / d
-    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
-    return (max(0.0, c - h), min(1.0, c + h))
-
-
-def median(rows, key, only_success=False):
-    v = [r[key] for r in rows if (r.get("success") or not only_success) and isinstance(r.get(key), (int, float))
-         and not math.isnan(r[key])]
-    return statistics.median(v) if v else float("nan")
-
-
-def sizes(rows):
-    """The given sizes and what the tracker ended up using, e.g. '0.9x0.9 → given (10)'."""
-    counts = {}
-    for r in rows:
-        k = "%s → %s" % (r.get("poster_size_given", "?"), r.get("size_source") or "?")
-        counts[k] = counts.get(k, 0) + 1
-    return ", ".join("%s (%d)" % kv for kv in sorted(counts.items()))
-
-
-def detection_rate(rows):
-    n = sum(r.get("detections_untracked", 0) for r in rows)
-    t = sum(r.get("untracked_time", 0.0) for r in rows)
-    return "%.1f (%.0f)" % (n / t, median(rows, "detection_ms_median")) if t > 0 else "–"
-
-
-def episodes_text(rows):
-    v = [r["max_episodes_one_obstacle"] for r in rows if isinstance(r.get("max_episodes_one_obstacle"), int)]
-    return "%g (%d)" % (statistics.median(v), max(v)) if v else "–"
-
-
-def slowest_text(rows):
-    m = median(rows, "time")
-    t = [r["time"] for r in rows if isinstance(r.get("time"), (int, float))]
-    return "%.1f" % (max(t) / m) if t and m > 0 else "–"
-
-
-def summary(rows, args):
-    lines = ["# Scenario benchmark", "",
-             "`./vsnav bench nav` (%s), rate factor %g, law %s. Success: GOAL_REACHED within 10 cm and 5 deg "
-             "of the goal by the ground truth, no collision. Intervals: Wilson 95 %%. Medians over all runs "
-             "(errors: over the successful runs)." % (time.strftime("%Y-%m-%d"), args.rate, args.law), "",
-             "| scenario | runs | success | 95 % CI | collisions | timeouts | final error median (cm) | "
-             "heading median (deg) | min clearance (m) | within d0 (%) | path (m) | time (s) | sign changes | "
-             "losses / recovered | re-detections | estimate vs re-detection, median px (n) | latency median (ms) | "
-             "false successes | poster size given → used | detections while not tracked, per s (median ms) | "
-             "avoidance episodes per obstacle, median (max) | livelocks | time per m, median | slowest / median time |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
-             "| --- | --- | --- | --- | --- | --- | --- |"]
-    names = []
-    for r in rows:
-        if r["scenario"] not in names:
-            names.append(r["scenario"])
-    allr = []
-    for name in names + ["all"]:
-        rs = [r for r in rows if r["scenario"] == name] if name != "all" else rows
-        n = len(rs)
-        ok = sum(1 for r in rs if r.get("success"))
-        lo, hi = wilson(ok, n)
-        clear = [r["min_clearance"] for r in rs
-                 if isinstance(r.get("min_clearance"), (int, float)) and math.isfinite(r["min_clearance"])]
-        rec = sorted(e for r in rs for e in (r.get("recovery_errors_px") or []))
-        lines.append("| %s | %d | %d/%d | %.0f-%.0f %% | %d | %d | %.1f | %.2f | %.3f | %.1f | %.2f | %.1f | %.0f | %d / %d | %d | %s | %.1f |" % (
-            ("**all**" if name == "all" else name), n, ok, n, 100 * lo, 100 * hi,
-            sum(1 for r in rs if r.get("collision")), sum(1 for r in rs if r.get("timeout")),
-            100 * median(rs, "final_position_error", True), median(rs, "final_heading_error_deg", True),
-            min(clear) if clear else float("nan"), median(rs, "time_within_d0_pct"), median(rs, "path_length"),
-            median(rs, "time"), median(rs, "w_sign_changes"),
-            sum(r.get("target_losses", 0) for r in rs), sum(r.get("recoveries", 0) for r in rs),
-            sum(r.get("re_detections", 0) for r in rs),
-            ("%.1f (%d)" % (rec[len(rec) // 2], len(rec))) if rec else "–", median(rs, "image_latency_median_ms"))
-            + " %d | %s | %s |" % (
-                sum(1 for r in rs if r.get("false_success")), sizes(rs), detection_rate(rs))
-            + " %s | %d | %.1f | %s |" % (
-                episodes_text(rs), sum(1 for r in rs if r.get("livelock")), median(rs, "time_per_metre"),
-                slowest_text(rs) if name != "all" else "–"))
-    locked = [r for r in rows if r.get("livelock")]
-    if locked:
-        lines += ["", "## Runs flagged: one obstacle needed more than %d avoidance episodes" % LIVELOCK_EPISODES, ""]
-        for r in locked:
-            lines.append("- %s run %d (seed %d): %d episodes of one obstacle, %d in all, %.0f s, %s" % (
-                r["scenario"], r["run"], r["seed"], r["max_episodes_one_obstacle"], r["avoidance_episodes"],
-                r.get("time", float("nan")), r.get("behaviour")))
-    left = [r for r in rows if r.get("survivors")]
-    if left:
-        lines += ["", "## Runs that left processes running (killed; the runs after them were not starved)", ""]
-        for r in left:
-            lines.append("- %s run %d (seed %d): %s" % (r["scenario"], r["run"], r["seed"], ", ".join(r["survivors"])))
-    fails = [r for r in rows if not r.get("success")]
-    if fails:
-        lines += ["", "## Runs that did not succeed", ""]
-        for r in fails:
-            lines.append("- %s run %d (seed %d): %s%s%s, final error %.3f m / %.1f deg%s" % (
-                r["scenario"], r["run"], r["seed"], r.get("behaviour"), " (timeout)" if r.get("timeout") else "",
-                " (FALSE SUCCESS: the truth contradicts it)" if r.get("false_success") else "",
-                r.get("final_position_error", float("nan")), r.get("final_heading_error_deg", float("nan")),
-                (": " + r["failure"]) if r.get("failure") else ""))
-    return "\n".join(lines) + "\n"
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("scenarios", nargs="*", default=[os.path.join(ROOT, "vs_nav_sim", "scenarios")])
@@ -375,21 +213,21 @@ def main():
     args.out = os.path.abspath(args.out)  # the nodes run elsewhere: every path they get is absolute
     if args.snapshots:
         args.snapshots = os.path.abspath(args.snapshots)
-    files = []
-    for p in args.scenarios:
-        if os.path.isdir(p):
-            files += sorted(os.path.join(p, f) for f in os.listdir(p) if f.endswith(".yaml"))
-        else:
-            files.append(p)
+    files = scenario.scenario_files(args.scenarios)
     if not files:
         sys.exit("nav_bench: no scenario files")
-    scenarios = [load_scenario(f) for f in files]
+    try:
+        scenarios = [scenario.load_scenario(f) for f in files]
+        for s in scenarios:
+            load_world(s.world)  # every world checked before the first run
+    except WorldError as e:
+        sys.exit(str(e))
     if not args.poster_size_factor > 0:
         sys.exit("nav_bench: --poster-size-factor must be > 0")
     for s in scenarios:
         size, where = goal_poster_size(s, args)
         print("nav_bench: %-20s poster size %s (%s)" % (
-            s["name"], "%.3f x %.3f m" % tuple(size) if size else "-", where), flush=True)
+            s.name, "%.3f x %.3f m" % tuple(size) if size else "-", where), flush=True)
     os.makedirs(args.out, exist_ok=True)
     log_dir = os.path.join(args.out, "runs")
     os.makedirs(log_dir, exist_ok=True)
@@ -400,18 +238,18 @@ def main():
     if only:
         # re-run some runs (a run disturbed from outside), then everything from the JSONs
         for i, s in enumerate(scenarios):
-            for k in range(args.runs or s["runs"]):
-                if (s["name"], k) in only:
+            for k in range(args.runs or s.runs):
+                if (s.name, k) in only:
                     r = run_one(s, k, k + 1000 * i, args, tmp, log_dir)
-                    print("nav_bench: %-14s run %2d re-run: %s %s" % (s["name"], k, "ok" if r.get("success") else "FAILED",
+                    print("nav_bench: %-14s run %2d re-run: %s %s" % (s.name, k, "ok" if r.get("success") else "FAILED",
                                                                   r.get("behaviour")), flush=True)
-        order = {s["name"]: i for i, s in enumerate(scenarios)}
+        order = {s.name: i for i, s in enumerate(scenarios)}
         for f in sorted(os.listdir(log_dir)):
             if f.endswith(".json"):
                 r = json.load(open(os.path.join(log_dir, f)))
                 if "livelock" not in r and r.get("world_file") and os.path.exists(r["world_file"]):
-                    loop_measures(r, r["world_file"])  # a run from before the loop's measures
-                if r.get("scenario") in order and r.get("run", 0) < (args.runs or scenarios[order[r["scenario"]]]["runs"]):
+                    loop_measures(r, load_world(r["world_file"]))  # a run from before the loop's measures
+                if r.get("scenario") in order and r.get("run", 0) < (args.runs or scenarios[order[r["scenario"]]].runs):
                     rows.append(r)
         rows.sort(key=lambda r: (order[r["scenario"]], r["run"]))
         with open(csv_path, "w", newline="") as f:
@@ -427,18 +265,18 @@ def main():
         wr = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
         wr.writeheader()
         for i, s in enumerate(scenarios):
-            for k in range(args.runs or s["runs"]):
+            for k in range(args.runs or s.runs):
                 seed = k + 1000 * i
                 r = run_one(s, k, seed, args, tmp, log_dir)
                 rows.append(r)
                 wr.writerow({c: (round(r[c], 4) if isinstance(r.get(c), float) else r.get(c)) for c in COLUMNS})
                 f.flush()
                 print("nav_bench: %-14s run %2d: %-7s %s, error %.3f m %.1f deg, clearance %.3f m, %.0f s sim, %.0f s wall" % (
-                    s["name"], k, "ok" if r.get("success") else "FAILED", r.get("behaviour"),
+                    s.name, k, "ok" if r.get("success") else "FAILED", r.get("behaviour"),
                     r.get("final_position_error", float("nan")), r.get("final_heading_error_deg", float("nan")),
                     r.get("min_clearance", float("nan")), r.get("time", float("nan")), r["wall"]), flush=True)
                 if r.get("survivors"):
-                    print("nav_bench: %-14s run %2d left running (killed): %s" % (s["name"], k, ", ".join(r["survivors"])),
+                    print("nav_bench: %-14s run %2d left running (killed): %s" % (s.name, k, ", ".join(r["survivors"])),
                           flush=True)
                 # kept current, so that an interrupted benchmark still has its summary
                 open(os.path.join(args.out, "summary.md"), "w").write(summary(rows, args))

@@ -9,6 +9,7 @@ true pose of their scan), the true path coloured by behaviour, the path the whee
 believed (dashed), start and goal; prints the timeline.
 """
 import math
+import os
 import sys
 
 import matplotlib
@@ -17,8 +18,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
-sys.path.insert(0, __import__("os").path.join(__import__("os").path.dirname(__file__), "..", "vs_nav_sim", "scripts"))
-from nav_monitor import load_geometry  # noqa: E402
+try:
+    import vs_nav_sim  # noqa: F401 (the devel space's, catkin_python_setup)
+except ImportError:  # a source tree without a built devel space
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "vs_nav_sim", "src"))
+from vs_nav_sim import geometry  # noqa: E402
+from vs_nav_sim.world import load_world  # noqa: E402
 
 COLOURS = {"OBJECT_RECOGNITION": "#7f7f7f", "SEARCH": "#bcbd22", "GOAL_DRIVEN": "#1f77b4",
            "COLLISION_AVOIDANCE": "#d62728", "TARGET_REACQUISITION": "#ff7f0e", "GOAL_REACHED": "#2ca02c",
@@ -38,17 +43,19 @@ def timeline(r):
 
 
 def plot(r, world_file, out):
-    world, rects, circles, radius = load_geometry(world_file)
+    world = load_world(world_file)
+    rects, circles = geometry.shapes(world)
+    radius = world.robot.radius
     fig, ax = plt.subplots(figsize=(11, 7.5))
     for cx, cy, hx, hy, yaw, name in rects:
         ax.add_patch(Polygon(rect_corners(cx, cy, hx, hy, yaw), closed=True,
                              facecolor="#555555" if name == "wall" else "#c8a37a", edgecolor="k", lw=0.6))
     for cx, cy, rr, _ in circles:
         ax.add_patch(Circle((cx, cy), rr, facecolor="#8fb3d9", edgecolor="k", lw=0.6))
-    for p in world.get("posters", []) or []:
-        yaw = math.radians(p["yaw_deg"])
-        dx, dy = -math.sin(yaw) * p["width"] / 2, math.cos(yaw) * p["width"] / 2
-        x, y = p["center"][0], p["center"][1]
+    for p in world.posters:
+        yaw = math.radians(p.yaw_deg)
+        dx, dy = -math.sin(yaw) * p.width / 2, math.cos(yaw) * p.width / 2
+        x, y = p.center[0], p.center[1]
         ax.plot([x - dx, x + dx], [y - dy, y + dy], color="#9467bd", lw=5, solid_capstyle="butt", zorder=5)
         ax.annotate("poster", (x, y), textcoords="offset points", xytext=(-40, 8), color="#9467bd")
     # splines at key moments

@@ -16,7 +16,6 @@ used when none is given).
 A running simulator is needed.
 """
 import argparse
-import math
 import sys
 
 import rospy
@@ -24,6 +23,8 @@ from cv_bridge import CvBridge
 from geometry_msgs.msg import Pose2D
 from vs_nav_common import goal_client, reference
 from vs_nav_msgs.srv import RenderCamera
+from vs_nav_sim.scenario import parse_scenario
+from vs_nav_sim.world import WorldError
 
 
 def largest_poster(corners):
@@ -53,13 +54,12 @@ def main():
             pose = reference.numbers(str(rospy.get_param("~pose")), 3, "~pose")
         if not size and rospy.has_param("~poster_size"):
             size = reference.numbers(str(rospy.get_param("~poster_size")), 2, "~poster_size")
-        if rospy.has_param("~scenario/goal"):  # [x, y, yaw_deg]
-            x, y, yaw_deg = reference.numbers(str(rospy.get_param("~scenario/goal")), 3, "the scenario's goal")
-            pose = [x, y, math.radians(yaw_deg)]
-            given = rospy.get_param("~scenario/poster_size", None)  # a list, or `unknown`: not given
-            if not size and isinstance(given, list):
-                size = reference.numbers(str(given), 2, "the scenario's poster_size")
-    except reference.ReferenceError as e:
+        if rospy.has_param("~scenario"):  # the scenario file, loaded by the launch file
+            sc = parse_scenario(rospy.get_param("~scenario"), "the scenario (~scenario)", "")
+            pose = [float(v) for v in sc.goal_pose()]
+            if not size and isinstance(sc.poster_size, list):  # `unknown` or silent: not given
+                size = [float(v) for v in sc.poster_size]
+    except (reference.ReferenceError, WorldError) as e:
         sys.exit("render_reference: %s" % e)
     if len(pose) != 3:
         sys.exit("render_reference: --pose x,y,yaw is needed (or ~pose, or a scenario under ~scenario)")

@@ -14,11 +14,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import rospy  # noqa: E402
-import yaml  # noqa: E402
 from geometry_msgs.msg import Twist  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 from sensor_msgs.msg import Image, LaserScan  # noqa: E402
 from vs_nav_msgs.msg import CollisionEvent  # noqa: E402
+from vs_nav_sim.world import Box, WorldError, load_world  # noqa: E402
 
 # round the first box of the thesis world on its left and come back to the axis
 DEFAULT_SCRIPT = [[3.0, 0.4, 0.0], [2.0, 0.35, 0.6], [2.0, 0.35, -0.6], [2.5, 0.35, 0.0],
@@ -36,28 +36,27 @@ def rect(c, sx, sy, a):
 
 
 def draw_world(ax, world):
-    for w in world.get("walls") or []:
-        a, b = w["from"], w["to"]
+    for w in world.walls:
+        a, b = w.start, w.end
         L = math.hypot(b[0] - a[0], b[1] - a[1])
-        poly = rect(((a[0] + b[0]) / 2, (a[1] + b[1]) / 2), L, w.get("thickness", 0.1), math.atan2(b[1] - a[1], b[0] - a[0]))
+        poly = rect(((a[0] + b[0]) / 2, (a[1] + b[1]) / 2), L, w.thickness, math.atan2(b[1] - a[1], b[0] - a[0]))
         ax.fill(*zip(*poly), color="0.55")
-    for o in world.get("obstacles") or []:
-        col = o.get("color", [0.8, 0.5, 0.2])
-        if o["type"] == "box":
-            poly = rect(o["center"], o["size"][0], o["size"][1], math.radians(o.get("yaw_deg", 0.0)))
-            ax.fill(*zip(*poly), color=col, alpha=0.8)
+    for o in world.obstacles:
+        if isinstance(o, Box):
+            poly = rect(o.center, o.size[0], o.size[1], math.radians(o.yaw_deg))
+            ax.fill(*zip(*poly), color=o.color, alpha=0.8)
         else:
-            ax.add_patch(plt.Circle(o["center"], o["radius"], color=col, alpha=0.8))
-    for p in world.get("posters") or []:
-        a = math.radians(p["yaw_deg"])
-        r = (-math.sin(a) * p["width"] / 2, math.cos(a) * p["width"] / 2)
-        c = p["center"]
+            ax.add_patch(plt.Circle(o.center, o.radius, color=o.color, alpha=0.8))
+    for p in world.posters:
+        a = math.radians(p.yaw_deg)
+        r = (-math.sin(a) * p.width / 2, math.cos(a) * p.width / 2)
+        c = p.center
         ax.plot([c[0] - r[0], c[0] + r[0]], [c[1] - r[1], c[1] + r[1]], color="gold", lw=4, label="poster")
 
 
 class Driver:
     def __init__(self):
-        self.world_file = rospy.get_param("~world")
+        self.world = load_world(rospy.get_param("~world"))
         self.out_dir = rospy.get_param("~out_dir")
         self.script = rospy.get_param("~script", DEFAULT_SCRIPT)
         self.snapshot_at = float(rospy.get_param("~snapshot_at", 6.0))
@@ -134,8 +133,7 @@ class Driver:
 
     def save_plot(self, kept, start):
         scan, (x, y, th) = kept
-        with open(self.world_file) as f:
-            world = yaml.safe_load(f)
+        world = self.world
         fig, ax = plt.subplots(figsize=(10, 6.5))
         draw_world(ax, world)
         tp = np.array(self.true_path)
@@ -151,13 +149,13 @@ class Driver:
         r = np.array(scan.ranges)
         ok = np.isfinite(r)
         ax.plot(lx + r[ok] * np.cos(a[ok]), ly + r[ok] * np.sin(a[ok]), "k.", ms=2.5, label="laser scan")
-        ax.add_patch(plt.Circle((x, y), 0.25, fill=False, color="r", lw=1.5))
+        ax.add_patch(plt.Circle((x, y), world.robot.radius, fill=False, color="r", lw=1.5))
         ax.plot([x, x + 0.4 * math.cos(th)], [y, y + 0.4 * math.sin(th)], "r-", lw=1.5)
         ax.set_aspect("equal")
         ax.set_xlabel("x (m, map)")
         ax.set_ylabel("y (m, map)")
         ax.set_title("%s: one laser scan (%d beams, stamp %.1f s) seen from the red robot" %
-                     (world.get("name", "world"), len(scan.ranges), scan.header.stamp.to_sec()))
+                     (world.name, len(scan.ranges), scan.header.stamp.to_sec()))
         handles, labels = ax.get_legend_handles_labels()
         uniq = dict(zip(labels, handles))
         ax.legend(uniq.values(), uniq.keys(), loc="upper left", fontsize=8)
@@ -171,6 +169,6 @@ if __name__ == "__main__":
     rospy.init_node("scripted_drive")
     try:
         Driver().run()
-    except (rospy.ROSInterruptException, RuntimeError) as e:
+    except (rospy.ROSInterruptException, RuntimeError, WorldError) as e:
         rospy.logerr("demo: %s", e)
         raise SystemExit(1)

@@ -15,7 +15,6 @@ import threading
 import unittest
 
 import actionlib
-import cv2
 import numpy as np
 import rospy
 import rostest
@@ -24,6 +23,7 @@ from actionlib_msgs.msg import GoalStatus
 from cv_bridge import CvBridge
 from geometry_msgs.msg import Pose2D, Twist
 from nav_msgs.msg import Odometry
+from vs_nav_common import reference
 from vs_nav_msgs.srv import RenderCamera, SetRobotPose
 from vs_nav_msgs.msg import NavigateToReferenceAction, NavigateToReferenceGoal, NavigateToReferenceResult
 
@@ -38,11 +38,7 @@ class GoalAction(unittest.TestCase):
         rospy.Subscriber("/cmd_vel", Twist, self.on_cmd, queue_size=100)
         self.truth = None
         rospy.Subscriber("/ground_truth/odom", Odometry, self.on_truth, queue_size=5)
-        folder = rospy.get_param("~reference")
-        doc = yaml.safe_load(open(os.path.join(folder, "reference.yaml")))
-        self.image = cv2.imread(os.path.join(folder, doc.get("image", "reference.png")), cv2.IMREAD_COLOR)
-        self.assertIsNotNone(self.image)
-        self.region = [float(v) for v in doc["region"]]
+        self.image, self.region, _ = reference.load(rospy.get_param("~reference"))
 
     def on_truth(self, m):
         q = m.pose.pose.orientation
@@ -159,10 +155,9 @@ class GoalAction(unittest.TestCase):
         self.assertTrue(set_pose(Pose2D(1.0, -0.6, 0.25)).success)
         self.wait(1.0)
         # the captured folder as send_goal reads it (send_goal itself is robot_bringup's client)
-        g = NavigateToReferenceGoal()
-        g.reference = CvBridge().cv2_to_imgmsg(cv2.imread(os.path.join(out, doc["image"]), cv2.IMREAD_COLOR), "bgr8")
-        g.region = [float(v) for v in doc["region"]]
-        g.poster_size = [float(v) for v in doc["poster_size"]]
+        image, corners, size = reference.load(out)
+        g = self.goal(image=image, region=corners)
+        g.poster_size = size
         a.send_goal(g)
         self.assertTrue(a.wait_for_result(rospy.Duration(200)), "the captured goal did not end")
         r = a.get_result()

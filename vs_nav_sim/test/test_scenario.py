@@ -12,18 +12,13 @@ max_position_error (m, 0.10) and max_heading_error_deg (5.0): a success's bounds
            and the robot stands still within 0.5 s plus its braking time;
   failed:  FAILED with the cause, the robot stopped, nothing hit.
 """
-import math
 import os
-import sys
 import unittest
 
-import rospkg
 import rospy
 import rostest
-import yaml
-
-sys.path.insert(0, os.path.join(rospkg.RosPack().get_path("vs_nav_sim"), "scripts"))
-from nav_monitor import Monitor  # noqa: E402
+from vs_nav_sim.monitor import Monitor
+from vs_nav_sim.scenario import fault as parse_fault, load_scenario
 
 MAX_ACC_V = 0.8  # m/s^2, the navigator's braking (safety/acc_v; the simulator's base allows 1.0)
 
@@ -34,16 +29,13 @@ class Scenario(unittest.TestCase):
         path = rospy.get_param("~scenario")
         expect = rospy.get_param("~expect", "success")
         fault = rospy.get_param("~fault", "")
-        sc = yaml.safe_load(open(path))
-        world = os.path.normpath(os.path.join(os.path.dirname(path), sc["world"]))
-        gx, gy, gyaw = sc["goal"]
+        sc = load_scenario(path)
         faults = []
-        timeout = sc.get("timeout_s", 180)
+        timeout = sc.timeout_s
         if fault:
-            sensor, _, at = fault.partition("@")
-            faults.append((sensor, float(at)))
-            timeout = float(at) + 4.0
-        m = Monitor(world, (gx, gy, math.radians(gyaw)), timeout, faults=faults)
+            faults.append(parse_fault(fault))
+            timeout = faults[0][1] + 4.0
+        m = Monitor(sc.world, sc.goal_pose(), timeout, faults=faults)
         r = m.run()
         timeline = "\n".join("  %7.2f %s" % (e["t"], e["text"]) for e in r["events"])
         rospy.loginfo("%s: %s, final error %.3f m %.2f deg, clearance %.3f m\n%s", os.path.basename(path),
@@ -56,7 +48,7 @@ class Scenario(unittest.TestCase):
         last = m.last_state
         self.assertIsNotNone(last, "no navigator state")
         # what the navigator said last, for a failure's message
-        st = m.states
+        st = m.record.states
         said = "navigator: %d states, last at %.2f s: %s, controller %s, missing '%s', cmd %.2f %.2f, robot (%.2f, %.2f)" % (
             len(st), st[-1][0] if st else -1, last.behaviour, last.controller, last.missing, last.cmd.linear.x,
             last.cmd.angular.z, last.robot.x, last.robot.y)
