@@ -15,6 +15,7 @@ import xml.etree.ElementTree as ET
 
 def catkin_make(root, build, args):
     cmd = ["catkin_make", "--source", root, "--build", os.path.join(build, "build"),
+           "-DCMAKE_INSTALL_PREFIX=" + os.path.join(build, "install"),
            "-DCATKIN_DEVEL_PREFIX=" + os.path.join(build, "devel"), "-DCMAKE_BUILD_TYPE=Release",
            "-DPYTHON_EXECUTABLE=/usr/bin/python3", "-DCATKIN_ENABLE_TESTING=ON"] + args
     return subprocess.call(cmd, cwd=root)
@@ -80,9 +81,20 @@ def main():
     t1 = time.time()
     # one test at a time: rostests start their own master and simulator
     catkin_make(args.root, args.build, ["run_tests", "-j1"])
+    # the install space on its own: `catkin_make install`, then the thesis scenario against it
+    t_install = time.time()
+    if subprocess.call([os.path.join(args.root, "tools", "install_check.sh"), args.root, args.build]) != 0:
+        print("vsnav test: the install-space check failed")
+        failed_install = True
+    else:
+        failed_install = False
     t2 = time.time()
     passed, failed, skipped, failures, details = count(results)
-    print("\nvsnav test: built tests in %.0f s, ran them in %.0f s" % (t1 - t0, t2 - t1))
+    if failed_install:
+        failed += 1
+        failures.append("install space: tools/install_check.sh failed (its output above)")
+    print("\nvsnav test: built tests in %.0f s, ran them in %.0f s (the install-space check %.0f s of it)"
+          % (t1 - t0, t2 - t1, t2 - t_install))
     # what each failure said beyond its first line (a scenario's timeline and the navigator's
     # trace): the CI log keeps only the tail, so it comes last, bounded
     for first, rest in details[:3]:

@@ -13,7 +13,6 @@ find_package(catkin REQUIRED COMPONENTS
   vs_nav_msgs vs_nav_common vs_nav_obstacles)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core calib3d)
-find_package(VISP REQUIRED COMPONENTS visp_core visp_visual_features)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -67,6 +66,7 @@ catkin_install_python(PROGRAMS scripts/send_goal DESTINATION ${CATKIN_PACKAGE_BI
 
 # ---- tests -----------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
+  find_package(VISP REQUIRED COMPONENTS visp_core visp_visual_features)  # test_laws: ViSP's interaction matrices as the reference
   catkin_add_gtest(test_control_core
     test/main.cpp
     test/test_laws.cpp

@@ -28,6 +28,10 @@
   <depend>vs_nav_obstacles</depend>
   <!-- vs_nav.launch brings up the perception nodelets too -->
   <exec_depend>vs_nav_perception</exec_depend>
+  <depend>eigen</depend>
+  <depend>opencv</depend>
+  <depend>boost</depend>
+  <test_depend>visp</test_depend>
   <test_depend>rostest</test_depend>
 
   <export>

@@ -32,6 +32,7 @@
   <depend>eigen</depend>
   <depend>opencv</depend>
   <depend>libceres-dev</depend>
+  <depend>yaml-cpp</depend>
   <depend>boost</depend>
   <!-- tests and benchmarks render views and sequences with the simulator's core; bench_vo
        bridges with the laser odometry; bench_perception compares with ViSP's ESM -->

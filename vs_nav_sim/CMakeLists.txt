@@ -60,7 +60,11 @@ install(TARGETS vs_nav_sim_core simulator
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-install(DIRECTORY config launch worlds rviz scripts DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch worlds scenarios rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# the scripts, and the scenario check that tools/install_check.sh runs against the install space
+catkin_install_python(PROGRAMS scripts/nav_monitor.py scripts/bench_node.py scripts/render_reference.py
+  scripts/scripted_drive.py test/test_scenario.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/record_bag.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests ---------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)

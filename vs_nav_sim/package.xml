@@ -29,6 +29,12 @@
   <depend>vs_nav_common</depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <depend>eigen</depend>
+  <depend>opencv</depend>
+  <depend>yaml-cpp</depend>
+  <depend>bullet</depend>
+  <depend>mrpt2</depend>
+  <depend>boost</depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
 </package>
