@@ -31,7 +31,14 @@ add_library(vs_nav_control_core
   src/core/avoidance_supervisor.cpp
   src/core/model_free.cpp
   src/core/safety.cpp
+  src/core/reacquisition.cpp
+  src/core/laser_memory.cpp
+  src/core/visual_prediction.cpp
+  src/core/search.cpp
   src/core/navigator.cpp
+  src/core/navigator_goal_driven.cpp
+  src/core/navigator_goal_check.cpp
+  src/core/navigator_looking.cpp
   src/core/goal_session.cpp)
 target_include_directories(vs_nav_control_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 # no ROS in the core: the obstacle core (same workspace) and OpenCV only
@@ -70,6 +77,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_control_core
     test/main.cpp
     test/test_laws.cpp
+    test/test_reacquisition.cpp
+    test/test_laser_memory.cpp
+    test/test_visual_prediction.cpp
+    test/test_search.cpp
     test/test_avoidance.cpp
     test/test_positioning.cpp
     test/test_spherical.cpp

@@ -248,15 +248,7 @@ TEST(VirtualLine, Section3553) {
   EXPECT_TRUE(virtualEscape(-0.3, -0.2));
 }
 
-// ---- re-acquisition and safety ---------------------------------------------------------
-
-TEST(Reacquisition, HeadingControllerOnTheMassCentre) {
-  // (3.28)-(3.29): x_mc = 0.3 (right of the axis) -> Δθ = atan(-0.3): turn right
-  const std::vector<Vec2> x{{0.2, -0.1}, {0.4, -0.1}, {0.4, 0.2}, {0.2, 0.2}};
-  EXPECT_NEAR(targetBearing(x), std::atan(-0.3), 1e-12);
-  EXPECT_NEAR(reacquisitionOmega(x, 0.8), 0.8 * std::atan(-0.3), 1e-12);
-  EXPECT_LT(reacquisitionOmega(x, 0.8), 0.0);
-}
+// ---- safety ----------------------------------------------------------------------------
 
 TEST(Safety, LimitsAndNonFiniteCommands) {
   SafetyParams p;  // v 0.4, w 1.0, acc 0.8 / 2.0

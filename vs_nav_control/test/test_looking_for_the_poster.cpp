@@ -60,12 +60,12 @@ TEST(Search, EveryHeadingIsLookedAtStill) {
     }
     EXPECT_EQ(unseen, 0) << still.size() << " still detections";
     // each pause lasts until a detection has looked (the navigator asks for it), not the
-    // whole search_pause: the turns, then per pause about the detection's time
+    // whole search.pause: the turns, then per pause about the detection's time
     double began = -1;
     for (const auto& tr : r.transitions)
       if (tr.to == Behaviour::kSearch) began = tr.stamp;
-    const double pauses = std::ceil(np.search_max_angle / np.search_step) + 1;
-    const double bound = np.search_max_angle / np.search_speed + pauses * (2 * delay + np.search_settle + 0.5);
+    const double pauses = std::ceil(np.search.max_angle / np.search.step) + 1;
+    const double bound = np.search.max_angle / np.search.speed + pauses * (2 * delay + np.search.settle + 0.5);
     EXPECT_LT(r.time - began, bound);
     std::printf("detection %.1f s: %zu detections on still frames, the search took %.1f s (bound %.1f s)\n", delay,
                 still.size(), r.time - began, bound);

@@ -15,15 +15,17 @@
 #pragma once
 
 #include <deque>
-#include <unordered_map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "vs_nav_control/avoidance_supervisor.h"
+#include "vs_nav_control/laser_memory.h"
 #include "vs_nav_control/positioning.h"
 #include "vs_nav_control/safety.h"
+#include "vs_nav_control/search.h"
+#include "vs_nav_control/visual_prediction.h"
 #include "vs_nav_control/visual_servo.h"
 
 namespace vs_nav_control {
@@ -95,11 +97,7 @@ struct NavigatorParams {
   double positioning_blind_time = 30.0;  ///< s positioning may go on with the poster out of view, on odometry
   double reacquisition_timeout = 20.0;///< s
   double reacquisition_max_sigma = 0.35;  ///< rad: re-acquisition turns towards an estimate only while its bearing's sigma is below; else SEARCH
-  double search_speed = 0.4;          ///< rad/s
-  double search_step = 0.6;           ///< rad turned between pauses (< 2 half_fov: every heading is seen)
-  double search_settle = 0.25;        ///< s after a step before a frame counts as taken still
-  double search_pause = 1.5;          ///< s at most still after each step, waiting for a detection on a still frame
-  double search_max_angle = 2 * M_PI; ///< rad: a search turning more fails
+  SearchParams search;
   double max_avoidance_time = 90.0;   ///< s for one avoidance
   int max_avoidances = 20;            ///< avoidances in a mission
   double max_mission_time = 900.0;    ///< s
@@ -181,35 +179,81 @@ class Navigator {
   const NavigatorParams& params() const { return p_; }
 
  private:
+  // ---- navigator.cpp: inputs, transitions, the cycle
   std::optional<Pose2D> poseAt(double stamp) const;
+  /// The inputs missing or stale at `now`, comma-separated ("" none).
+  std::string missingInputs(double now) const;
+  /// The target's image placed from where the robot was when it was taken: s* (from the
+  /// first tracked image), the poster's point, the view anchor, the goal pose.
+  void locateTarget(const Pose2D& robot, bool camera_fresh, NavigatorOutput& out);
   void transition(double now, Behaviour to, const std::string& cause, NavigatorOutput& out);
+  /// Whatever the behaviour: the emergency stop on the remembered points (and its turn
+  /// away from them), then the limits.
+  Command safeCommand(Command cmd, const Pose2D& robot, double dt, NavigatorOutput& out);
   bool haveCorners() const;
   bool visible() const;
+
+  // ---- one step per behaviour, dispatched by update: this cycle's command, after any
+  // transition it made (GOAL_DRIVEN, COLLISION_AVOIDANCE: navigator_goal_driven.cpp; the
+  // others: navigator_looking.cpp)
+  Command stepObjectRecognition(double now, NavigatorOutput& out);
+  Command stepGoalDriven(double now, const Pose2D& robot, double dt, NavigatorOutput& out);
+  Command stepAvoidance(double now, const Pose2D& robot, double dt, NavigatorOutput& out);
+  Command stepTargetReacquisition(double now, const Pose2D& robot, NavigatorOutput& out);
+  Command stepSearch(double now, const Pose2D& robot, NavigatorOutput& out);
+
+  // ---- navigator_goal_driven.cpp: the motion generation of GOAL_DRIVEN and COLLISION_AVOIDANCE
+  /// The goal-driven command and what predicts it at other poses (the supervisor's roll-outs).
+  struct GoalMotion {
+    Command go;
+    GoalPredictor predict;
+    bool on_target = false;  ///< from the poster (servo or positioning), not the virtual line
+  };
+  /// Both behaviours alike (§3.5.4): the goal-driven motion, blended with the avoidance by the
+  /// supervisor, which also starts and ends the avoidance.
+  Command driveToGoal(double now, const Pose2D& robot, double dt, bool avoiding, NavigatorOutput& out);
+  /// Positioning takes over from IBVS close to the goal, once its manoeuvre is clear.
+  void takeOverPositioning(double now, const Pose2D& robot, NavigatorOutput& out);
+  /// The positioning manoeuvre from the robot (odom) with its pose `goal_pose` in the goal
+  /// frame, rolled out positioning_check_time s: clear of the remembered laser points?
+  bool positioningClear(const Pose2D& robot, const Pose2D& goal_pose) const;
+  /// The goal-driven motion now: on the poster (the servo, or the positioning), else the
+  /// virtual line; nothing: the cycle ended in a transition (at the goal, positioning failed).
+  std::optional<GoalMotion> goalMotion(double now, const Pose2D& robot, bool avoiding, NavigatorOutput& out);
+  /// The positioning's command; nothing: the cycle ended (at the goal, or failed).
+  std::optional<Command> positioningCommand(double now, bool avoiding, NavigatorOutput& out);
+  /// The poster out of view: what follows the avoidance is predicted instead.
+  void predictOutOfView(const Pose2D& robot, bool avoiding, GoalMotion& m) const;
+  /// The avoidance supervisor on this cycle's obstacles and the remembered points.
+  Command supervise(double now, const Pose2D& robot, double dt, const GoalMotion& m, NavigatorOutput& out);
   /// The goal-driven command for the robot `delta` (in the current base frame) away from
   /// where it is now; positioning: the controller `pc`.
   Command goalCommand(const Pose2D& delta, PositioningController* pc, double* feature_error) const;
   VisualState visualState(const Pose2D& delta) const { return visualStateFrom(*target_, delta); }
   /// The corners of `t` seen from the robot `delta` (in the base frame of `t`'s robot) away.
-  VisualState visualStateFrom(const TargetObservation& t, const Pose2D& delta) const;
+  VisualState visualStateFrom(const TargetObservation& t, const Pose2D& delta) const {
+    return visual_prediction_.predict(t.corners, t.H_N, t.plane, delta);
+  }
   /// The goal-driven motion at pose `q` (odom) with the poster out of view: the
   /// re-acquisition turn (3.27) until the poster is centred, then the servo — as the
   /// behaviours that follow an avoidance will move. From the last corners known (anchor_).
   Command approachCommand(const Pose2D& q) const;
-  void rememberTarget(const Pose2D& robot);
-  double targetBearing(const Pose2D& robot) const;
-  Command reacquisition(const Pose2D& robot, double* error) const;
-  /// The estimate is worth turning to: its bearing's sigma is unknown or below reacquisition_max_sigma.
-  bool estimatePlausible() const;
-  std::string doubtText() const;
+
+  // ---- navigator_goal_check.cpp: GOAL_REACHED by the image
   /// The feature error of the tracked poster (nothing unless TRACKING).
   std::optional<double> imageError() const;
   /// The positioning says "at the goal": GOAL_REACHED when the image agrees; else a refusal
   /// (the positioning restarts from the image: false, the cycle goes on) or, with the poster
   /// not tracked, standing still to look (true: the cycle ends here, as after a transition).
   bool confirmGoal(double now, const std::string& pose_text, NavigatorOutput& out);
-  /// The positioning manoeuvre from the robot (odom) with its pose `goal_pose` in the goal
-  /// frame, rolled out positioning_check_time s: clear of the remembered laser points?
-  bool positioningClear(const Pose2D& robot, const Pose2D& goal_pose) const;
+
+  // ---- navigator_looking.cpp: where the poster is believed to be, and turning to it
+  void rememberTarget(const Pose2D& robot);
+  double targetBearing(const Pose2D& robot) const;
+  Command reacquisition(const Pose2D& robot, double* error) const;
+  /// The estimate is worth turning to: its bearing's sigma is unknown or below reacquisition_max_sigma.
+  bool estimatePlausible() const;
+  std::string doubtText() const;
 
   NavigatorParams p_;
   Behaviour behaviour_ = Behaviour::kObjectRecognition;
@@ -222,17 +266,12 @@ class Navigator {
   double target_received_ = -1e9;
   double obstacles_stamp_ = -1e9;
   std::vector<ObstacleModel> obstacles_;  ///< odom
-  struct Remembered {
-    Vec2 p;
-    double stamp;
-  };
-  std::unordered_map<long long, Remembered> memory_;  ///< thinned laser points, odom
-  std::vector<Remembered> memory_flat_;                 ///< the same, flat (iterated every cycle)
-  vs_nav_obstacles::Points remembered_;
+  LaserMemory memory_;
   double missing_since_ = -1.0;
   std::string rejected_;
 
   std::unique_ptr<GoalDrivenController> servo_;
+  VisualPrediction visual_prediction_;
   PositioningController positioning_;
   bool positioning_active_ = false;
   double positioning_checked_ = -1e9;  ///< when the positioning roll-out was last checked
@@ -246,15 +285,11 @@ class Navigator {
   std::optional<ViewAnchor> anchor_;  ///< the newest corners known and where from
   std::optional<Pose2D> goal_pose_;   ///< this cycle's robot pose in the goal frame
   std::optional<Pose2D> goal_odom_;   ///< the goal in odom, where vision last put it
-  Eigen::Isometry3d T_base_cam_;
 
   Command last_command_;
   double recovery_side_ = 0.0;  ///< the emergency stop's turn (+1 left, -1 right) while it lasts; 0: none
   double last_update_ = -1.0;
-  // search
-  double search_turned_ = 0.0, search_phase_start_ = 0.0, search_last_theta_ = 0.0, search_step_turned_ = 0.0;
-  bool search_pausing_ = false;
-  double search_direction_ = 1.0;
+  Search search_;
   // goal confirmation
   double reached_waiting_since_ = -1.0;
   double stopped_at_ = -1.0;  ///< when the positioning last said "at the goal" (the stop); -1: it does not

@@ -1,7 +1,6 @@
 // What keeps the robot safe whatever the controllers say: velocity and acceleration limits,
 // an emergency stop when the laser sees something inside the robot's disc plus a margin in
-// the direction of motion, and commands that are never NaN or infinite. Plus the target
-// re-acquisition heading controller (3.27)-(3.29). No ROS.
+// the direction of motion, and commands that are never NaN or infinite. No ROS.
 #pragma once
 
 #include <string>
@@ -31,15 +30,5 @@ Command limitCommand(const Command& desired, const Command& last, double dt, con
 /// robot_radius + stop_margin swept by the motion (v, w) over stop_time (and the current
 /// disc, when moving towards the point).
 bool emergencyStop(const std::vector<Vec2>& points, const Command& c, const SafetyParams& p);
-
-/// (3.28): x_mc, the abscissa of the target's mass centre in the normalized image (0 without corners).
-double massCentreX(const std::vector<Vec2>& corners_normalized);
-
-/// (3.28)-(3.29): the target's mass centre in the normalized image and the bearing error
-/// Δθ = atan(-x_mc) (positive: the target is to the left).
-double targetBearing(const std::vector<Vec2>& corners_normalized);
-
-/// (3.27) in this package's convention (w > 0 turns left): w = λ_h atan(-x_mc).
-double reacquisitionOmega(const std::vector<Vec2>& corners_normalized, double lambda_h);
 
 }  // namespace vs_nav_control

@@ -136,11 +136,11 @@ class NavigatorNodelet : public nodelet::Nodelet {
     r.read("recognition_timeout", p.recognition_timeout);
     r.read("estimation_grace", p.estimation_grace);
     r.read("positioning_blind_time", p.positioning_blind_time);
-    r.read("search/speed", p.search_speed);
-    r.read("search/step", p.search_step);
-    r.read("search/pause", p.search_pause);
-    r.read("search/settle", p.search_settle);
-    r.read("search/max_angle", p.search_max_angle);
+    r.read("search/speed", p.search.speed);
+    r.read("search/step", p.search.step);
+    r.read("search/pause", p.search.pause);
+    r.read("search/settle", p.search.settle);
+    r.read("search/max_angle", p.search.max_angle);
     r.read("max_avoidance_time", p.max_avoidance_time);
     r.read("max_avoidances", p.max_avoidances);
     r.read("max_mission_time", p.max_mission_time);

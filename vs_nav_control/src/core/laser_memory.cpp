@@ -1,0 +1,42 @@
+#include "vs_nav_control/laser_memory.h"
+
+#include <cmath>
+
+#include "vs_nav_obstacles/pose2d.h"
+
+namespace vs_nav_control {
+
+void LaserMemory::add(const vs_nav_obstacles::Points& scan, double stamp) {
+  for (const auto& q : scan) {
+    const long long ix = static_cast<long long>(std::floor(q.x() / cell_));
+    const long long iy = static_cast<long long>(std::floor(q.y() / cell_));
+    cells_[(ix << 32) ^ (iy & 0xffffffffLL)] = Remembered{q, stamp};
+  }
+  points_.clear();
+  for (auto it = cells_.begin(); it != cells_.end();) {
+    if (stamp - it->second.stamp > duration_) {
+      it = cells_.erase(it);
+    } else {
+      points_.push_back(it->second);
+      ++it;
+    }
+  }
+}
+
+vs_nav_obstacles::Points LaserMemory::within(const Vec2& at, double reach, double before) const {
+  vs_nav_obstacles::Points near;
+  for (const auto& m : points_)
+    if ((m.p - at).squaredNorm() < reach * reach && m.stamp < before) near.push_back(m.p);
+  return near;
+}
+
+std::vector<Vec2> LaserMemory::aroundRobot(const Pose2D& robot, double reach) const {
+  std::vector<Vec2> near;
+  const Pose2D odom_in_base = vs_nav_obstacles::inverse(robot);
+  const Vec2 at(robot.x, robot.y);
+  for (const auto& m : points_)
+    if ((m.p - at).squaredNorm() < reach * reach) near.push_back(vs_nav_obstacles::transformPoint(odom_in_base, m.p));
+  return near;
+}
+
+}  // namespace vs_nav_control
