@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "vs_nav_common/stamped_buffer.h"
+#include "vs_nav_common/unicycle.h"
 #include "vs_nav_control/avoidance_supervisor.h"
 #include "vs_nav_control/laser_memory.h"
 #include "vs_nav_control/positioning.h"
@@ -261,7 +263,8 @@ class Navigator {
   double started_ = -1.0;             ///< first update
   std::vector<Transition> transitions_;
 
-  std::deque<OdometrySample> odom_;
+  /// the odometry of the last 5 s (a sample on the newest's stamp is taken after it)
+  vs_nav_common::StampedBuffer<OdometrySample> odom_{10000, 5.0};
   std::optional<TargetObservation> target_;
   double target_received_ = -1e9;
   double obstacles_stamp_ = -1e9;

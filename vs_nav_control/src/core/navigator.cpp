@@ -94,13 +94,9 @@ std::string Navigator::onOdometry(const OdometrySample& s) {
   if (!std::isfinite(s.stamp) || !std::isfinite(s.pose.x) || !std::isfinite(s.pose.y) || !std::isfinite(s.pose.theta) ||
       !std::isfinite(s.v) || !std::isfinite(s.w))
     why = "odometry with non-finite values";
-  else if (!odom_.empty() && s.stamp < odom_.back().stamp)
-    why = "odometry stamp went backwards (" + fmt(s.stamp, 3) + " < " + fmt(odom_.back().stamp, 3) + ")";
-  if (!why.empty()) return rejected_ = why;
-  if (!odom_.empty() && s.stamp == odom_.back().stamp) odom_.back() = s;
-  else odom_.push_back(s);
-  while (odom_.size() > 2 && odom_.front().stamp < s.stamp - 5.0) odom_.pop_front();
-  return "";
+  else if (!odom_.add(s.stamp, s))
+    why = "odometry stamp went backwards (" + fmt(s.stamp, 3) + " < " + fmt(odom_.newest().stamp, 3) + ")";
+  return why.empty() ? "" : rejected_ = why;
 }
 
 std::string Navigator::onTarget(const TargetObservation& t) {
@@ -161,19 +157,18 @@ std::string Navigator::onObstacles(const ObstacleObservation& o) {
 }
 
 std::optional<Pose2D> Navigator::poseAt(double t) const {
-  if (odom_.empty()) return std::nullopt;
-  if (t >= odom_.back().stamp) {
-    const double dt = t - odom_.back().stamp;
-    if (dt > 0.5) return std::nullopt;
-    return vs_nav_obstacles::unicycleStep(odom_.back().pose, odom_.back().v, odom_.back().w, dt);
+  const auto [before, after] = odom_.around(t);
+  if (!before) {  // before the first: its pose within a millisecond
+    if (after && t >= after->stamp - 1e-3) return after->value.pose;
+    return std::nullopt;
   }
-  if (t < odom_.front().stamp - 1e-3) return std::nullopt;
-  auto it = std::lower_bound(odom_.begin(), odom_.end(), t,
-                             [](const OdometrySample& s, double v) { return s.stamp < v; });
-  if (it == odom_.begin()) return it->pose;
-  const auto& b = *it;
-  const auto& a = *(it - 1);
-  return vs_nav_obstacles::interpolate(a.pose, b.pose, (t - a.stamp) / std::max(1e-9, b.stamp - a.stamp));
+  const OdometrySample& a = before->value;
+  if (!after) {  // after the newest: moved on with its own twist for up to 0.5 s
+    const double dt = t - before->stamp;
+    if (dt > 0.5) return std::nullopt;
+    return vs_nav_common::unicycleStep(a.pose, a.v, a.w, dt);
+  }
+  return vs_nav_common::interpolate(a.pose, after->value.pose, vs_nav_common::fractionBetween(*before, *after, t));
 }
 
 bool Navigator::haveCorners() const { return target_ && target_->corners.size() == 4; }
@@ -205,7 +200,7 @@ void Navigator::transition(double now, Behaviour to, const std::string& cause, N
 std::string Navigator::missingInputs(double now) const {
   std::string missing;
   auto add = [&](const char* what) { missing += (missing.empty() ? "" : ", ") + std::string(what); };
-  if (odom_.empty() || now - odom_.back().stamp > p_.odom_timeout) add("odometry");
+  if (odom_.empty() || now - odom_.newest().stamp > p_.odom_timeout) add("odometry");
   if (now - obstacles_stamp_ > p_.laser_timeout) add("laser");
   if (!target_ || now - target_received_ > p_.camera_timeout) add("camera");
   return missing;
@@ -256,7 +251,7 @@ NavigatorOutput Navigator::update(double now) {
   const std::string missing = missingInputs(now);
   out.missing = missing;
   out.rejected = rejected_;
-  const Pose2D robot = odom_.empty() ? Pose2D{} : poseAt(now).value_or(odom_.back().pose);
+  const Pose2D robot = odom_.empty() ? Pose2D{} : poseAt(now).value_or(odom_.newest().value.pose);
   out.robot = robot;
   locateTarget(robot, missing.find("camera") == std::string::npos, out);
 
