@@ -44,7 +44,7 @@ target_link_libraries(vs_nav_sim_core PUBLIC
   ${OpenCV_LIBS} yaml-cpp ${BULLET_LIBRARIES} mrpt::opengl mrpt::poses mrpt::img)
 
 # ---- ROS node ------------------------------------------------------------------------
-add_executable(simulator src/ros/simulator_node.cpp)
+add_executable(simulator src/ros/simulator_node.cpp src/ros/sim_params.cpp src/ros/sim_conversions.cpp src/ros/world_markers.cpp)
 target_include_directories(simulator PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(simulator vs_nav_sim_core ${catkin_LIBRARIES})
 add_dependencies(simulator ${catkin_EXPORTED_TARGETS})

@@ -72,3 +72,17 @@ TEST(Odometry, Validation) {
   m.linear_scale = 0.0;
   EXPECT_NE(validate(m).find("linear_scale"), std::string::npos);
 }
+
+TEST(Odometry, TheCovarianceGrowsAsTheDriftModelSays) {
+  OdometryModel m;  // 1 % scale, 0.005 rad/m drift, 0.01 m/sqrt(m) noise
+  const auto c1 = odometryCovariance(m, 1.0, {0.3, 0.0}), c4 = odometryCovariance(m, 4.0, {0.3, 0.0});
+  EXPECT_NEAR(c1.xy, 0.01 * 0.01 * 1 + 0.01 * 0.01, 1e-12);  // noise² d + (scale error d)²
+  EXPECT_NEAR(c4.xy, 0.01 * 0.01 * 4 + 0.04 * 0.04, 1e-12);
+  EXPECT_NEAR(c4.yaw, std::pow(0.005 * 4, 2) + 0.01 * 0.01 * 4, 1e-12);
+  EXPECT_NEAR(c1.v, std::pow(0.01 + 0.01 * 0.3, 2), 1e-12);
+  EXPECT_NEAR(c1.w, 1e-4, 1e-12);  // not turning: the floor of 0.01 rad/s
+  EXPECT_GT(odometryCovariance(m, 0.0, {}).xy, 0.0);  // never zero, even standing still
+  m.linear_scale = m.angular_scale = 1.0;
+  m.heading_drift = m.linear_noise = m.angular_noise = 0.0;
+  EXPECT_EQ(odometryCovariance(m, 10.0, {0.5, 1.0}).xy, 0.0);  // a perfect odometry claims none
+}

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "vs_nav_sim/pacing.h"
 #include "vs_nav_sim/simulation.h"
 
 using namespace vs_nav_sim;
@@ -217,4 +218,16 @@ TEST(Simulation, BadConfigIsRefusedWithItsName) {
     EXPECT_NE(std::string(e.what()).find("stereo/right_stamp_offset"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("beams"), std::string::npos) << e.what();
   }
+}
+
+TEST(RealTimePacer, AnEventIsDueAfterItsSimulatedTimeOverTheRateFactor) {
+  RealTimePacer twice(2.0);
+  const auto t0 = RealTimePacer::Clock::now();
+  twice.restart(t0, 5'000'000'000);
+  EXPECT_TRUE(twice.paced());
+  EXPECT_EQ(twice.due(5'000'000'000), t0);
+  EXPECT_EQ(twice.due(6'000'000'000) - t0, std::chrono::milliseconds(500));
+  twice.restart(t0 + std::chrono::seconds(10), 0);  // a reset: simulated time from 0 again
+  EXPECT_EQ(twice.due(1'000'000'000) - t0, std::chrono::milliseconds(10500));
+  EXPECT_FALSE(RealTimePacer(0.0).paced());
 }

@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "vs_nav_common/unicycle.h"
 #include "vs_nav_sim/types.h"
 
 namespace vs_nav_sim {
@@ -20,6 +21,14 @@ struct OdometryModel {
 };
 
 std::string validate(const OdometryModel& m);
+
+/// The odometry's honest covariance: what the drift model accumulates over `distance` m
+/// travelled, variance of x and y (m²) and of the yaw (rad²); and of the reported twist's v
+/// (m²/s²) and w (rad²/s²).
+struct OdometryCovariance {
+  double xy = 0.0, yaw = 0.0, v = 0.0, w = 0.0;
+};
+OdometryCovariance odometryCovariance(const OdometryModel& m, double distance, const vs_nav_common::Twist2D& reported);
 
 /// Integrates true motion increments into a drifting odometry pose (frame `odom`, which
 /// coincides with base_link at the start).

@@ -1,5 +1,6 @@
 #include "vs_nav_sim/odometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -36,6 +37,16 @@ void WheelOdometry::update(double ds, double dtheta) {
   // integrate the increment as an arc, as a differential drive's odometry does
   pose_ = unicycleStep(pose_, ds_o, dth_o, 1.0);
   distance_ += std::abs(ds_o);
+}
+
+OdometryCovariance odometryCovariance(const OdometryModel& m, double distance, const vs_nav_common::Twist2D& reported) {
+  const double d = std::max(distance, 1e-3);
+  OdometryCovariance c;
+  c.xy = std::pow(m.linear_noise, 2) * d + std::pow((m.linear_scale - 1) * d, 2);
+  c.yaw = std::pow(m.heading_drift * d, 2) + std::pow(m.angular_noise, 2) * d;
+  c.v = std::pow(0.01 + std::abs(m.linear_scale - 1) * std::abs(reported.v), 2);
+  c.w = std::pow(0.01 + std::abs(m.angular_scale - 1) * std::abs(reported.w), 2);
+  return c;
 }
 
 }  // namespace vs_nav_sim

@@ -30,7 +30,11 @@
 #include <vs_nav_msgs/SetSensorEnabled.h>
 #include <vs_nav_msgs/SimulatorStats.h>
 
+#include "sim_conversions.h"
+#include "sim_params.h"
 #include "vs_nav_common/ros/param_reader.h"
+#include "world_markers.h"
+#include "vs_nav_sim/pacing.h"
 #include "vs_nav_sim/scenario.h"
 #include "vs_nav_sim/simulation.h"
 
@@ -40,135 +44,13 @@ using namespace vs_nav_sim;
 
 using Params = vs_nav_common::ParamReader;
 
-void readIntrinsics(Params& p, const std::string& ns, PinholeIntrinsics& K) {
-  K.width = p.integer(ns + "/width", K.width);
-  K.height = p.integer(ns + "/height", K.height);
-  K.fx = p.num(ns + "/fx", K.fx);
-  K.fy = p.num(ns + "/fy", K.fy);
-  K.cx = p.num(ns + "/cx", (K.width - 1) / 2.0);
-  K.cy = p.num(ns + "/cy", (K.height - 1) / 2.0);
-}
 
-void readMount(Params& p, const std::string& ns, Mount& m) {
-  m.x = p.num(ns + "/x", m.x);
-  m.y = p.num(ns + "/y", m.y);
-  m.z = p.num(ns + "/z", m.z);
-  m.yaw = p.num(ns + "/yaw", m.yaw);
-}
-
-SimConfig readConfig(Params& p) {
-  SimConfig c;
-  p.read("physics_rate", c.physics_rate);
-  p.read("odom_rate", c.odom_rate);
-  p.read("cmd_timeout", c.cmd_timeout);
-  c.seed = p.integer("seed", -1);
-  p.read("near_clip", c.near_clip);
-  p.read("far_clip", c.far_clip);
-  p.read("robot/max_v", c.limits.max_v);
-  p.read("robot/max_w", c.limits.max_w);
-  p.read("robot/max_acc_v", c.limits.max_acc_v);
-  p.read("robot/max_acc_w", c.limits.max_acc_w);
-  p.read("odometry/linear_scale", c.odometry.linear_scale);
-  p.read("odometry/angular_scale", c.odometry.angular_scale);
-  p.read("odometry/heading_drift", c.odometry.heading_drift);
-  p.read("odometry/linear_noise", c.odometry.linear_noise);
-  p.read("odometry/angular_noise", c.odometry.angular_noise);
-  p.read("camera/enabled", c.camera.enabled);
-  p.read("camera/rate", c.camera.rate);
-  p.read("camera/noise_stddev", c.camera.noise_stddev);
-  c.camera.distortion = p.list("camera/distortion", 0, c.camera.distortion);
-  readIntrinsics(p, "camera", c.camera.K);
-  readMount(p, "camera", c.camera.mount);
-  p.read("stereo/enabled", c.stereo.enabled);
-  p.read("stereo/rate", c.stereo.rate);
-  p.read("stereo/noise_stddev", c.stereo.noise_stddev);
-  p.read("stereo/baseline", c.stereo.baseline);
-  p.read("stereo/mono", c.stereo.mono);
-  p.read("stereo/right_stamp_offset", c.stereo.right_stamp_offset);
-  readIntrinsics(p, "stereo", c.stereo.K);
-  c.stereo.mount.y = c.stereo.baseline / 2;  // default: the pair centred on the robot's axis
-  readMount(p, "stereo", c.stereo.mount);
-  p.read("laser/enabled", c.laser.enabled);
-  p.read("laser/rate", c.laser.rate);
-  auto& L = c.laser.model;
-  p.read("laser/beams", L.beams);
-  p.read("laser/angle_increment", L.angle_increment);
-  L.angle_min = p.num("laser/angle_min", -0.5 * (L.beams - 1) * L.angle_increment);
-  p.read("laser/range_min", L.range_min);
-  p.read("laser/range_max", L.range_max);
-  p.read("laser/range_noise", L.range_noise);
-  p.read("laser/outlier_rate", L.outlier_rate);
-  readMount(p, "laser", L.mount);
-  p.read("laser/upside_down", c.laser.upside_down);
-  return c;
-}
-
-geometry_msgs::Quaternion yawQuat(double yaw) {
-  geometry_msgs::Quaternion q;
-  q.z = std::sin(yaw / 2);
-  q.w = std::cos(yaw / 2);
-  return q;
-}
-
-geometry_msgs::TransformStamped transform(const ros::Time& t, const std::string& parent, const std::string& child,
-                                          const Eigen::Isometry3d& T) {
-  geometry_msgs::TransformStamped m;
-  m.header.stamp = t;
-  m.header.frame_id = parent;
-  m.child_frame_id = child;
-  m.transform.translation.x = T.translation().x();
-  m.transform.translation.y = T.translation().y();
-  m.transform.translation.z = T.translation().z();
-  const Eigen::Quaterniond q(T.linear());
-  m.transform.rotation.x = q.x();
-  m.transform.rotation.y = q.y();
-  m.transform.rotation.z = q.z();
-  m.transform.rotation.w = q.w();
-  return m;
-}
-
-Eigen::Isometry3d planar(const Pose2D& p) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Eigen::Vector3d(p.x, p.y, 0);
-  T.linear() = Eigen::AngleAxisd(p.theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return T;
-}
-
-/// `D`: plumb_bob coefficients (the image's lens; zeros for a pinhole view).
-sensor_msgs::CameraInfo cameraInfo(const PinholeIntrinsics& K, const ros::Time& t, const std::string& frame,
-                                   double tx = 0.0, const std::vector<double>& D = {0, 0, 0, 0, 0}) {
-  sensor_msgs::CameraInfo ci;
-  ci.header.stamp = t;
-  ci.header.frame_id = frame;
-  ci.width = static_cast<uint32_t>(K.width);
-  ci.height = static_cast<uint32_t>(K.height);
-  ci.distortion_model = "plumb_bob";
-  ci.D = D;
-  ci.K = {K.fx, 0, K.cx, 0, K.fy, K.cy, 0, 0, 1};
-  ci.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  ci.P = {K.fx, 0, K.cx, tx, 0, K.fy, K.cy, 0, 0, 0, 1, 0};
-  return ci;
-}
-
-sensor_msgs::ImagePtr toImage(const cv::Mat& m, const ros::Time& t, const std::string& frame) {
-  auto img = boost::make_shared<sensor_msgs::Image>();
-  img->header.stamp = t;
-  img->header.frame_id = frame;
-  img->height = static_cast<uint32_t>(m.rows);
-  img->width = static_cast<uint32_t>(m.cols);
-  img->encoding = m.channels() == 1 ? "mono8" : "bgr8";
-  img->is_bigendian = 0;
-  img->step = static_cast<uint32_t>(m.cols * m.elemSize());
-  img->data.resize(img->step * img->height);
-  for (int r = 0; r < m.rows; ++r) std::memcpy(&img->data[r * img->step], m.ptr(r), img->step);
-  return img;
-}
 
 class SimulatorNode : public SensorSink {
  public:
   SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, Simulation& sim, double rate_factor, bool map_tf,
                 bool ground_truth)
-      : nh_(nh), sim_(sim), rate_factor_(rate_factor), map_tf_(map_tf), ground_truth_(ground_truth) {
+      : nh_(nh), sim_(sim), map_tf_(map_tf), ground_truth_(ground_truth), pacer_(rate_factor) {
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
     const auto& c = sim.config();
     if (c.camera.enabled) {
@@ -211,8 +93,8 @@ class SimulatorNode : public SensorSink {
     double sim0 = stamp(sim_.now()).toSec();
     while (ros::ok()) {
       const std::int64_t next = sim_.nextEventTime();
-      if (rate_factor_ > 0) {
-        const auto due = wall_origin_ + std::chrono::nanoseconds(static_cast<std::int64_t>((next - sim_origin_) / rate_factor_));
+      if (pacer_.paced()) {
+        const auto due = pacer_.due(next);
         for (;;) {
           const auto now = std::chrono::steady_clock::now();
           if (now >= due) break;
@@ -300,17 +182,14 @@ class SimulatorNode : public SensorSink {
     od.pose.pose.position.x = o.odom_pose.x;
     od.pose.pose.position.y = o.odom_pose.y;
     od.pose.pose.orientation = yawQuat(o.odom_pose.theta);
-    const double d = std::max(sim_.odometry().distance(), 1e-3);
-    // honest covariance: what the drift model accumulates over the distance travelled
-    const double sxy = std::pow(m.linear_noise, 2) * d + std::pow((m.linear_scale - 1) * d, 2);
-    const double sth = std::pow(m.heading_drift * d, 2) + std::pow(m.angular_noise, 2) * d;
-    od.pose.covariance[0] = od.pose.covariance[7] = sxy;
+    const OdometryCovariance cov = odometryCovariance(m, sim_.odometry().distance(), o.odom_twist);
+    od.pose.covariance[0] = od.pose.covariance[7] = cov.xy;
     od.pose.covariance[14] = od.pose.covariance[21] = od.pose.covariance[28] = 1e6;  // not estimated
-    od.pose.covariance[35] = sth;
+    od.pose.covariance[35] = cov.yaw;
     od.twist.twist.linear.x = o.odom_twist.v;
     od.twist.twist.angular.z = o.odom_twist.w;
-    od.twist.covariance[0] = std::pow(0.01 + std::abs(m.linear_scale - 1) * std::abs(o.odom_twist.v), 2);
-    od.twist.covariance[35] = std::pow(0.01 + std::abs(m.angular_scale - 1) * std::abs(o.odom_twist.w), 2);
+    od.twist.covariance[0] = cov.v;
+    od.twist.covariance[35] = cov.w;
     od.twist.covariance[7] = od.twist.covariance[14] = od.twist.covariance[21] = od.twist.covariance[28] = 1e6;
     odom_pub_.publish(od);
 
@@ -380,10 +259,7 @@ class SimulatorNode : public SensorSink {
     last_clock_ = t;
   }
 
-  void resetPacing() {
-    wall_origin_ = std::chrono::steady_clock::now();
-    sim_origin_ = sim_.now();
-  }
+  void resetPacing() { pacer_.restart(std::chrono::steady_clock::now(), sim_.now()); }
 
   void onCmd(const geometry_msgs::Twist::ConstPtr& m) {
     if (!sim_.command(m->linear.x, m->angular.z))
@@ -451,92 +327,15 @@ class SimulatorNode : public SensorSink {
     static_tf_.sendTransform(st);
   }
 
-  void publishWorldMarkers() {
-    const World& w = sim_.world();
-    visualization_msgs::MarkerArray arr;
-    int id = 0;
-    auto base = [&](const std::string& ns, int type) {
-      visualization_msgs::Marker m;
-      m.header.frame_id = "map";
-      m.ns = ns;
-      m.id = id++;
-      m.type = type;
-      m.action = visualization_msgs::Marker::ADD;
-      m.pose.orientation.w = 1;
-      m.color.a = 1.0;
-      return m;
-    };
-    for (const auto& wall : w.walls) {
-      auto m = base("walls", visualization_msgs::Marker::CUBE);
-      const Eigen::Vector2d d = wall.to - wall.from, c = (wall.from + wall.to) / 2;
-      m.pose.position.x = c.x();
-      m.pose.position.y = c.y();
-      m.pose.position.z = wall.height / 2;
-      m.pose.orientation = yawQuat(std::atan2(d.y(), d.x()));
-      m.scale.x = d.norm();
-      m.scale.y = wall.thickness;
-      m.scale.z = wall.height;
-      m.color.r = wall.surface.color.r;
-      m.color.g = wall.surface.color.g;
-      m.color.b = wall.surface.color.b;
-      m.color.a = 0.5;
-      arr.markers.push_back(m);
-    }
-    for (const auto& o : w.obstacles) {
-      auto m = base("obstacles", o.type == ObstacleType::Box ? visualization_msgs::Marker::CUBE
-                                                              : visualization_msgs::Marker::CYLINDER);
-      m.pose.position.x = o.center.x();
-      m.pose.position.y = o.center.y();
-      const double h = o.type == ObstacleType::Box ? o.size.z() : o.height;
-      m.pose.position.z = h / 2;
-      m.pose.orientation = yawQuat(o.yaw);
-      m.scale.x = o.type == ObstacleType::Box ? o.size.x() : 2 * o.radius;
-      m.scale.y = o.type == ObstacleType::Box ? o.size.y() : 2 * o.radius;
-      m.scale.z = h;
-      m.color.r = o.color.r;
-      m.color.g = o.color.g;
-      m.color.b = o.color.b;
-      arr.markers.push_back(m);
-    }
-    for (const auto& p : w.posters) {
-      auto m = base("posters", visualization_msgs::Marker::CUBE);
-      m.pose.position.x = p.center.x();
-      m.pose.position.y = p.center.y();
-      m.pose.position.z = p.center.z();
-      m.pose.orientation = yawQuat(p.yaw);
-      m.scale.x = 0.01;
-      m.scale.y = p.width;
-      m.scale.z = p.height;
-      m.color.r = 0.9;
-      m.color.g = 0.8;
-      m.color.b = 0.1;
-      arr.markers.push_back(m);
-    }
-    {
-      auto m = base("robot", visualization_msgs::Marker::CYLINDER);
-      m.header.frame_id = "base_link";
-      m.pose.position.z = 0.05;
-      m.scale.x = m.scale.y = 2 * w.robot.radius;
-      m.scale.z = 0.1;
-      m.color.r = 0.2;
-      m.color.g = 0.4;
-      m.color.b = 0.9;
-      m.color.a = 0.6;
-      m.frame_locked = true;
-      arr.markers.push_back(m);
-    }
-    markers_pub_.publish(arr);
-  }
+  void publishWorldMarkers() { markers_pub_.publish(worldMarkers(sim_.world())); }
 
   ros::NodeHandle& nh_;
   Simulation& sim_;
-  double rate_factor_;
   bool map_tf_, ground_truth_;
   std::int64_t epoch_ = 0;  // sim time of the last reset, so ROS time never goes back
   std::int64_t last_clock_ = -1;
   bool reset_requested_ = false;
-  std::chrono::steady_clock::time_point wall_origin_;
-  std::int64_t sim_origin_ = 0;
+  RealTimePacer pacer_;
   nav_msgs::Path path_;
   std::unique_ptr<image_transport::ImageTransport> image_transport_;
   image_transport::Publisher cam_pub_;
