@@ -7,12 +7,9 @@
 #include <Eigen/Dense>
 
 #include "vs_nav_common/pinhole.h"
+#include "vs_nav_perception/pose3.h"
 
 namespace vs_nav_perception {
-
-using Vec2 = Eigen::Vector2d;
-using Vec3 = Eigen::Vector3d;
-using Mat3 = Eigen::Matrix3d;
 
 /// Pinhole intrinsics, normalize / denormalize (1.13), validate: vs_nav_common/pinhole.h.
 using Intrinsics = vs_nav_common::PinholeIntrinsics;

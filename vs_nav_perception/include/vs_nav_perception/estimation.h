@@ -16,8 +16,6 @@
 
 namespace vs_nav_perception {
 
-using Pose3 = Eigen::Isometry3d;
-
 /// A plane nᵀX = d (n unit, d > 0 for a plane in front of the camera).
 struct Plane {
   Vec3 n = Vec3::UnitZ();

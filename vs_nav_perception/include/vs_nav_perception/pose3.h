@@ -1,4 +1,5 @@
-// The 3-D pose types of the stereo odometry and the SO(3) maps its fits perturb rotations by.
+// Perception's vector and pose types, and the SO(3) maps the stereo odometry's fits perturb
+// rotations by.
 #pragma once
 
 #include <cmath>
