@@ -18,9 +18,12 @@ if grep -rIl -e "$ROOT/vs_nav_" -e "$BUILD/devel" "$INSTALL" --exclude='*.cmake'
   echo "install_check: installed files point into the source tree or the devel space:"; cat "$BUILD/install_paths.txt"; exit 1
 fi
 mkdir -p "$RESULTS" "$BUILD/ros_home_install/log"
-env -i HOME="$HOME" PATH=/usr/bin:/bin ROS_HOME="$BUILD/ros_home_install" ROS_LOG_DIR="$BUILD/ros_home_install/log" \
-  EGL_PLATFORM=surfaceless LIBGL_ALWAYS_SOFTWARE=1 bash -c '
-  set -e
-  source "$1/local_setup.bash"  # this workspace over the system ROS in /usr, as on a robot
-  case "$ROS_PACKAGE_PATH:$PYTHONPATH:$LD_LIBRARY_PATH" in *"$2"*|*devel*) echo "install_check: not the install space alone: $ROS_PACKAGE_PATH"; exit 1;; esac
-  rostest --results-base-dir "$3" "$4/vs_nav_sim/test/install_space.test"' _ "$INSTALL" "$ROOT/vs_nav_" "$RESULTS" "$ROOT"
+# only this workspace over the system ROS in /usr, as on a robot
+clean=(env -i HOME="$HOME" PATH=/usr/bin:/bin ROS_HOME="$BUILD/ros_home_install" ROS_LOG_DIR="$BUILD/ros_home_install/log"
+       EGL_PLATFORM=surfaceless LIBGL_ALWAYS_SOFTWARE=1)
+"${clean[@]}" bash -c 'source "$1/local_setup.bash"
+  case "$ROS_PACKAGE_PATH:$PYTHONPATH:$LD_LIBRARY_PATH" in *"$2"*|*devel*) echo "install_check: not the install space alone: $ROS_PACKAGE_PATH:$PYTHONPATH:$LD_LIBRARY_PATH"; exit 1;; esac' \
+  _ "$INSTALL" "$ROOT/vs_nav_"
+"${clean[@]}" bash -c 'source "$1/local_setup.bash"; exec rostest --results-base-dir "$2" "$3/vs_nav_sim/test/install_space.test"' \
+  _ "$INSTALL" "$RESULTS" "$ROOT" ||
+  exit 3  # the scenario failed: its result file says how (run_tests.py counts it from there)

@@ -83,11 +83,10 @@ def main():
     catkin_make(args.root, args.build, ["run_tests", "-j1"])
     # the install space on its own: `catkin_make install`, then the thesis scenario against it
     t_install = time.time()
-    if subprocess.call([os.path.join(args.root, "tools", "install_check.sh"), args.root, args.build]) != 0:
+    rc = subprocess.call([os.path.join(args.root, "tools", "install_check.sh"), args.root, args.build])
+    failed_install = rc not in (0, 3)  # 3: the scenario ran and failed, its result file counts it
+    if rc != 0:
         print("vsnav test: the install-space check failed")
-        failed_install = True
-    else:
-        failed_install = False
     t2 = time.time()
     passed, failed, skipped, failures, details = count(results)
     if failed_install:

@@ -73,10 +73,10 @@ catkin_install_python(PROGRAMS scripts/send_goal DESTINATION ${CATKIN_PACKAGE_BI
 
 # ---- tests -----------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
-  find_package(VISP REQUIRED COMPONENTS visp_core visp_visual_features)  # test_laws: ViSP's interaction matrices as the reference
+  find_package(VISP QUIET COMPONENTS visp_core visp_visual_features)  # test_laws: ViSP's interaction matrices as the reference
+  find_package(yaml-cpp REQUIRED)  # test_navigator_parameters: the shipped yaml against the code
   catkin_add_gtest(test_control_core
     test/main.cpp
-    test/test_laws.cpp
     test/test_reacquisition.cpp
     test/test_laser_memory.cpp
     test/test_visual_prediction.cpp
@@ -87,9 +87,17 @@ if(CATKIN_ENABLE_TESTING)
     test/test_navigator.cpp
     test/test_looking_for_the_poster.cpp
     test/test_concave_obstacles.cpp
-    test/test_goal_session.cpp)
-  target_include_directories(test_control_core PRIVATE ${VISP_INCLUDE_DIRS})
-  target_link_libraries(test_control_core vs_nav_control_harness ${VISP_LIBRARIES})
+    test/test_goal_session.cpp
+    test/test_navigator_parameters.cpp)
+  target_link_libraries(test_control_core vs_nav_control_harness yaml-cpp)
+  if(VISP_FOUND)
+    target_sources(test_control_core PRIVATE test/test_laws.cpp)
+    target_include_directories(test_control_core PRIVATE ${VISP_INCLUDE_DIRS})
+    target_link_libraries(test_control_core ${VISP_LIBRARIES})
+  else()
+    message(STATUS "vs_nav_control: no ViSP: test_laws.cpp (the laws against ViSP's) is not built")
+  endif()
+  target_compile_definitions(test_control_core PRIVATE VS_NAV_CONTROL_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/config")
 
   catkin_add_gtest(test_control_ros test/main.cpp test/test_conversions.cpp src/ros/conversions.cpp)
   target_include_directories(test_control_ros PRIVATE ${catkin_INCLUDE_DIRS} src/ros)

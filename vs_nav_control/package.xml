@@ -32,6 +32,7 @@
   <depend>opencv</depend>
   <depend>boost</depend>
   <test_depend>visp</test_depend>
+  <test_depend>yaml-cpp</test_depend>
   <test_depend>rostest</test_depend>
 
   <export>

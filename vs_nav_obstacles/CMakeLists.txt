@@ -63,15 +63,20 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-# ---- tests -----------------------------------------------------------------------------
 # ---- benchmark and tests: realistic scans cast by the simulator's core (a test_depend: a
-# robot install builds neither and has no simulator) -------------------------------------
+# robot without the simulator builds the core tests only, or none with CATKIN_ENABLE_TESTING=OFF)
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  find_package(vs_nav_sim REQUIRED)
-  add_executable(bench_obstacles bench/bench_obstacles.cpp)
-  target_include_directories(bench_obstacles PRIVATE ${catkin_INCLUDE_DIRS} ${vs_nav_sim_INCLUDE_DIRS})
-  target_link_libraries(bench_obstacles vs_nav_obstacles_core ${vs_nav_sim_LIBRARIES} Boost::program_options)
+  find_package(vs_nav_sim QUIET)
+  if(vs_nav_sim_FOUND)
+    add_executable(bench_obstacles bench/bench_obstacles.cpp)
+    target_include_directories(bench_obstacles PRIVATE ${catkin_INCLUDE_DIRS} ${vs_nav_sim_INCLUDE_DIRS})
+    target_link_libraries(bench_obstacles vs_nav_obstacles_core ${vs_nav_sim_LIBRARIES} Boost::program_options)
+    add_rostest(test/obstacles_sim.test)
+    add_rostest(test/laser_odometry_sim.test)
+  else()
+    message(STATUS "vs_nav_obstacles: no vs_nav_sim: bench_obstacles and the simulator's rostests are not built")
+  endif()
 
   catkin_add_gtest(test_obstacles_core
     test/main.cpp
@@ -93,9 +98,6 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_obstacles_ros PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_obstacles_ros vs_nav_obstacles_core ${catkin_LIBRARIES})
   add_dependencies(test_obstacles_ros ${catkin_EXPORTED_TARGETS})
-
-  add_rostest(test/obstacles_sim.test)
-  add_rostest(test/laser_odometry_sim.test)
 
   # libFuzzer over the whole core pipeline, built with clang outside this (gcc) build
   # and run for a bounded time; writes its own JUnit result

@@ -105,9 +105,11 @@ catkin_install_python(PROGRAMS scripts/capture_reference DESTINATION ${CATKIN_PA
 # robot install builds neither, and has no simulator, MRPT, Bullet or ViSP) ----------------
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  find_package(vs_nav_sim REQUIRED)
-  find_package(vs_nav_obstacles REQUIRED)
-  find_package(VISP REQUIRED COMPONENTS visp_core visp_tt)  # bench_perception: ViSP's plain ESM beside ours
+  find_package(vs_nav_sim QUIET)
+  find_package(vs_nav_obstacles QUIET)
+  find_package(VISP QUIET COMPONENTS visp_core visp_tt)  # bench_perception: ViSP's plain ESM beside ours
+endif()
+if(CATKIN_ENABLE_TESTING AND vs_nav_sim_FOUND AND vs_nav_obstacles_FOUND AND VISP_FOUND)
   add_executable(bench_perception bench/bench_perception.cpp test/views.cpp test/wall_views.cpp)
   target_compile_definitions(bench_perception PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds")
   target_include_directories(bench_perception PRIVATE ${catkin_INCLUDE_DIRS} ${vs_nav_sim_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
@@ -136,6 +138,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_tracker.cpp
     test/test_estimation.cpp
     test/test_odometry_history.cpp
+    test/test_target_parameters.cpp
     test/test_target.cpp
     test/test_poster_size.cpp
     test/test_rectifier.cpp
@@ -143,9 +146,10 @@ if(CATKIN_ENABLE_TESTING)
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_compile_definitions(test_perception_core PRIVATE
     VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds"
-    VS_NAV_PERCEPTION_BIN="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}")
+    VS_NAV_PERCEPTION_BIN="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}"
+    VS_NAV_PERCEPTION_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/config")
   target_include_directories(test_perception_core PRIVATE ${catkin_INCLUDE_DIRS} ${vs_nav_sim_INCLUDE_DIRS})
-  target_link_libraries(test_perception_core vs_nav_perception_core vs_nav_image_codec ${vs_nav_sim_LIBRARIES} ${catkin_LIBRARIES})
+  target_link_libraries(test_perception_core vs_nav_perception_core vs_nav_image_codec ${vs_nav_sim_LIBRARIES} ${catkin_LIBRARIES} yaml-cpp)
   add_dependencies(test_perception_core detect_landmark track_sequence)
 
   catkin_add_gtest(test_stereo_odometry test/main.cpp test/test_stereo_geometry.cpp test/test_stereo_matching.cpp
@@ -161,4 +165,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/capture_clicks.test)
   add_rostest(test/stereo_odometry.test DEPENDENCIES vs_nav_stereo_odometry_nodelet stereo_odometry_offline)
   add_rostest(test/stereo_pair_offset.test DEPENDENCIES vs_nav_stereo_odometry_nodelet)
+elseif(CATKIN_ENABLE_TESTING)
+  message(STATUS "vs_nav_perception: no vs_nav_sim, vs_nav_obstacles or ViSP: its benchmarks and tests are not built")
 endif()

@@ -28,6 +28,9 @@
   <exec_depend>python3-yaml</exec_depend>
   <depend>vs_nav_common</depend>
   <exec_depend>rosbag</exec_depend>
+  <exec_depend>topic_tools</exec_depend>  <!-- record.launch -->
+  <exec_depend>python3-numpy</exec_depend>  <!-- scripted_drive.py -->
+  <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>rviz</exec_depend>
   <depend>eigen</depend>
   <depend>opencv</depend>

@@ -102,7 +102,7 @@ search:
   step: 0.6                 # [rad] turned between pauses
   pause: 1.5                # [s] still, for the detector
   settle: 0.25              # [s] a pause ends when a detection looked at a frame taken this long after the turn stopped
-  max_angle: 6.2832         # [rad] more fails
+  max_angle: 6.283185307    # [rad] (2 pi) more fails
 max_avoidance_time: 90.0    # [s] one avoidance longer fails
 max_avoidances: 20          # [-] more fails
 max_mission_time: 900.0     # [s]

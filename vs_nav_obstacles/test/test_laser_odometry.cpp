@@ -222,3 +222,21 @@ TEST(LaserOdometry, WheelPoseAtAScanStamp) {
   EXPECT_FALSE(poseAtStamp(poses, 1.05).has_value());
   EXPECT_FALSE(poseAtStamp(WheelPoses{}, 1.0).has_value());
 }
+
+TEST(LaserOdometry, TheHeadingGoesOutOnlyWhileTheScansMatchAndAreFresh) {
+  HeadingFreshness f(0.5, false);
+  EXPECT_NE(f.whyNot(0.0), "");  // no scan yet
+  f.scanProcessed(1.0, true);
+  EXPECT_EQ(f.whyNot(1.2), "");
+  EXPECT_NE(f.whyNot(1.6).find("max_scan_age"), std::string::npos);  // the scans stopped
+  f.scanProcessed(2.0, false);
+  EXPECT_NE(f.whyNot(2.1).find("not matched"), std::string::npos);
+  f.scanProcessed(2.1, true);
+  f.scanLost();  // a scan refused or dropped since
+  EXPECT_NE(f.whyNot(2.2), "");
+  f.scanProcessed(2.3, true);
+  f.reset();  // the wheel odometry went back in time
+  EXPECT_NE(f.whyNot(2.4), "");
+  HeadingFreshness always(0.5, true);
+  EXPECT_EQ(always.whyNot(100.0), "");
+}

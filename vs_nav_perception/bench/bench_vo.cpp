@@ -28,6 +28,7 @@
 
 #include "vs_nav_common/cli.h"
 #include "vs_nav_obstacles/laser_odometry.h"
+#include "vs_nav_common/pose2d.h"
 #include "vs_nav_perception/stereo_pipeline.h"
 #include "vs_nav_sim/camera.h"
 #include "vs_nav_sim/simulation.h"
@@ -250,7 +251,7 @@ int main(int argc, char** argv) {
         ++k;
         continue;
       }
-      const double e = std::remainder(std::atan2(dy, dx) - p.theta, 2 * M_PI);
+      const double e = vs_nav_common::wrapAngle(std::atan2(dy, dx) - p.theta);
       const double w = std::clamp(1.5 * e, -0.6, 0.6);
       const double v = std::abs(e) > 0.3 ? 0.0 : std::min(0.3, 0.5 * std::hypot(dx, dy) + 0.05);
       sim.command(v, w);

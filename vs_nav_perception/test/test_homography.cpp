@@ -225,3 +225,18 @@ TEST(Ransac, BunchedMatchesEndWithoutAModel) {
   const HomographyResult r = estimateHomography(ref, cur, camera(), p);
   EXPECT_GE(r.hypotheses, 1);
 }
+
+TEST(Quads, FlatCornerListsAndTheLargestOfThem) {
+  EXPECT_TRUE(quadOf({}).empty());
+  EXPECT_TRUE(quadOf({1, 2, 3, 4, 5, 6}).empty());  // not four corners
+  const Quad q = quadOf({10, 10, 50, 10, 50, 40, 10, 40});
+  ASSERT_EQ(q.size(), 4u);
+  EXPECT_EQ(q[2], Vec2(50, 40));
+  // two posters in the rendered view: the larger is the region, whichever comes first
+  const std::vector<double> two{0, 0, 10, 0, 10, 10, 0, 10, 100, 100, 300, 100, 300, 250, 100, 250};
+  const Quad big = largestQuad(two);
+  ASSERT_EQ(big.size(), 4u);
+  EXPECT_EQ(big[0], Vec2(100, 100));
+  EXPECT_NEAR(quadArea(big), 200.0 * 150.0, 1e-9);
+  EXPECT_TRUE(largestQuad({1, 2, 3}).empty());
+}

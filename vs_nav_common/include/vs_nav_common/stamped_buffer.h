@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <deque>
+#include <iterator>
 #include <limits>
 
 namespace vs_nav_common {
@@ -51,6 +52,9 @@ class StampedBuffer {
     if (it != samples_.end()) a.after = &*it;
     return a;
   }
+
+  /// The newest sample's value replaced (a correction of the same instant); non-empty only.
+  void replaceNewest(const T& value) { samples_.back().value = value; }
 
   bool empty() const { return samples_.empty(); }
   std::size_t size() const { return samples_.size(); }

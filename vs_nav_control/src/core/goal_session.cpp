@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "vs_nav_common/reference_format.h"
+
 namespace vs_nav_control {
 
 const char* toString(GoalOutcome o) {
@@ -14,25 +16,12 @@ const char* toString(GoalOutcome o) {
   return "?";
 }
 
-namespace {
-
-bool finite(const std::vector<double>& v) {
-  for (double x : v)
-    if (!std::isfinite(x)) return false;
-  return true;
-}
-
-}  // namespace
-
 std::string validate(const GoalRequest& g) {
   std::ostringstream os;
   if (g.image_width < 64 || g.image_height < 48)
     os << "the reference image is " << g.image_width << "x" << g.image_height << " px: too small (at least 64x48); ";
-  if (!(g.region.empty() || g.region.size() == 8) || !finite(g.region))
-    os << "region must be 8 finite numbers (u0 v0 .. u3 v3, px) or empty, got " << g.region.size() << "; ";
-  if (!(g.poster_size.empty() || (g.poster_size.size() == 2 && finite(g.poster_size) && g.poster_size[0] > 0 &&
-                                  g.poster_size[1] > 0)))
-    os << "poster_size must be [width, height] in m, both > 0, or empty; ";
+  for (const std::string& why : {vs_nav_common::checkReferenceRegion(g.region), vs_nav_common::checkPosterSize(g.poster_size)})
+    if (!why.empty()) os << why << "; ";
   if (!(g.position_tolerance >= 0 && g.position_tolerance <= 0.5)) os << "position_tolerance must be in [0, 0.5] m; ";
   if (!(g.heading_tolerance >= 0 && g.heading_tolerance <= 0.5)) os << "heading_tolerance must be in [0, 0.5] rad; ";
   return os.str();

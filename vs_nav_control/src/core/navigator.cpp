@@ -94,6 +94,8 @@ std::string Navigator::onOdometry(const OdometrySample& s) {
   if (!std::isfinite(s.stamp) || !std::isfinite(s.pose.x) || !std::isfinite(s.pose.y) || !std::isfinite(s.pose.theta) ||
       !std::isfinite(s.v) || !std::isfinite(s.w))
     why = "odometry with non-finite values";
+  else if (!odom_.empty() && s.stamp == odom_.newest().stamp)
+    odom_.replaceNewest(s);  // the same instant again: the newer word on it
   else if (!odom_.add(s.stamp, s))
     why = "odometry stamp went backwards (" + fmt(s.stamp, 3) + " < " + fmt(odom_.newest().stamp, 3) + ")";
   return why.empty() ? "" : rejected_ = why;

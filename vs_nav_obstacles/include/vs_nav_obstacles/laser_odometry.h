@@ -108,6 +108,37 @@ class LaserOdometry {
   Pose2D T_key_last_;    ///< the last match (laser frames), the next one's guess with the wheels' step
 };
 
+/// When the fused pose may go out as the scans' heading (/laser_odom): the last scan was
+/// matched and is at most `max_scan_age` s old, not over a scan refused or dropped, nor once
+/// the scans stop; `publish_unmatched` lets it out regardless.
+class HeadingFreshness {
+ public:
+  HeadingFreshness(double max_scan_age, bool publish_unmatched)
+      : max_scan_age_(max_scan_age), publish_unmatched_(publish_unmatched) {}
+  /// A scan at `stamp` went through the odometry; `matched`: its heading is the scans'.
+  void scanProcessed(double stamp, bool matched) {
+    matched_ = matched;
+    last_scan_ = stamp;
+  }
+  /// A scan refused or dropped: the heading is no longer the scans'.
+  void scanLost() { matched_ = false; }
+  void reset() { *this = HeadingFreshness(max_scan_age_, publish_unmatched_); }
+  bool matched() const { return matched_; }
+  /// "" when the pose at `stamp` may be published, else why not.
+  std::string whyNot(double stamp) const {
+    if (publish_unmatched_) return "";
+    if (!matched_) return "the last scan was not matched";
+    if (!(stamp - last_scan_ <= max_scan_age_)) return "no scan for max_scan_age";
+    return "";
+  }
+
+ private:
+  double max_scan_age_;
+  bool publish_unmatched_;
+  bool matched_ = false;
+  double last_scan_ = -1e9;
+};
+
 /// The wheel odometry's recent poses.
 using WheelPoses = vs_nav_common::StampedBuffer<Pose2D>;
 /// The pose at `t`: interpolated between the two around it, or the one stamped exactly t;

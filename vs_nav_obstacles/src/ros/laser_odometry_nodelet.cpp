@@ -48,13 +48,14 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
     num("key_max_distance", p.key_max_distance);
     num("max_heading_gap", p.max_heading_gap);
     num("transform_timeout", tf_timeout_);
-    num("max_scan_age", max_scan_age_);
-    pnh.param<bool>("publish_unmatched", publish_unmatched_, false);
-    pnh.param<std::string>("base_frame", base_frame_, "base_link");
-    pnh.param<std::string>("odom_frame", odom_frame_, "laser_odom");
+    double max_scan_age = 0.5;  // s: /laser_odom stops when the last scan is older
+    num("max_scan_age", max_scan_age);
+    const bool publish_unmatched = r.flag("publish_unmatched", false);
+    base_frame_ = r.text("base_frame", "base_link");
+    odom_frame_ = r.text("odom_frame", "laser_odom");
     std::string errors = r.errors() + validate(p);
     if (!(tf_timeout_ >= 0)) errors += "transform_timeout must be >= 0 s; ";
-    if (!(max_scan_age_ > 0)) errors += "max_scan_age must be > 0 s; ";
+    if (!(max_scan_age > 0)) errors += "max_scan_age must be > 0 s; ";
     if (base_frame_.empty() || odom_frame_.empty()) errors += "base_frame and odom_frame must not be empty; ";
     health_ = std::make_unique<vs_nav_common::NodeHealth>(nh, pnh, getName());
     if (!errors.empty()) {
@@ -65,12 +66,13 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
       });
       return;  // nothing subscribed: nothing published
     }
-    health_->addInput("scan", max_scan_age_);
+    freshness_ = HeadingFreshness(max_scan_age, publish_unmatched);
+    health_->addInput("scan", max_scan_age);
     health_->addInput("odometry", 0.5);
     health_->setState([this](vs_nav_common::NodeHealth::Status& s) {
       std::lock_guard<std::mutex> lock(mutex_);
       if (!odometry_) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no scan matched yet");
-      else if (scan_matched_) s.summary(diagnostic_msgs::DiagnosticStatus::OK, "the heading from the scans");
+      else if (freshness_.matched()) s.summary(diagnostic_msgs::DiagnosticStatus::OK, "the heading from the scans");
       else s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "the last scan did not match: the wheel odometry's heading");
     });
     params_ = p;
@@ -109,20 +111,15 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
       wheel_.clear();
       pending_.reset();
       odometry_.reset();
-      scan_matched_ = false;
-      last_scan_stamp_ = -1e9;
+      freshness_.reset();
       wheel_.add(stamp, w);
     }
     tryPending();
     if (!odometry_ || !odometry_->started()) return;
-    if (!publish_unmatched_) {
-      // the scans' heading only: not over a refused scan, nor once the scans stop
-      const bool fresh = stamp - last_scan_stamp_ <= max_scan_age_;
-      if (!scan_matched_ || !fresh) {
-        NODELET_WARN_THROTTLE(5.0, "LaserOdometry: /laser_odom not published: %s",
-                              !scan_matched_ ? "the last scan was not matched" : "no scan for max_scan_age");
-        return;
-      }
+    const std::string not_now = freshness_.whyNot(stamp);
+    if (!not_now.empty()) {
+      NODELET_WARN_THROTTLE(5.0, "LaserOdometry: /laser_odom not published: %s", not_now.c_str());
+      return;
     }
     nav_msgs::Odometry out = *odom;
     out.header.frame_id = odom_frame_;
@@ -149,18 +146,18 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
     ScanInput in = toScanInput(*scan);
     if (validateScan(in, &why) != ScanStatus::kOk) {
       NODELET_WARN_THROTTLE(2.0, "LaserOdometry: scan refused: %s", why.c_str());
-      scan_matched_ = false;  // the heading is no longer the scans'
+      freshness_.scanLost();
       return;
     }
     if (!at) {
       NODELET_WARN_THROTTLE(2.0, "LaserOdometry: a scan older than the wheel odometry held: dropped");
-      scan_matched_ = false;  // the heading is no longer the scans'
+      freshness_.scanLost();
       return;
     }
     LaserMounting mount;
     if (!mount_.lookup(*tf_, base_frame_, *scan, tf_timeout_, mount, &why)) {
       NODELET_WARN_THROTTLE(2.0, "LaserOdometry: scan dropped: %s", why.c_str());
-      scan_matched_ = false;  // the heading is no longer the scans'
+      freshness_.scanLost();
       return;
     }
     in = upright(in, mount);
@@ -170,13 +167,12 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
         odometry_.emplace(params_, laser);
       } catch (const std::invalid_argument& e) {
         NODELET_ERROR_THROTTLE(2.0, "LaserOdometry: %s: scan dropped", e.what());
-        scan_matched_ = false;
+        freshness_.scanLost();
         return;
       }
     }
     const LaserOdometry::Update u = odometry_->addScan(in, *at);
-    scan_matched_ = u.heading_from_scans;
-    last_scan_stamp_ = t;
+    freshness_.scanProcessed(t, u.heading_from_scans);
     if (!u.matched && !u.match.reason.empty())  // (the first scan tries no match)
       NODELET_WARN_THROTTLE(2.0, "LaserOdometry: %s", u.reason.c_str());
   }
@@ -193,10 +189,7 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
   ros::Subscriber scan_sub_, odom_sub_;
   std::string base_frame_ = "base_link", odom_frame_ = "laser_odom";
   double tf_timeout_ = 0.1;
-  double max_scan_age_ = 0.5;     ///< s: /laser_odom stops when the last scan is older
-  bool publish_unmatched_ = false;
-  bool scan_matched_ = false;     ///< the last scan's heading came from its match (or it was the first)
-  double last_scan_stamp_ = -1e9;
+  HeadingFreshness freshness_{0.5, false};  ///< whether /laser_odom goes out: the scans' heading, fresh
   std::unique_ptr<vs_nav_common::NodeHealth> health_;
 };
 

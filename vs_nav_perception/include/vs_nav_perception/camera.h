@@ -27,6 +27,11 @@ Quad transfer(const Mat3& G, const Quad& q);
 bool isConvexQuad(const Quad& q);
 double quadArea(const Quad& q);
 
+/// The quads of flat corner lists (u0 v0 .. u3 v3 per quad, px): the first one, or the one of
+/// largest area (the simulator's render gives every poster wholly in view); empty when none.
+Quad quadOf(const std::vector<double>& corners);
+Quad largestQuad(const std::vector<double>& corners);
+
 /// The homography that maps the four corners `from` onto `to` (pixels).
 Mat3 homographyFromCorners(const Quad& from, const Quad& to);
 

@@ -30,6 +30,14 @@ inline Mat3 expSO3(const Vec3& w) {
   return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
 }
 
+/// The pose a fraction u of the way from a to b: the translation linearly, the rotation by slerp.
+inline Pose3 interpolate(const Pose3& a, const Pose3& b, double u) {
+  Pose3 T = Pose3::Identity();
+  T.translation() = (1 - u) * a.translation() + u * b.translation();
+  T.linear() = Eigen::Quaterniond(a.linear()).slerp(u, Eigen::Quaterniond(b.linear())).toRotationMatrix();
+  return T;
+}
+
 /// the rotation vector of R
 inline Vec3 logSO3(const Mat3& R) {
   const Eigen::AngleAxisd aa(R);

@@ -14,7 +14,7 @@ struct StereoCamera : vs_nav_common::PinholeIntrinsics {
   double baseline = 0;  ///< m
 };
 
-/// "" when usable, else every reason it is not (focal lengths, principal point, size, baseline).
+/// "" when usable, else why not: the intrinsics' first problem (vs_nav_common/pinhole.h), and the baseline's.
 std::string validate(const StereoCamera& c);
 
 /// The pair from the rectified projection matrices (3×4, row-major, ROS camera_info P) of

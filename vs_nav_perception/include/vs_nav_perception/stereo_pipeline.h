@@ -25,7 +25,7 @@ struct StereoPipelineParams {
 };
 
 /// Every parameter of the odometry by its key in config/stereo_odometry.yaml: `visit(key,
-/// member)` for each (int, double, bool or unsigned members).
+/// member)` for each (int, double or bool members).
 template <class Visit>
 void forEachParameter(StereoPipelineParams& p, Visit&& visit) {
   auto& v = p.vo;

@@ -43,6 +43,22 @@ double quadArea(const Quad& q) {
   return std::abs(a) / 2;
 }
 
+Quad quadOf(const std::vector<double>& corners) {
+  Quad q;
+  for (std::size_t k = 0; k + 1 < corners.size() && q.size() < 4; k += 2) q.emplace_back(corners[k], corners[k + 1]);
+  return q.size() == 4 ? q : Quad{};
+}
+
+Quad largestQuad(const std::vector<double>& corners) {
+  Quad best;
+  double area = 0;
+  for (std::size_t k = 0; k + 8 <= corners.size(); k += 8) {
+    const Quad q = quadOf(std::vector<double>(corners.begin() + static_cast<long>(k), corners.begin() + static_cast<long>(k) + 8));
+    if (quadArea(q) > area) area = quadArea(q), best = q;
+  }
+  return best;
+}
+
 Mat3 homographyFromCorners(const Quad& from, const Quad& to) {
   std::vector<cv::Point2f> a, b;
   for (std::size_t k = 0; k < 4 && k < from.size() && k < to.size(); ++k) {

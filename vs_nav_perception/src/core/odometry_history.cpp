@@ -1,10 +1,10 @@
 #include "vs_nav_perception/odometry_history.h"
 
 #include "vs_nav_common/unicycle.h"
+#include "vs_nav_perception/pose3.h"
 
 namespace vs_nav_perception {
 
-using Pose3 = Eigen::Isometry3d;
 
 std::optional<Pose3> odometryAt(const OdometryHistory& odom, double t, double max_gap, double max_extrapolation,
                                 std::optional<OdometryVariance>* variance) {
@@ -21,12 +21,7 @@ std::optional<Pose3> odometryAt(const OdometryHistory& odom, double t, double ma
 }
 
 Pose3 interpolatePose(const Pose3& a, double ta, const Pose3& b, double tb, double t) {
-  const double s = tb - ta != 0 ? (t - ta) / (tb - ta) : 0.0;
-  Pose3 out = Pose3::Identity();
-  out.translation() = a.translation() + s * (b.translation() - a.translation());
-  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
-  out.linear() = qa.slerp(s, qb).toRotationMatrix();
-  return out;
+  return interpolate(a, b, tb - ta != 0 ? (t - ta) / (tb - ta) : 0.0);
 }
 
 Pose3 extrapolatePlanar(const Pose3& T, double v, double w, double dt) {

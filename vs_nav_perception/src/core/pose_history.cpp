@@ -15,12 +15,7 @@ std::optional<StampedPose3> PoseHistory::stampedAt(double t) const {
   const auto [before, after] = poses_.around(t);
   if (!before) return std::nullopt;
   if (after && after->stamp - before->stamp <= max_gap_) {
-    const double u = vs_nav_common::fractionBetween(*before, *after, t);
-    Pose3 T = Pose3::Identity();
-    T.translation() = (1 - u) * before->value.translation() + u * after->value.translation();
-    T.linear() =
-        Eigen::Quaterniond(before->value.linear()).slerp(u, Eigen::Quaterniond(after->value.linear())).toRotationMatrix();
-    return StampedPose3{t, T};
+    return StampedPose3{t, interpolate(before->value, after->value, vs_nav_common::fractionBetween(*before, *after, t))};
   }
   if (t - before->stamp <= max_extrapolation_) return StampedPose3{before->stamp, before->value};
   return std::nullopt;

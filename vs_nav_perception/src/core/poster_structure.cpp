@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "vs_nav_common/pose2d.h"
+
 namespace vs_nav_perception {
 namespace {
 
@@ -184,7 +186,7 @@ PosterMeasurement PosterStructure::measure() const {
   double lo = 0, hi = 0;
   for (const auto& v : views_) {
     const Eigen::Vector2d d = (centroid - v.centre).head<2>();
-    const double a = std::remainder(std::atan2(d.y(), d.x()) - q(3), 2 * M_PI);
+    const double a = vs_nav_common::wrapAngle(std::atan2(d.y(), d.x()) - q(3));
     lo = std::min(lo, a);
     hi = std::max(hi, a);
   }

@@ -26,6 +26,7 @@
 
 #include "conversions.h"
 #include "image_subscriber.h"
+#include "vs_nav_common/reference_format.h"
 #include "vs_nav_common/ros/param_reader.h"
 
 namespace vs_nav_perception {
@@ -47,15 +48,12 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     goal_ = p.list("reference_pose", 3, {0, 0, 0});
     // the launch's reference's printed size (a goal's comes with the goal)
     const auto size = p.list("poster_size", 2, {});
-    if (size.size() == 2) {
-      if (size[0] > 0 && size[1] > 0 && std::isfinite(size[0]) && std::isfinite(size[1]))
-        poster_size_ = Vec2(size[0], size[1]);
-      else
-        p.error("~poster_size must be [width, height] in m, both > 0, or [] (not given)");
-    }
-    render_service_ = p.text("render_service", "/simulator/render_camera");
     const auto region = p.list("region", 8, {});
-    for (std::size_t k = 0; k + 1 < region.size(); k += 2) region_.emplace_back(region[k], region[k + 1]);
+    for (const std::string& why : {vs_nav_common::checkPosterSize(size), vs_nav_common::checkReferenceRegion(region)})
+      if (!why.empty()) p.error("~" + why);
+    if (size.size() == 2) poster_size_ = Vec2(size[0], size[1]);
+    region_ = quadOf(region);
+    render_service_ = p.text("render_service", "/simulator/render_camera");
     method_name_ = p.text("method", "2pt");
     bool ok;
     params_.ransac.method = parseMethod(method_name_, &ok);
@@ -147,8 +145,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     st.goal_id = g.goal_id;
     std::string why;
     const cv::Mat ref = toMat(g.reference, &why);
-    Quad region;
-    for (std::size_t k = 0; k + 1 < g.region.size(); k += 2) region.emplace_back(g.region[k], g.region[k + 1]);
+    const Quad region = quadOf(g.region);
     std::unique_ptr<LandmarkDetector> det;
     std::string camera_problem;
     {
@@ -159,11 +156,10 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
       st.reason = "the camera is unusable: " + camera_problem;
     } else if (ref.empty()) {
       st.reason = "the reference image is unusable: " + why;
-    } else if (!(g.region.empty() || g.region.size() == 8)) {
-      st.reason = "the region must be 8 numbers (u0 v0 .. u3 v3) or empty";
-    } else if (!(g.poster_size.empty() || (g.poster_size.size() == 2 && g.poster_size[0] > 0 && g.poster_size[1] > 0 &&
-                                            std::isfinite(g.poster_size[0]) && std::isfinite(g.poster_size[1])))) {
-      st.reason = "the poster size must be [width, height] in m, both > 0, or empty";
+    } else if (!vs_nav_common::checkReferenceRegion(g.region).empty()) {
+      st.reason = vs_nav_common::checkReferenceRegion(g.region);
+    } else if (!vs_nav_common::checkPosterSize(g.poster_size).empty()) {
+      st.reason = vs_nav_common::checkPosterSize(g.poster_size);
     } else {
       try {
         det = std::make_unique<LandmarkDetector>(ref, region, params_);
@@ -237,15 +233,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
         return false;
       }
       // the region: the largest poster wholly in the reference view, unless given
-      const auto& pc = srv.response.poster_corners;
-      if (region_.empty() && pc.size() >= 8) {
-        double best = 0;
-        for (std::size_t k = 0; k + 8 <= pc.size(); k += 8) {
-          Quad q;
-          for (int c = 0; c < 4; ++c) q.emplace_back(pc[k + 2 * c], pc[k + 2 * c + 1]);
-          if (quadArea(q) > best) best = quadArea(q), region_ = q;
-        }
-      }
+      if (region_.empty()) region_ = largestQuad(srv.response.poster_corners);
     }
     std::unique_ptr<LandmarkDetector> det;
     try {

@@ -22,6 +22,7 @@
 #include "conversions.h"
 #include "image_subscriber.h"
 #include "vs_nav_common/ros/param_reader.h"
+#include "vs_nav_perception/target_parameters.h"
 
 namespace vs_nav_perception {
 
@@ -30,25 +31,8 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     vs_nav_common::ParamReader p(pnh);
-    auto& t = params_.tracker;
-    p.read("tracker/max_sample_points", t.max_sample_points);
-    p.read("tracker/pyramid_levels", t.pyramid_levels);
-    p.read("tracker/finest_level", t.finest_level);
-    p.read("tracker/max_iterations", t.max_iterations);
-    p.read("tracker/damping", t.damping);
-    p.read("tracker/huber", t.huber);
-    p.read("tracker/photometric", t.photometric);
-    p.read("tracker/max_residual", t.max_residual);
-    p.read("tracker/max_scale_change", t.max_scale_change);
-    p.read("tracker/min_area", t.min_area);
-    p.read("tracker/margin", t.margin);
-    p.read("tracker/crop_margin", t.crop_margin);
-    p.read("tracker/refresh_scale", t.refresh_scale);
+    forEachParameter(params_, [&p](const char* key, auto& value) { p.read(key, value); });
     auto& e = params_.estimator;
-    p.read("estimation/min_baseline", e.min_baseline);
-    p.read("estimation/max_angle_error", e.max_angle_error);
-    p.read("estimation/max_vertical_tilt", e.max_vertical_tilt);
-    p.read("estimation/max_estimates", e.max_estimates);
     const std::string plane_from = p.text("estimation/plane_from", "motion");
     if (plane_from == "motion") e.plane_from = PlaneFrom::kMotion;
     else if (plane_from == "decomposition") e.plane_from = PlaneFrom::kDecomposition;
@@ -60,26 +44,6 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
       p.error("~estimation/method known_target is now auto: the poster's size comes with the goal (the detector's "
               "~poster_size), is checked against the size measured from the motion, and is measured when not given");
     else p.error("~estimation/method must be auto or homography (got '" + method + "')");
-    auto& z = params_.size;
-    p.read("size/tolerance", z.tolerance);
-    p.read("size/max_sigma", z.max_sigma);
-    p.read("size/given_sigma", z.given_sigma);
-    p.read("size/persist", z.persist);
-    p.read("size/view_margin", z.view_margin);
-    p.read("size/outlier_gate", z.structure.outlier_gate);
-    p.read("size/view_spacing", z.structure.view_spacing);
-    p.read("size/max_views", z.structure.max_views);
-    p.read("size/min_baseline", z.structure.min_baseline);
-    p.read("size/bearing_sigma_floor", z.structure.bearing_sigma_floor);
-    p.read("size/scale_sigma_floor", z.structure.scale_sigma_floor);
-    p.read("size/min_view_spread", z.structure.min_view_spread);
-    p.read("frame_buffer", params_.frame_buffer);
-    p.read("redetect_margin", params_.redetect_margin);
-    p.read("blind_detection_period", params_.blind_detection_period);
-    p.read("contradiction_distance", params_.contradiction_distance);
-    p.read("estimation/motion_drift", params_.motion_drift);
-    p.read("estimation/heading_drift", params_.heading_drift);
-    p.read("estimation/turn_drift", params_.turn_drift);
     odom_topic_ = p.text("odom_topic", "odom");
     base_frame_ = p.text("base_frame", "base_link");
     max_odom_age_ = p.num("max_odom_age", 0.2);
