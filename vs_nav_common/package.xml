@@ -12,6 +12,7 @@
   <depend>diagnostic_msgs</depend>
   <depend>boost</depend>  <!-- program_options: cli.h -->
   <depend>eigen</depend>  <!-- pose2d.h, pinhole.h -->
+  <build_export_depend>yaml-cpp</build_export_depend>  <!-- yaml_parameters.h -->
   <exec_depend>rospy</exec_depend>
   <exec_depend>actionlib</exec_depend>
   <exec_depend>cv_bridge</exec_depend>

@@ -158,7 +158,7 @@ if(CATKIN_ENABLE_TESTING AND vs_nav_sim_FOUND AND vs_nav_obstacles_FOUND AND VIS
   target_compile_definitions(test_stereo_odometry PRIVATE VS_NAV_SIM_WORLDS="${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_sim/worlds"
     VS_NAV_PERCEPTION_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/config")
   target_include_directories(test_stereo_odometry PRIVATE ${catkin_INCLUDE_DIRS} ${vs_nav_sim_INCLUDE_DIRS})
-  target_link_libraries(test_stereo_odometry vs_nav_stereo_odometry_core ${vs_nav_sim_LIBRARIES} ${catkin_LIBRARIES})
+  target_link_libraries(test_stereo_odometry vs_nav_stereo_odometry_core ${vs_nav_sim_LIBRARIES} ${catkin_LIBRARIES} yaml-cpp)
 
   add_rostest(test/perception_sim.test)
   add_rostest(test/detector_inputs.test)

@@ -5,9 +5,10 @@
 
 #include <cstdio>
 #include <fstream>
-#include <map>
+#include <set>
 #include <string>
 
+#include "vs_nav_common/yaml_parameters.h"
 #include "vs_nav_perception/stereo_pipeline.h"
 #include "stereo_fixtures.h"
 
@@ -15,12 +16,6 @@ using namespace vs_nav_perception;
 using namespace vs_nav_perception::test;
 
 namespace {
-/// every parameter's value, by key, as text
-std::map<std::string, std::string> byKey(StereoPipelineParams p) {
-  std::map<std::string, std::string> out;
-  forEachParameter(p, [&](const char* key, auto& v) { out[key] = std::to_string(v); });
-  return out;
-}
 std::string writeTemp(const std::string& text) {
   const std::string path = testing::TempDir() + "stereo_config_test.yaml";
   std::ofstream(path) << text;
@@ -29,12 +24,13 @@ std::string writeTemp(const std::string& text) {
 }  // namespace
 
 TEST(StereoPipeline, TheShippedYamlIsTheCodesDefaultsKeyForKey) {
-  StereoPipelineParams loaded;
-  const std::string yaml = std::string(VS_NAV_PERCEPTION_CONFIG) + "/stereo_odometry.yaml";
-  ASSERT_EQ(loadStereoConfig(yaml, loaded), "");
-  const auto a = byKey(StereoPipelineParams{}), b = byKey(loaded);
-  EXPECT_GE(a.size(), 40u);
-  for (const auto& [key, value] : a) EXPECT_EQ(b.at(key), value) << key << " differs between the yaml and the code";
+  EXPECT_EQ(vs_nav_common::yamlDiffersFromDefaults<StereoPipelineParams>(
+                std::string(VS_NAV_PERCEPTION_CONFIG) + "/stereo_odometry.yaml", stereoNodeletKeys()),
+            "");
+  int keys = 0;
+  StereoPipelineParams p;
+  forEachParameter(p, [&](const char*, auto&) { ++keys; });
+  EXPECT_GE(keys, 40);
 }
 
 TEST(StereoPipeline, ABadYamlIsRefusedNamingWhatIsWrong) {

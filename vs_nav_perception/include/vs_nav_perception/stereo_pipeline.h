@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -81,6 +82,9 @@ std::string validate(const StereoPipelineParams& p);
 /// unknown key), named. The nodelet's wiring keys (topics, frames, tf, pair offset) are
 /// accepted and not used.
 std::string loadStereoConfig(const std::string& yaml_file, StereoPipelineParams& p);
+
+/// The nodelet's own keys of that yaml (its topics, frames, tf, pair offset): not the odometry's.
+const std::set<std::string>& stereoNodeletKeys();
 
 /// The poses of the wheel odometry and the heading source are kept from the start; the front
 /// end is made once the camera and its mounting are known (`start`).
