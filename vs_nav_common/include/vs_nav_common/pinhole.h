@@ -4,6 +4,7 @@
 // Header-only, no ROS.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -33,6 +34,12 @@ struct PinholeIntrinsics {
   /// m -> x = K⁻¹ m (1.13)
   Eigen::Vector2d normalize(const Eigen::Vector2d& m) const { return {(m.x() - cx) / fx, (m.y() - cy) / fy}; }
   Eigen::Vector2d denormalize(const Eigen::Vector2d& x) const { return {fx * x.x() + cx, fy * x.y() + cy}; }
+  /// rad: the horizontal half angle of view on the narrower side of the principal point
+  /// (what stays in view whichever way the poster drifts); 0 when unknown (fx or width not set)
+  double halfHorizontalFov() const {
+    if (!(fx > 0) || width <= 0) return 0.0;
+    return std::atan(std::min(cx, width - 1.0 - cx) / fx);
+  }
   /// the pixel lies on the image (up to the last pixels' centres)
   bool contains(const Eigen::Vector2d& m) const {
     return m.x() >= 0 && m.x() <= width - 1 && m.y() >= 0 && m.y() <= height - 1;

@@ -1,5 +1,7 @@
 #include "vs_nav_control/laser_memory.h"
 
+#include "vs_nav_control/avoidance_supervisor.h"
+
 #include <cmath>
 
 #include "vs_nav_obstacles/pose2d.h"
@@ -24,10 +26,8 @@ void LaserMemory::add(const vs_nav_obstacles::Points& scan, double stamp) {
 }
 
 vs_nav_obstacles::Points LaserMemory::within(const Vec2& at, double reach, double before) const {
-  vs_nav_obstacles::Points near;
-  for (const auto& m : points_)
-    if ((m.p - at).squaredNorm() < reach * reach && m.stamp < before) near.push_back(m.p);
-  return near;
+  return pointsWithin(
+      points_, at, reach, [](const auto& m) -> const Vec2& { return m.p; }, [before](const auto& m) { return m.stamp < before; });
 }
 
 std::vector<Vec2> LaserMemory::aroundRobot(const Pose2D& robot, double reach) const {

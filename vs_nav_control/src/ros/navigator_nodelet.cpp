@@ -27,6 +27,7 @@
 #include <vs_nav_msgs/NavigateToReferenceAction.h>
 
 #include "conversions.h"
+#include "vs_nav_common/pinhole.h"
 #include "vs_nav_control/goal_session.h"
 #include "vs_nav_control/navigator_parameters.h"
 
@@ -248,9 +249,11 @@ class NavigatorNodelet : public nodelet::Nodelet {
     lookupMount(m->header.frame_id);
     // the perception's rectified view: P's (K's when P is not given)
     const bool from_P = m->P[0] > 0;
-    const double fx = from_P ? m->P[0] : m->K[0], cx = from_P ? m->P[2] : m->K[2];
-    if (!(fx > 0) || m->width == 0) return;
-    const double half = std::atan(std::min(cx, m->width - 1.0 - cx) / fx);
+    vs_nav_common::PinholeIntrinsics K;
+    K.fx = from_P ? m->P[0] : m->K[0];
+    K.cx = from_P ? m->P[2] : m->K[2];
+    K.width = static_cast<int>(m->width);
+    const double half = K.halfHorizontalFov();
     if (half > 0 && half < M_PI / 2) {
       half_fov_ = half;
       if (navigator_) navigator_->setHalfFov(half);
