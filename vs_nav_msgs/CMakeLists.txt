@@ -9,6 +9,7 @@ add_message_files(FILES
   Obstacle.msg
   NavigatorState.msg
   ObstacleArray.msg
+  RouteWaypoint.msg
   SimulatorStats.msg
   StereoOdometryInfo.msg
   Target.msg
@@ -18,6 +19,6 @@ add_service_files(FILES
   RenderCamera.srv
   SetSensorEnabled.srv
 )
-add_action_files(FILES NavigateToReference.action)
+add_action_files(FILES NavigateToReference.action NavigateRoute.action)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs actionlib_msgs)
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs sensor_msgs actionlib_msgs)
