@@ -1,6 +1,8 @@
 # The navigator's state, published every control cycle (vs_nav_control/Navigator).
 std_msgs/Header header          # the cycle's time; frame odom
-string behaviour                # OBJECT_RECOGNITION GOAL_DRIVEN COLLISION_AVOIDANCE TARGET_REACQUISITION SEARCH GOAL_REACHED FAILED
+string behaviour                # OBJECT_RECOGNITION ODOMETRIC_LEG GOAL_DRIVEN COLLISION_AVOIDANCE TARGET_REACQUISITION SEARCH GOAL_REACHED FAILED
+int32 route_waypoint            # a route's current waypoint (0-based; it changes at each hand-over); -1: no route (a single goal)
+int32 route_waypoints           # how many the route has (0: no route)
 string last_transition          # "FROM -> TO: cause" of the last change of behaviour
 float64 last_transition_time    # s (stamp) of that change
 string controller               # the active controller ("ibvs:IJP", "positioning:axis", "blend", "avoidance", "reacquisition", "search", "stop ...")
