@@ -38,6 +38,9 @@ add_library(vs_nav_control_core
   src/core/navigator_goal_driven.cpp
   src/core/navigator_goal_check.cpp
   src/core/navigator_looking.cpp
+  src/core/navigator_leg.cpp
+  src/core/odometric_leg.cpp
+  src/core/route_session.cpp
   src/core/goal_session.cpp)
 target_include_directories(vs_nav_control_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 # no ROS in the core: the obstacle core (same workspace) and OpenCV only
@@ -81,6 +84,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_laser_memory.cpp
     test/test_visual_prediction.cpp
     test/test_search.cpp
+    test/test_route.cpp
     test/test_avoidance.cpp
     test/test_positioning.cpp
     test/test_spherical.cpp

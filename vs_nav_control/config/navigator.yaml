@@ -103,6 +103,16 @@ search:
   pause: 1.5                # [s] still, for the detector
   settle: 0.25              # [s] a pause ends when a detection looked at a frame taken this long after the turn stopped
   max_angle: 6.283185307    # [rad] (2 pi) more fails
+leg:                        # a route's odometric leg: towards the next waypoint by odometry while its poster is unseen
+  speed: 0.3                # [m/s] forward, facing the leg's end
+  turn_gain: 1.2            # [1/s] w = turn_gain * bearing error
+  w_max: 0.6                # [rad/s]
+  slow_distance: 0.8        # [m] closer to the end, the speed falls in proportion
+  position_tolerance: 0.25  # [m] the leg ends this close (by odometry) ...
+  heading_tolerance: 0.1    # [rad] ... and turns in place to the waypoint's heading within this; then OBJECT_RECOGNITION, SEARCH
+  max_time: 240.0           # [s] on one leg without seeing the poster fails
+route:
+  switch_distance: 0.6      # [m] a pass waypoint hands over to the next this close (estimated); a waypoint's own switch_distance wins
 max_avoidance_time: 90.0    # [s] one avoidance longer fails
 max_avoidances: 20          # [-] more fails
 max_mission_time: 900.0     # [s]

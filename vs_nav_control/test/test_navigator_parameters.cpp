@@ -11,7 +11,8 @@ TEST(NavigatorParameters, TheShippedYamlIsTheCodesDefaultsKeyForKey) {
   // what the nodelet reads beside the table: its wiring and the choices given by name
   const std::set<std::string> nodelet_only{"rate", "wait_for_goal", "reference_timeout", "odom_topic", "odom_frame",
                                            "base_frame", "camera/from_tf", "camera/max_misalignment", "servo/law",
-                                           "positioning/scheme", "avoidance/method", "avoidance/switching"};
+                                           "positioning/scheme", "avoidance/method", "avoidance/switching",
+                                           "route/switch_distance"};
   EXPECT_EQ(vs_nav_common::yamlDiffersFromDefaults<vs_nav_control::NavigatorParams>(
                 std::string(VS_NAV_CONTROL_CONFIG) + "/navigator.yaml", nodelet_only),
             "");

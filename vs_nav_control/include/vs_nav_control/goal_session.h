@@ -57,6 +57,12 @@ class GoalSession {
   std::uint32_t begin(double now, std::optional<GoalEnd>* preempted = nullptr);
   /// No action: the launch's reference (goal 0) is driven to at once (the simulator's path).
   void startLaunchReference(double now);
+  /// A route's next waypoint: a new id for its reference, sent to the detector while the
+  /// goal stays active (the navigator drives on meanwhile); the detector's answer is awaited
+  /// as begin's is (a refusal or no answer within the timeout ends the goal FAILED).
+  std::uint32_t nextReference(double now);
+  /// A route's waypoint reference is with the detector but not yet answered.
+  bool awaitingReference() const { return awaiting_; }
   /// The detector's answer for goal `id` (answers for other goals are ignored).
   /// Refused: the goal ends FAILED with the detector's reason.
   void onReferenceStatus(std::uint32_t id, bool accepted, const std::string& reason, double now);
@@ -97,6 +103,7 @@ class GoalSession {
   double sent_at_ = 0.0, active_since_ = 0.0;
   std::optional<GoalEnd> pending_end_;  ///< ended between cycles (refused, cancelled)
   bool stop_owed_ = false;              ///< a zero command is owed to the base
+  bool awaiting_ = false;               ///< nextReference's answer not yet in
   double last_feedback_ = -1e9;
 };
 

@@ -9,11 +9,13 @@
 // when out of view. Used by the tests and by `./vsnav bench control`.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "vs_nav_common/pinhole.h"
 #include "vs_nav_control/navigator.h"
+#include "vs_nav_control/route_session.h"
 #include "vs_nav_obstacles/analytic_scene.h"
 #include "vs_nav_obstacles/pipeline.h"
 
@@ -57,6 +59,9 @@ struct HarnessParams {
   vs_nav_obstacles::ExtractorParams extractor = navigationExtractorParams();
   CameraModel camera;
   bool keep_trace = false;
+  /// the poster is seen only when no obstacle of the scene (all walls, full height) lies
+  /// between the camera and each corner: off, a poster shows through walls (one room)
+  bool occlusion = false;
 };
 
 struct TraceSample {
@@ -123,11 +128,19 @@ class Harness {
   /// The target as the tracker would report it from `robot`; `tracking` is the tracker's
   /// state, `last_detection` the frame stamp of its newest detection (-1: none).
   TargetObservation observe(const Pose2D& robot, double stamp, bool tracking, double last_detection = -1.0) const;
-  /// All four corners in front of the camera and inside the image.
+  /// All four corners in front of the camera and inside the image (and, with occlusion,
+  /// not hidden by the scene).
   bool inView(const Pose2D& robot) const;
 
-  /// Runs the navigator from `start` until GOAL_REACHED, FAILED, a collision or max_time.
-  RunResult run(Navigator& nav, const Pose2D& start);
+  /// After each cycle of a run (`pose`: the true one): the navigator for the next cycle —
+  /// the same, or a route's next waypoint's after a hand-over (the tracker then starts
+  /// afresh on its poster: setTarget first) — or nullptr to end the run there.
+  using CycleHook = std::function<Navigator*(const NavigatorOutput& out, double t, const Pose2D& pose)>;
+  /// Runs the navigator from `start` until GOAL_REACHED, FAILED, a collision or max_time
+  /// (with a hook: until it returns nullptr, a collision or max_time).
+  RunResult run(Navigator& nav, const Pose2D& start, const CycleHook& hook = {});
+  /// The poster and the goal pose the camera and the scoring use from now on (a route's next).
+  void setTarget(const Poster& poster, const Pose2D& goal);
 
   const vs_nav_obstacles::testing::Scene& scene() const { return scene_; }
 
@@ -140,7 +153,30 @@ class Harness {
   double radius_;
   HarnessParams p_;
   vs_nav_obstacles::ObstacleExtractor extractor_;
+  /// the poster was tracked once since setTarget: only then does the (ideal) tracker
+  /// estimate it out of view — a route's next poster is unknown until it is detected
+  bool target_seen_ = true;
 };
+
+/// A route through the harness: a poster and a goal pose per waypoint, driven through a
+/// RouteSession with the navigator's hand-over, as the Navigator nodelet drives it.
+struct RouteStopTruth {
+  Poster poster;
+  Pose2D goal;  ///< where its reference was taken
+};
+struct RouteRunResult {
+  RunResult run;                        ///< the whole run (the last navigator's transitions)
+  std::size_t reached = 0;              ///< waypoints reached in order (by the session)
+  std::vector<double> position_errors;  ///< m, true, at each hand-over (the last: at GOAL_REACHED)
+  std::vector<double> heading_errors;   ///< rad, true
+  std::vector<Pose2D> handover_poses;   ///< the true poses at the hand-overs
+  std::vector<std::vector<Transition>> transitions;  ///< per waypoint
+  bool completed = false;               ///< the session said every waypoint reached
+  std::string failure;                  ///< the session's, naming the waypoint
+};
+/// `route[k]` is driven with `truth[k]`'s poster and scored against its goal.
+RouteRunResult runRoute(Harness& h, const std::vector<RouteStopTruth>& truth, const std::vector<RouteWaypoint>& route,
+                        const RouteParams& rp, const NavigatorParams& p, const Pose2D& start);
 
 /// Prints a run's trace (every `every`-th cycle), each line after `prefix`: for debugging.
 void printTrace(const RunResult& r, const char* prefix = "", std::size_t every = 1);

@@ -10,6 +10,10 @@
 //        │                                     │ escape, target out of view
 //        └──── heading aligned ──── TARGET_REACQUISITION ◀┘ (only while the estimate is plausible)
 //   any bound exceeded ──▶ FAILED (stopped, with the reason)
+// A route's waypoint whose poster cannot be seen yet starts in ODOMETRIC_LEG (ours): driving
+// on odometry towards where the route puts it, with the avoidance, the detector running; the
+// poster detected ──▶ GOAL_DRIVEN; the leg's end reached unseen ──▶ OBJECT_RECOGNITION there
+// (then SEARCH, bounded). An avoidance begun on the leg ends back on it.
 // The navigator asks for detection (request_detection) whenever it looks for the poster:
 // OBJECT_RECOGNITION, TARGET_REACQUISITION, SEARCH, and at the goal until the image confirms it.
 #pragma once
@@ -24,6 +28,7 @@
 #include "vs_nav_common/unicycle.h"
 #include "vs_nav_control/avoidance_supervisor.h"
 #include "vs_nav_control/laser_memory.h"
+#include "vs_nav_control/odometric_leg.h"
 #include "vs_nav_control/positioning.h"
 #include "vs_nav_control/safety.h"
 #include "vs_nav_control/search.h"
@@ -39,7 +44,8 @@ enum class Behaviour {
   kTargetReacquisition = 3,
   kSearch = 4,
   kGoalReached = 5,
-  kFailed = 6
+  kFailed = 6,
+  kOdometricLeg = 7
 };
 const char* toString(Behaviour b);
 
@@ -100,6 +106,7 @@ struct NavigatorParams {
   double reacquisition_timeout = 20.0;///< s
   double reacquisition_max_sigma = 0.35;  ///< rad: re-acquisition turns towards an estimate only while its bearing's sigma is below; else SEARCH
   SearchParams search;
+  OdometricLegParams leg;             ///< a route's odometric leg
   double max_avoidance_time = 90.0;   ///< s for one avoidance
   int max_avoidances = 20;            ///< avoidances in a mission
   double max_mission_time = 900.0;    ///< s
@@ -151,6 +158,7 @@ struct NavigatorOutput {
   std::vector<Pose2D> predicted;      ///< the goal-driven roll-out, odom
   std::optional<ObstacleModel> followed;  ///< the obstacle avoided, odom
   std::optional<Vec2> target_point;   ///< where the poster is believed to be, odom
+  std::optional<Pose2D> leg_end;      ///< a route's odometric leg: where it ends (the waypoint by odometry), odom
   Pose2D robot;                       ///< odom
 };
 
@@ -170,6 +178,21 @@ class Navigator {
 
   /// The camera's horizontal half angle of view (from its calibration); false if not in (0, π/2).
   bool setHalfFov(double rad);
+
+  /// A route's waypoint known by odometry: this goal begins on the odometric leg towards
+  /// `from_robot`, a pose in the robot's frame where it is at the next update (the first
+  /// waypoint: from the route's start).
+  void startLeg(const Pose2D& from_robot);
+  /// The hand-over to a route's next waypoint: a navigator for `p` that keeps this one's
+  /// odometry, obstacles, laser memory, camera freshness and last command (the robot may be
+  /// moving: a pass waypoint is left without stopping). `from_previous`: the next waypoint in
+  /// this goal's frame — where vision last put this goal, else where the robot is — so the
+  /// new one begins on the leg towards it; none: OBJECT_RECOGNITION where the robot is.
+  std::unique_ptr<Navigator> handOver(const NavigatorParams& p, const std::optional<Pose2D>& from_previous) const;
+  /// The goal in odom, where vision last put it (none before it was seen with a plane).
+  const std::optional<Pose2D>& goalInOdom() const { return goal_odom_; }
+  /// The poster is tracked (not estimated, not lost).
+  bool tracking() const { return visible(); }
 
   Behaviour behaviour() const { return behaviour_; }
   const std::vector<Transition>& transitions() const { return transitions_; }
@@ -203,6 +226,8 @@ class Navigator {
   Command stepAvoidance(double now, const Pose2D& robot, double dt, NavigatorOutput& out);
   Command stepTargetReacquisition(double now, const Pose2D& robot, NavigatorOutput& out);
   Command stepSearch(double now, const Pose2D& robot, NavigatorOutput& out);
+  /// navigator_leg.cpp
+  Command stepOdometricLeg(double now, const Pose2D& robot, double dt, NavigatorOutput& out);
 
   // ---- navigator_goal_driven.cpp: the motion generation of GOAL_DRIVEN and COLLISION_AVOIDANCE
   /// The goal-driven command and what predicts it at other poses (the supervisor's roll-outs).
@@ -293,6 +318,11 @@ class Navigator {
   double recovery_side_ = 0.0;  ///< the emergency stop's turn (+1 left, -1 right) while it lasts; 0: none
   double last_update_ = -1.0;
   Search search_;
+  // a route's odometric leg
+  std::optional<Pose2D> leg_;          ///< its end, odom; cleared once the poster is tracked
+  std::optional<Pose2D> leg_pending_;  ///< startLeg's, in the robot's frame: placed at the next update
+  bool leg_arrived_ = false;           ///< at its end by position: turning to its heading
+  double leg_started_ = -1.0;          ///< s, -1: when the first update runs
   // goal confirmation
   double reached_waiting_since_ = -1.0;
   double stopped_at_ = -1.0;  ///< when the positioning last said "at the goal" (the stop); -1: it does not

@@ -94,6 +94,13 @@ void forEachParameter(NavigatorParams& p, Visit&& visit) {
   visit("search/pause", p.search.pause);
   visit("search/settle", p.search.settle);
   visit("search/max_angle", p.search.max_angle);
+  visit("leg/speed", p.leg.speed);
+  visit("leg/turn_gain", p.leg.turn_gain);
+  visit("leg/w_max", p.leg.w_max);
+  visit("leg/slow_distance", p.leg.slow_distance);
+  visit("leg/position_tolerance", p.leg.position_tolerance);
+  visit("leg/heading_tolerance", p.leg.heading_tolerance);
+  visit("leg/max_time", p.leg.max_time);
   visit("max_avoidance_time", p.max_avoidance_time);
   visit("max_avoidances", p.max_avoidances);
   visit("max_mission_time", p.max_mission_time);

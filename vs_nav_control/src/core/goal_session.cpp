@@ -20,7 +20,10 @@ std::string validate(const GoalRequest& g) {
   std::ostringstream os;
   if (g.image_width < 64 || g.image_height < 48)
     os << "the reference image is " << g.image_width << "x" << g.image_height << " px: too small (at least 64x48); ";
-  for (const std::string& why : {vs_nav_common::checkReferenceRegion(g.region), vs_nav_common::checkPosterSize(g.poster_size)})
+  const std::string region = g.image_width >= 64 && g.image_height >= 48
+                                 ? vs_nav_common::checkRegionInImage(g.region, g.image_width, g.image_height)
+                                 : vs_nav_common::checkReferenceRegion(g.region);
+  for (const std::string& why : {region, vs_nav_common::checkPosterSize(g.poster_size)})
     if (!why.empty()) os << why << "; ";
   if (!(g.position_tolerance >= 0 && g.position_tolerance <= 0.5)) os << "position_tolerance must be in [0, 0.5] m; ";
   if (!(g.heading_tolerance >= 0 && g.heading_tolerance <= 0.5)) os << "heading_tolerance must be in [0, 0.5] rad; ";
@@ -54,6 +57,7 @@ std::uint32_t GoalSession::begin(double now, std::optional<GoalEnd>* preempted) 
     stop_owed_ = stop_owed_ || state_ == State::kActive;
   }
   pending_end_.reset();
+  awaiting_ = false;
   state_ = State::kWaitingForReference;
   sent_at_ = now;
   return ++id_;
@@ -64,8 +68,22 @@ void GoalSession::startLaunchReference(double now) {
   active_since_ = now;
 }
 
+std::uint32_t GoalSession::nextReference(double now) {
+  if (state_ == State::kActive) {
+    awaiting_ = true;
+    sent_at_ = now;
+  }
+  return ++id_;
+}
+
 void GoalSession::onReferenceStatus(std::uint32_t id, bool accepted, const std::string& reason, double now) {
-  if (state_ != State::kWaitingForReference || id != id_) return;
+  if (id != id_) return;
+  if (state_ == State::kActive && awaiting_) {
+    awaiting_ = false;
+    if (!accepted) fail("the detector refused the reference: " + reason);
+    return;
+  }
+  if (state_ != State::kWaitingForReference) return;
   if (accepted) {
     state_ = State::kActive;
     active_since_ = now;
@@ -88,6 +106,7 @@ void GoalSession::cancel(const std::string& why) {
   if (state_ == State::kIdle) return;
   stop_owed_ = stop_owed_ || state_ == State::kActive;
   state_ = State::kIdle;
+  awaiting_ = false;
   pending_end_ = GoalEnd{GoalOutcome::kPreempted, why};
 }
 
@@ -95,6 +114,7 @@ void GoalSession::fail(const std::string& why) {
   if (state_ == State::kIdle) return;
   stop_owed_ = stop_owed_ || state_ == State::kActive;
   state_ = State::kIdle;
+  awaiting_ = false;
   pending_end_ = GoalEnd{GoalOutcome::kFailed, why};
 }
 
@@ -105,6 +125,11 @@ GoalSession::Cycle GoalSession::cycle(double now, std::optional<Behaviour> behav
     std::ostringstream os;
     os << "the detector did not answer on the reference within " << timeout_ << " s (is it running?)";
     pending_end_ = GoalEnd{GoalOutcome::kFailed, os.str()};
+  }
+  if (state_ == State::kActive && awaiting_ && now - sent_at_ > timeout_) {
+    std::ostringstream os;
+    os << "the detector did not answer on the next waypoint's reference within " << timeout_ << " s";
+    fail(os.str());
   }
   if (state_ == State::kActive && behaviour &&
       (*behaviour == Behaviour::kGoalReached || *behaviour == Behaviour::kFailed)) {

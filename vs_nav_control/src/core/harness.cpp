@@ -59,7 +59,22 @@ bool Harness::inView(const Pose2D& robot) const {
     Vec2 x;
     if (!projectPoint(robot, mount_, c, x) || !p_.camera.inImage(x)) return false;
   }
+  if (p_.occlusion) {
+    const Vec2 cam = vs_nav_obstacles::transformPoint(robot, Vec2(mount_.t_x, mount_.t_y));
+    for (const auto& c : corners_) {
+      const Vec2 to = c.head<2>() - cam;
+      const double d = to.norm();
+      if (d > 1e-6 && scene_.cast(cam, to / d) < d - 0.02) return false;
+    }
+  }
   return true;
+}
+
+void Harness::setTarget(const Poster& poster, const Pose2D& goal) {
+  poster_ = poster;
+  corners_ = poster.corners();
+  goal_ = goal;
+  target_seen_ = false;
 }
 
 ObstacleObservation Harness::sense(const Pose2D& robot, double stamp) {
@@ -99,7 +114,7 @@ TargetObservation Harness::observe(const Pose2D& robot, double stamp, bool track
   }
   const bool status_tracking = tracking;
   if (status_tracking) t.status = TargetState::kTracking;
-  else if (!p_.ideal_estimation) t.status = TargetState::kLost;
+  else if (!p_.ideal_estimation || !target_seen_) t.status = TargetState::kLost;
   else t.status = front ? TargetState::kEstimated : TargetState::kBehindCamera;
   if (t.status == TargetState::kTracking || t.status == TargetState::kEstimated) t.corners = x;
   if (p_.plane_known && t.status != TargetState::kLost) {
@@ -111,7 +126,8 @@ TargetObservation Harness::observe(const Pose2D& robot, double stamp, bool track
   return t;
 }
 
-RunResult Harness::run(Navigator& nav, const Pose2D& start) {
+RunResult Harness::run(Navigator& first, const Pose2D& start, const CycleHook& hook) {
+  Navigator* navp = &first;
   RunResult r;
   Pose2D pose = start;
   Command last;
@@ -131,8 +147,8 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
   int last_sign = 0;
   for (int k = 0; t <= p_.max_time; ++k, t = k * p_.dt) {
     // the sensors
-    nav.onOdometry(OdometrySample{t, pose, last.v, last.w});
-    if (k % p_.laser_every == 0) nav.onObstacles(sense(pose, t));
+    navp->onOdometry(OdometrySample{t, pose, last.v, last.w});
+    if (k % p_.laser_every == 0) navp->onObstacles(sense(pose, t));
     const bool in_view = inView(pose);
     if (!in_view) tracking = false;
     if (detecting && t >= detection_due - 1e-9) {
@@ -141,7 +157,7 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
       detecting = false;
       last_detection = running.stamp;
       r.detections.push_back(running);
-      if (running.found && in_view) tracking = true;
+      if (running.found && in_view) tracking = target_seen_ = true;
     }
     if (!tracking && !detecting) {
       // the tracker asks on every frame while its (ideal) estimate shows the poster or there
@@ -152,21 +168,21 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
       if (ask) {
         detecting = true;
         detection_due = t + p_.detection_delay;
-        running = DetectionSample{t, pose, nav.behaviour(), in_view, std::abs(last.v) > 1e-3 || std::abs(last.w) > 1e-3};
+        running = DetectionSample{t, pose, navp->behaviour(), in_view, std::abs(last.v) > 1e-3 || std::abs(last.w) > 1e-3};
       }
     }
     if (was_in_view && !in_view) {
       ++r.view_losses;
-      if (nav.behaviour() == Behaviour::kGoalDriven && r.avoidances == 0) ++r.view_losses_goal_driven;
+      if (navp->behaviour() == Behaviour::kGoalDriven && r.avoidances == 0) ++r.view_losses_goal_driven;
     }
     was_in_view = in_view;
     // the target of the image taken image_latency ago, stamped then
     seen.push_back(Seen{t, pose, tracking});
     while (seen.size() > 1 && seen[1].t <= t - p_.image_latency + 1e-9) seen.pop_front();
-    nav.onTarget(observe(seen.front().pose, seen.front().t, seen.front().tracking, last_detection));
+    navp->onTarget(observe(seen.front().pose, seen.front().t, seen.front().tracking, last_detection));
 
     const auto t0 = std::chrono::steady_clock::now();
-    const NavigatorOutput out = nav.update(t);
+    const NavigatorOutput out = navp->update(t);
     want_detection = out.request_detection;
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     total_us += us;
@@ -200,7 +216,19 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
       break;
     }
     r.final_feature_error = out.feature_error;
-    if (out.behaviour == Behaviour::kGoalReached || out.behaviour == Behaviour::kFailed) break;
+    if (hook) {
+      Navigator* next = hook(out, t, pose);
+      if (!next) break;
+      if (next != navp) {
+        // a hand-over: the tracker starts afresh on the next reference
+        navp = next;
+        tracking = detecting = false;
+        want_detection = true;
+        for (auto& q : seen) q.tracking = false;
+      }
+    } else if (out.behaviour == Behaviour::kGoalReached || out.behaviour == Behaviour::kFailed) {
+      break;
+    }
 
     const Pose2D next = vs_nav_obstacles::unicycleStep(pose, out.command.v, out.command.w, p_.dt);
     r.path_length += std::hypot(next.x - pose.x, next.y - pose.y);
@@ -208,10 +236,10 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
     last = out.command;
   }
   r.time = t;
-  r.final_behaviour = nav.behaviour();
-  r.transitions = nav.transitions();
-  r.goal_refusals = nav.goalRefusals();
-  r.max_episodes_one_obstacle = nav.maxEpisodesOnOneObstacle();
+  r.final_behaviour = navp->behaviour();
+  r.transitions = navp->transitions();
+  r.goal_refusals = navp->goalRefusals();
+  r.max_episodes_one_obstacle = navp->maxEpisodesOnOneObstacle();
   if (!r.transitions.empty() && r.final_behaviour == Behaviour::kFailed) r.failure = r.transitions.back().cause;
   r.position_error = std::hypot(pose.x - goal_.x, pose.y - goal_.y);
   r.heading_error = std::abs(wrapAngle(pose.theta - goal_.theta));
@@ -220,6 +248,51 @@ RunResult Harness::run(Navigator& nav, const Pose2D& start) {
   r.us_per_cycle = r.cycles ? total_us / r.cycles : 0.0;
   r.mean_abs_dw = r.cycles ? sum_dw / r.cycles : 0.0;
   return r;
+}
+
+RouteRunResult runRoute(Harness& h, const std::vector<RouteStopTruth>& truth, const std::vector<RouteWaypoint>& route,
+                        const RouteParams& rp, const NavigatorParams& p, const Pose2D& start) {
+  RouteRunResult rr;
+  RouteSession session(route, rp, 0.0);
+  auto paramsFor = [&](std::size_t k) { return paramsForGoal(p, route[k].request); };
+  std::unique_ptr<Navigator> nav = std::make_unique<Navigator>(paramsFor(0));
+  if (route[0].from_previous) nav->startLeg(*route[0].from_previous);
+  h.setTarget(truth[0].poster, truth[0].goal);
+  auto score = [&](const Pose2D& pose, std::size_t k) {
+    const Pose2D& g = truth[k].goal;
+    rr.position_errors.push_back(std::hypot(pose.x - g.x, pose.y - g.y));
+    rr.heading_errors.push_back(std::abs(wrapAngle(pose.theta - g.theta)));
+    rr.handover_poses.push_back(pose);
+  };
+  std::vector<std::unique_ptr<Navigator>> done;  // the hook hands the run a pointer: kept alive
+  rr.run = h.run(*nav, start, [&](const NavigatorOutput& out, double t, const Pose2D& pose) -> Navigator* {
+    const std::size_t k = session.current();
+    switch (session.afterCycle(t, out, nav->tracking())) {
+      case RouteSession::Step::kContinue: return nav.get();
+      case RouteSession::Step::kFailed:
+        rr.failure = session.failure();
+        rr.transitions.push_back(nav->transitions());
+        return nullptr;
+      case RouteSession::Step::kReached:
+        score(pose, k);
+        rr.completed = true;
+        rr.transitions.push_back(nav->transitions());
+        return nullptr;
+      case RouteSession::Step::kHandOver: break;
+    }
+    score(pose, k);
+    rr.transitions.push_back(nav->transitions());
+    const std::size_t n = session.current();
+    std::unique_ptr<Navigator> next = nav->handOver(paramsFor(n), route[n].from_previous);
+    done.push_back(std::move(nav));
+    nav = std::move(next);
+    h.setTarget(truth[n].poster, truth[n].goal);
+    return nav.get();
+  });
+  rr.reached = session.records().size();
+  if (!rr.completed && rr.failure.empty())
+    rr.failure = rr.run.collided ? session.label() + ": collision" : session.label() + ": out of time";
+  return rr;
 }
 
 }  // namespace vs_nav_control::harness

@@ -30,6 +30,7 @@ const char* toString(Behaviour b) {
     case Behaviour::kSearch: return "SEARCH";
     case Behaviour::kGoalReached: return "GOAL_REACHED";
     case Behaviour::kFailed: return "FAILED";
+    case Behaviour::kOdometricLeg: return "ODOMETRIC_LEG";
   }
   return "?";
 }
@@ -57,7 +58,7 @@ std::string validate(const NavigatorParams& p) {
   if (!(p.estimation_grace >= 0)) os << "estimation_grace must be >= 0 s; ";
   if (!(p.positioning_blind_time >= 0)) os << "positioning_blind_time must be >= 0 s; ";
   if (!(p.reacquisition_timeout > 0)) os << "reacquisition_timeout must be > 0 s; ";
-  os << validate(p.search);
+  os << validate(p.search) << validate(p.leg);
   if (!(p.search.step < 2 * p.half_fov)) os << "search_step must be < 2 half_fov rad (headings between pauses unseen); ";
   if (!(p.max_avoidance_time > 0) || p.max_avoidances < 1 || !(p.max_mission_time > 0))
     os << "max_avoidance_time, max_avoidances and max_mission_time must be > 0; ";
@@ -214,6 +215,7 @@ void Navigator::locateTarget(const Pose2D& robot, bool camera_fresh, NavigatorOu
   if (target_ && camera_fresh) {
     if (visible()) {
       last_seen_ = target_->stamp;
+      leg_.reset();  // the poster seen: vision takes over from the leg for good
       if (!servo_) {
         // s*: the reference image's corners, H_N⁻¹ x (the tracker's H_N maps reference to current)
         DesiredFeatures d;
@@ -240,6 +242,7 @@ void Navigator::locateTarget(const Pose2D& robot, bool camera_fresh, NavigatorOu
   if (goal_odom_ && (seen || positioning_active_)) goal_pose_ = between(*goal_odom_, robot);
   out.goal_pose = goal_pose_;
   if (target_point_) out.target_point = target_point_->head<2>();
+  out.leg_end = leg_;
 }
 
 NavigatorOutput Navigator::update(double now) {
@@ -255,6 +258,11 @@ NavigatorOutput Navigator::update(double now) {
   out.rejected = rejected_;
   const Pose2D robot = odom_.empty() ? Pose2D{} : poseAt(now).value_or(odom_.newest().value.pose);
   out.robot = robot;
+  if (leg_pending_ && !odom_.empty()) {
+    leg_ = compose(robot, *leg_pending_);
+    leg_pending_.reset();
+  }
+  if (leg_ && leg_started_ < 0) leg_started_ = now;
   locateTarget(robot, missing.find("camera") == std::string::npos, out);
 
   Command cmd;
@@ -281,6 +289,7 @@ NavigatorOutput Navigator::update(double now) {
         case Behaviour::kCollisionAvoidance: cmd = stepAvoidance(now, robot, dt, out); break;
         case Behaviour::kTargetReacquisition: cmd = stepTargetReacquisition(now, robot, out); break;
         case Behaviour::kSearch: cmd = stepSearch(now, robot, out); break;
+        case Behaviour::kOdometricLeg: cmd = stepOdometricLeg(now, robot, dt, out); break;
         case Behaviour::kGoalReached:
         case Behaviour::kFailed: break;
       }
@@ -290,7 +299,8 @@ NavigatorOutput Navigator::update(double now) {
   // looking for the poster: the detector on every frame (the tracker asks at its own rate
   // otherwise, lower while its estimate says the poster is out of view)
   if (!visible() && (behaviour_ == Behaviour::kObjectRecognition || behaviour_ == Behaviour::kTargetReacquisition ||
-                     behaviour_ == Behaviour::kSearch))
+                     behaviour_ == Behaviour::kSearch || behaviour_ == Behaviour::kOdometricLeg ||
+                     (behaviour_ == Behaviour::kCollisionAvoidance && leg_)))
     out.request_detection = true;
 
   out.command = safeCommand(cmd, robot, dt, out);

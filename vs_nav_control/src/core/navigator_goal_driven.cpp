@@ -93,6 +93,14 @@ std::optional<Navigator::GoalMotion> Navigator::goalMotion(double now, const Pos
                                                            NavigatorOutput& out) {
   GoalMotion m;
   m.on_target = (haveCorners() && servo_) || (positioning_active_ && goal_pose_);
+  if (!m.on_target && leg_) {
+    // a route's poster not seen yet: towards where the leg ends
+    const OdometricLegParams lp = p_.leg;
+    const Pose2D end = *leg_;
+    m.go = legCommand(robot, end, lp);
+    m.predict = [end, lp](const Pose2D& q, double) { return legCommand(q, end, lp); };
+    return m;
+  }
   if (!m.on_target) {
     // no target to servo on: the virtual straight line of §3.5.5.3
     const Pose2D line = supervisor_.lineOrigin();
@@ -201,11 +209,12 @@ Command Navigator::supervise(double now, const Pose2D& robot, double dt, const G
     out.controller = positioning_active_ ? std::string("positioning:") + toString(p_.positioning)
                                          : std::string("ibvs:") + toString(p_.servo.law) +
                                                (out.positioning_blocked ? " (positioning not clear)" : "");
-  if (!m.on_target && !s.active) out.controller = "virtual line";
+  if (!m.on_target && !s.active) out.controller = leg_ ? "odometric leg" : "virtual line";
   if (s.started || s.handed_over) {
     transition(now, Behaviour::kCollisionAvoidance, s.cause, out);
   } else if (s.ended) {
     if (visible()) transition(now, Behaviour::kGoalDriven, s.cause + ", poster in view", out);
+    else if (leg_) transition(now, Behaviour::kOdometricLeg, s.cause + ", back on the odometric leg", out);
     else if (!(haveCorners() || target_point_))
       transition(now, Behaviour::kSearch, s.cause + ", no estimate of the poster", out);
     else if (!estimatePlausible())

@@ -65,6 +65,7 @@ void Navigator::rememberTarget(const Pose2D& robot) {
 }
 
 double Navigator::targetBearing(const Pose2D& r) const {
+  if (!target_point_ && leg_) return std::atan2(leg_->y - r.y, leg_->x - r.x);  // on the leg: its end
   if (!target_point_) return r.theta;
   return std::atan2(target_point_->y() - r.y, target_point_->x() - r.x);
 }

@@ -8,6 +8,22 @@
 
 namespace vs_nav_control {
 
+RouteWaypoint fromMsg(const vs_nav_msgs::RouteWaypoint& m) {
+  RouteWaypoint w;
+  w.name = m.name;
+  w.request.image_width = static_cast<int>(m.reference.width);
+  w.request.image_height = static_cast<int>(m.reference.height);
+  w.request.region = m.region;
+  w.request.poster_size = m.poster_size;
+  w.request.position_tolerance = m.position_tolerance;
+  w.request.heading_tolerance = m.heading_tolerance;
+  w.mode = static_cast<WaypointMode>(m.mode);
+  if (m.from_previous.size() == 3) w.from_previous = Pose2D{m.from_previous[0], m.from_previous[1], m.from_previous[2]};
+  else if (!m.from_previous.empty()) w.from_previous = Pose2D{NAN, NAN, NAN};
+  w.switch_distance = m.switch_distance;
+  return w;
+}
+
 OdometrySample fromMsg(const nav_msgs::Odometry& m) {
   OdometrySample s;
   s.stamp = m.header.stamp.toSec();

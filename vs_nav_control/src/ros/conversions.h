@@ -8,13 +8,18 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "vs_nav_control/navigator.h"
+#include "vs_nav_control/route_session.h"
 #include "vs_nav_msgs/NavigatorState.h"
+#include "vs_nav_msgs/RouteWaypoint.h"
 #include "vs_nav_msgs/ObstacleArray.h"
 #include "vs_nav_msgs/Target.h"
 
 namespace vs_nav_control {
 
 OdometrySample fromMsg(const nav_msgs::Odometry& m);
+/// A route's waypoint as the core checks it (a from_previous not of 3 numbers becomes a
+/// non-finite one, which validate refuses naming the field).
+RouteWaypoint fromMsg(const vs_nav_msgs::RouteWaypoint& m);
 TargetObservation fromMsg(const vs_nav_msgs::Target& m);
 /// Obstacles in the array's frame (base_link); `why` is set (and nothing returned useful)
 /// when the array says the scan was bad.

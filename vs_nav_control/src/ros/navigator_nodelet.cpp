@@ -1,9 +1,10 @@
 // vs_nav_control/Navigator: target + obstacles + odometry -> cmd_vel (its only publisher),
 // navigator/state, navigator/markers, and detector/request while it looks for the poster;
-// the action server navigate_to_reference (a goal's reference goes to the detector on
-// landmark/goal, its answer comes back on landmark/goal_status). Parameters, conversions,
-// the timer and the action's wiring only; the behaviour and the controllers are in the core
-// (vs_nav_control::Navigator), the goal's life in vs_nav_control::GoalSession.
+// the action servers navigate_to_reference and navigate_route (a goal's reference goes to the
+// detector on landmark/goal, its answer comes back on landmark/goal_status). Parameters,
+// conversions, the timer and the actions' wiring only; the behaviour and the controllers are
+// in the core (vs_nav_control::Navigator), the goal's life in vs_nav_control::GoalSession, a
+// route's in vs_nav_control::RouteSession (with Navigator::handOver between waypoints).
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -24,12 +25,14 @@
 #include <vs_nav_common/ros/param_reader.h>
 #include <vs_nav_msgs/GoalReference.h>
 #include <vs_nav_msgs/GoalReferenceStatus.h>
+#include <vs_nav_msgs/NavigateRouteAction.h>
 #include <vs_nav_msgs/NavigateToReferenceAction.h>
 
 #include "conversions.h"
 #include "vs_nav_common/pinhole.h"
 #include "vs_nav_control/goal_session.h"
 #include "vs_nav_control/navigator_parameters.h"
+#include "vs_nav_control/route_session.h"
 
 namespace vs_nav_control {
 
@@ -64,6 +67,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
     r.read("wait_for_goal", wait_for_goal_);
     double reference_timeout = 15.0;
     r.read("reference_timeout", reference_timeout);
+    r.read("route/switch_distance", route_params_.switch_distance);
     const std::string odom_topic = r.text("odom_topic", "odom");
     style_.frame = r.text("odom_frame", "odom");
     std::string errors = r.errors();
@@ -71,6 +75,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
     if (!(reference_timeout > 0 && reference_timeout <= 120)) errors += "~reference_timeout must be in (0, 120] s; ";
     if (!(camera_max_misalignment_ >= 0 && camera_max_misalignment_ <= 0.3))
       errors += "~camera/max_misalignment must be in [0, 0.3] rad; ";
+    errors += validate(route_params_);
     if (errors.empty()) errors = validate(p);
     health_ = std::make_unique<vs_nav_common::NodeHealth>(nh, getPrivateNodeHandle(), getName());
     if (!errors.empty()) {
@@ -114,6 +119,10 @@ class NavigatorNodelet : public nodelet::Nodelet {
     server_->registerGoalCallback([this] { goal_arrived_ = true; });
     server_->registerPreemptCallback([this] { preempt_arrived_ = true; });
     server_->start();
+    route_server_ = std::make_unique<RouteServer>(nh, "navigate_route", false);
+    route_server_->registerGoalCallback([this] { route_arrived_ = true; });
+    route_server_->registerPreemptCallback([this] { route_preempt_arrived_ = true; });
+    route_server_->start();
     if (!wait_for_goal_) {
       // the launch's reference (the detector's ~reference_image or the simulator's): at once
       // (the navigator itself once the camera's mounting is known)
@@ -124,7 +133,8 @@ class NavigatorNodelet : public nodelet::Nodelet {
     NODELET_INFO("Navigator: %s, positioning %s below %.1f m, avoidance %s/%s d0 %.2f d+ %.2f, %.0f Hz; %s",
                  toString(p.servo.law), toString(p.positioning), p.positioning_distance, method.c_str(),
                  switching.c_str(), ap.d0, ap.d_plus, rate_,
-                 wait_for_goal_ ? "idle until a goal (action navigate_to_reference)" : "driving to the launch's reference");
+                 wait_for_goal_ ? "idle until a goal (actions navigate_to_reference, navigate_route)"
+                                : "driving to the launch's reference");
   }
 
   /// /diagnostics: the goal, the behaviour and why the robot does not move.
@@ -174,8 +184,17 @@ class NavigatorNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     target_status_ = m->status;
     last_detection_ = m->last_detection;
-    if (!navigator_ || !session_.active() || m->goal_id != session_.goalId()) return;  // another goal's poster
-    const std::string why = navigator_->onTarget(fromMsg(*m));
+    if (!navigator_ || !session_.active()) return;
+    TargetObservation t = fromMsg(*m);
+    if (m->goal_id != session_.goalId()) {
+      if (!route_) return;  // another goal's poster
+      // a route's previous waypoint's poster, until the tracker has the next reference: the
+      // camera is alive, the next poster not seen
+      t = TargetObservation{};
+      t.stamp = m->header.stamp.toSec();
+      t.last_detection = -1.0;
+    }
+    const std::string why = navigator_->onTarget(t);
     refused(why);
     // a fresh image: command from it at once (image-to-command latency), the timer covers
     // the cycles without images
@@ -200,6 +219,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
     if (!session_.active() || navigator_) return;
     try {
       if (makeNavigator(session_.goalId() == 0 ? params_ : goal_params_)) {
+        if (route_ && route_->waypoint().from_previous) navigator_->startLeg(*route_->waypoint().from_previous);
         NODELET_INFO("Navigator: goal %u: driving", session_.goalId());
         return;
       }
@@ -215,14 +235,15 @@ class NavigatorNodelet : public nodelet::Nodelet {
   /// A navigator for `p` with the camera's mounting (tf's when camera/from_tf); false while
   /// that mounting is unknown.
   bool makeNavigator(const NavigatorParams& p) {
-    NavigatorParams q = p;
-    if (camera_from_tf_) {
-      if (!mount_) return false;
-      q.mount = *mount_;
-    }
-    navigator_ = std::make_unique<Navigator>(q);
+    if (camera_from_tf_ && !mount_) return false;
+    navigator_ = std::make_unique<Navigator>(withMount(p));
     if (half_fov_ > 0) navigator_->setHalfFov(half_fov_);
     return true;
+  }
+  /// `p` with the camera's mounting from tf (when camera/from_tf and it is known).
+  NavigatorParams withMount(NavigatorParams p) const {
+    if (camera_from_tf_ && mount_) p.mount = *mount_;
+    return p;
   }
 
   /// The camera's mounting from tf: base_frame -> the camera_info's frame (once).
@@ -279,6 +300,103 @@ class NavigatorNodelet : public nodelet::Nodelet {
       navigator_.reset();
       step(ros::Time::now(), std::nullopt);  // the zero command, the result PREEMPTED
     }
+    if (route_arrived_.exchange(false) && route_server_->isNewGoalAvailable()) {
+      route_preempt_arrived_ = false;
+      acceptRoute();
+    } else if (route_preempt_arrived_.exchange(false) && route_server_->isActive() &&
+               route_server_->isPreemptRequested()) {
+      session_.cancel("cancelled by the client");
+      navigator_.reset();
+      step(ros::Time::now(), std::nullopt);
+    }
+  }
+
+  /// The reference of goal `id` to the detector.
+  void sendReference(std::uint32_t id, const sensor_msgs::Image& image, const std::vector<double>& region,
+                     const std::vector<double>& poster_size) {
+    vs_nav_msgs::GoalReference ref;
+    ref.header.stamp = ros::Time::now();
+    ref.goal_id = id;
+    ref.reference = image;
+    ref.region = region;
+    ref.poster_size = poster_size;
+    goal_pub_.publish(ref);
+  }
+
+  /// A route from the action: checked whole (a bad waypoint refuses it, naming it), then its
+  /// first reference to the detector, as a goal's.
+  void acceptRoute() {
+    const auto goal = route_server_->acceptNewGoal();
+    const double now = ros::Time::now().toSec();
+    std::vector<RouteWaypoint> wps;
+    for (const auto& w : goal->waypoints) wps.push_back(fromMsg(w));
+    const std::string bad = validate(wps);
+    // a single goal running is preempted by the route, as by a new goal
+    if (server_->isActive()) {
+      session_.cancel("preempted by a route");
+      if (session_.cycle(now).publish_stop) cmd_pub_.publish(geometry_msgs::Twist());
+      navigator_.reset();
+      finishAction(GoalEnd{GoalOutcome::kPreempted, "preempted by a route"}, now);
+    }
+    if (!bad.empty()) {
+      session_.cancel("refused");
+      if (session_.cycle(now).publish_stop) cmd_pub_.publish(geometry_msgs::Twist());
+      navigator_.reset();
+      route_.reset();
+      vs_nav_msgs::NavigateRouteResult r;
+      r.outcome = vs_nav_msgs::NavigateRouteResult::FAILED;
+      r.reason = "route refused: " + bad;
+      r.failed_waypoint = firstBadWaypoint(wps);
+      r.position_error = -1.0;
+      NODELET_ERROR("Navigator: %s", r.reason.c_str());
+      route_server_->setAborted(r, r.reason);
+      return;
+    }
+    std::optional<GoalEnd> preempted;
+    const std::uint32_t id = session_.begin(now, &preempted);
+    if (preempted) NODELET_INFO("Navigator: the goal running was preempted by a route");
+    route_.emplace(wps, route_params_, now);
+    route_started_ = now;
+    route_images_.clear();
+    for (const auto& w : goal->waypoints) route_images_.push_back(w);
+    goal_params_ = paramsForGoal(params_, wps[0].request);
+    navigator_.reset();
+    sendReference(id, route_images_[0].reference, route_images_[0].region, route_images_[0].poster_size);
+    NODELET_INFO("Navigator: route of %zu waypoints (goal %u): %s first, waiting for the detector", wps.size(), id,
+                 route_->label().c_str());
+    step(ros::Time::now(), std::nullopt);
+  }
+
+  static int firstBadWaypoint(const std::vector<RouteWaypoint>& wps) {
+    for (std::size_t k = 0; k < wps.size(); ++k) {
+      std::vector<RouteWaypoint> upto(wps.begin(), wps.begin() + k + 1);
+      upto.back().mode = k + 1 == wps.size() ? upto.back().mode : WaypointMode::kStop;  // only the last may not pass
+      if (!validate(upto).empty()) return static_cast<int>(k);
+    }
+    return -1;
+  }
+
+  /// After a cycle of a route's navigator: the hand-over to the next waypoint (its reference
+  /// to the detector, the navigator keeping its odometry and obstacles), or the route's end.
+  /// Returns the output the goal's session is to see (a hand-over is not the goal's end).
+  NavigatorOutput routeStep(const ros::Time& now, const NavigatorOutput& out) {
+    const std::size_t k = route_->current();
+    const auto st = route_->afterCycle(now.toSec(), out, navigator_->tracking());
+    if (st != RouteSession::Step::kHandOver) return out;
+    const std::size_t n = route_->current();
+    goal_params_ = paramsForGoal(params_, route_->waypoint().request);
+    navigator_ = navigator_->handOver(withMount(goal_params_), route_->waypoint().from_previous);
+    if (half_fov_ > 0) navigator_->setHalfFov(half_fov_);
+    const std::uint32_t id = session_.nextReference(now.toSec());
+    sendReference(id, route_images_[n].reference, route_images_[n].region, route_images_[n].poster_size);
+    NODELET_INFO("Navigator: route: %s %s after %.1f s; %s next (goal %u)%s", route_->label(k).c_str(),
+                 out.behaviour == Behaviour::kGoalReached ? "reached" : "passed", route_->records().back().leg_duration,
+                 route_->label().c_str(), id,
+                 route_->waypoint().from_previous ? ", on the odometric leg" : ", looking for its poster");
+    NavigatorOutput going = out;
+    going.behaviour = navigator_->behaviour();
+    going.failure.clear();
+    return going;
   }
 
   /// A goal from the action: checked, then its reference to the detector; the navigator
@@ -286,6 +404,12 @@ class NavigatorNodelet : public nodelet::Nodelet {
   void acceptGoal() {
     const auto goal = server_->acceptNewGoal();  // a goal running is set PREEMPTED by actionlib
     const double now = ros::Time::now().toSec();
+    if (route_) {
+      session_.cancel("preempted by a new goal");
+      if (session_.cycle(now).publish_stop) cmd_pub_.publish(geometry_msgs::Twist());
+      navigator_.reset();
+      finishAction(GoalEnd{GoalOutcome::kPreempted, "preempted by a new goal"}, now);
+    }
     GoalRequest req;
     req.image_width = static_cast<int>(goal->reference.width);
     req.image_height = static_cast<int>(goal->reference.height);
@@ -306,13 +430,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
     if (preempted) NODELET_INFO("Navigator: the goal running was preempted by a new one");
     goal_params_ = paramsForGoal(params_, req);
     navigator_.reset();  // no command until the detector has the new reference
-    vs_nav_msgs::GoalReference ref;
-    ref.header.stamp = ros::Time::now();
-    ref.goal_id = id;
-    ref.reference = goal->reference;
-    ref.region = goal->region;
-    ref.poster_size = goal->poster_size;
-    goal_pub_.publish(ref);
+    sendReference(id, goal->reference, goal->region, goal->poster_size);
     NODELET_INFO("Navigator: goal %u (%ux%u reference, %s region, poster size %s): waiting for the detector", id,
                  goal->reference.width, goal->reference.height, goal->region.empty() ? "whole-image" : "given",
                  goal->poster_size.empty() ? "not given" : "given");
@@ -344,9 +462,23 @@ class NavigatorNodelet : public nodelet::Nodelet {
       finishAction(*c.ended, now.toSec());
       navigator_.reset();
     }
-    if (!server_->isActive() || (!out && session_.state() != GoalSession::State::kWaitingForReference) ||
+    const bool any_active = server_->isActive() || route_server_->isActive();
+    if (!any_active || (!out && session_.state() != GoalSession::State::kWaitingForReference) ||
         !session_.feedbackDue(now.toSec()))
       return;
+    if (route_ && route_server_->isActive()) {
+      vs_nav_msgs::NavigateRouteFeedback f;
+      f.waypoint = static_cast<std::uint32_t>(route_->current());
+      f.waypoints = static_cast<std::uint32_t>(route_->size());
+      f.name = route_->waypoint().name;
+      f.behaviour = out ? toString(out->behaviour) : "WAITING_FOR_REFERENCE";
+      f.target_status = out ? targetStatusName(target_status_) : "lost";
+      const GoalError e = goalError(out ? out->goal_pose : std::nullopt);
+      f.distance = e.distance;
+      f.heading_error = e.heading;
+      route_server_->publishFeedback(f);
+      return;
+    }
     if (out) {
       vs_nav_msgs::NavigateToReferenceFeedback f;
       f.behaviour = toString(out->behaviour);
@@ -369,6 +501,10 @@ class NavigatorNodelet : public nodelet::Nodelet {
   /// `numbered`: the goal got an id (a refused one did not)
   void finishAction(const GoalEnd& e, double now, bool numbered = true) {
     const std::string which = numbered ? "goal " + std::to_string(session_.goalId()) : std::string("a new goal");
+    if (route_) {
+      finishRoute(e, now);
+      return;
+    }
     if (e.outcome == GoalOutcome::kFailed) NODELET_ERROR("Navigator: %s FAILED: %s", which.c_str(), e.reason.c_str());
     else NODELET_INFO("Navigator: %s %s: %s", which.c_str(), toString(e.outcome), e.reason.c_str());
     if (!server_->isActive()) return;  // the launch's reference: no action goal to answer
@@ -382,6 +518,37 @@ class NavigatorNodelet : public nodelet::Nodelet {
     if (e.outcome == GoalOutcome::kGoalReached) server_->setSucceeded(r, e.reason);
     else if (e.outcome == GoalOutcome::kFailed) server_->setAborted(r, e.reason);
     else server_->setPreempted(r, e.reason);
+  }
+
+  /// A route's end: the result says which waypoints were reached and, else, where and why.
+  void finishRoute(const GoalEnd& e, double now) {
+    vs_nav_msgs::NavigateRouteResult r;
+    r.outcome = static_cast<std::uint8_t>(e.outcome);
+    const auto& rec = route_->records();
+    r.reached = static_cast<std::uint32_t>(rec.size());
+    const bool all = e.outcome == GoalOutcome::kGoalReached && rec.size() == route_->size();
+    r.failed_waypoint = all ? -1 : static_cast<int>(route_->current());
+    r.reason = all ? "route completed: " + std::to_string(rec.size()) + " waypoints reached"
+               : !route_->failure().empty() && e.outcome == GoalOutcome::kFailed ? route_->failure()
+                                                                                : route_->label() + ": " + e.reason;
+    for (const auto& w : rec) {
+      r.reached_at.push_back(w.reached_at);
+      r.leg_duration.push_back(w.leg_duration);
+      r.losses.push_back(w.losses);
+      r.searches.push_back(w.searches);
+    }
+    const GoalError g = route_->lastStopError();
+    r.position_error = g.distance;
+    r.heading_error = g.heading;
+    r.duration = now - route_started_;
+    if (all) NODELET_INFO("Navigator: %s", r.reason.c_str());
+    else NODELET_ERROR("Navigator: route %s: %s", toString(e.outcome), r.reason.c_str());
+    route_.reset();
+    route_images_.clear();
+    if (!route_server_->isActive()) return;
+    if (all) route_server_->setSucceeded(r, r.reason);
+    else if (e.outcome == GoalOutcome::kPreempted) route_server_->setPreempted(r, r.reason);
+    else route_server_->setAborted(r, r.reason);
   }
 
   static std::string targetStatusName(std::uint8_t s) {
@@ -405,6 +572,8 @@ class NavigatorNodelet : public nodelet::Nodelet {
       if (last_state_) idle = *last_state_;  // the last goal's end, as it was
       else idle.behaviour = session_.state() == GoalSession::State::kWaitingForReference ? "WAITING_FOR_REFERENCE" : "IDLE";
       if (session_.state() == GoalSession::State::kWaitingForReference) idle.behaviour = "WAITING_FOR_REFERENCE";
+      idle.route_waypoint = route_ ? static_cast<int>(route_->current()) : -1;
+      idle.route_waypoints = route_ ? static_cast<int>(route_->size()) : 0;
       idle.header.stamp = now;
       idle.header.frame_id = style_.frame;
       idle.cmd = geometry_msgs::Twist();
@@ -429,13 +598,22 @@ class NavigatorNodelet : public nodelet::Nodelet {
     if (out.emergency_stop) NODELET_WARN_THROTTLE(1.0, "Navigator: emergency stop (something in the robot's way)");
     auto state = toStateMsg(out, last_transition_, last_transition_time_, us);
     state.image_latency = image_latency;
+    state.route_waypoint = route_ ? static_cast<int>(route_->current()) : -1;
+    state.route_waypoints = route_ ? static_cast<int>(route_->size()) : 0;
     state_pub_.publish(state);
     last_state_ = state;
     if (markers_pub_.getNumSubscribers() > 0) markers_pub_.publish(toMarkers(out, now, style_));
-    step(now, out);
+    step(now, route_ ? routeStep(now, out) : out);
   }
 
   using Server = actionlib::SimpleActionServer<vs_nav_msgs::NavigateToReferenceAction>;
+  using RouteServer = actionlib::SimpleActionServer<vs_nav_msgs::NavigateRouteAction>;
+  std::unique_ptr<RouteServer> route_server_;
+  std::atomic<bool> route_arrived_{false}, route_preempt_arrived_{false};
+  RouteParams route_params_;
+  std::optional<RouteSession> route_;                   ///< the route running (none: a single goal, or idle)
+  std::vector<vs_nav_msgs::RouteWaypoint> route_images_;  ///< its waypoints' references, sent one at a time
+  double route_started_ = 0.0;
   std::mutex mutex_;
   NavigatorParams params_, goal_params_;
   bool wait_for_goal_ = true;

@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "vs_nav_common/reference_format.h"
+
 namespace vs_nav_perception {
 
 Vec2 transfer(const Mat3& G, const Vec2& m, double* w) {
@@ -21,16 +23,9 @@ Quad transfer(const Mat3& G, const Quad& q) {
 
 bool isConvexQuad(const Quad& q) {
   if (q.size() != 4) return false;
-  int sign = 0;
-  for (int i = 0; i < 4; ++i) {
-    const Vec2 a = q[(i + 1) % 4] - q[i], b = q[(i + 2) % 4] - q[(i + 1) % 4];
-    const double z = a.x() * b.y() - a.y() * b.x();
-    if (!std::isfinite(z) || std::abs(z) < 1e-9) return false;
-    const int s = z > 0 ? 1 : -1;
-    if (sign == 0) sign = s;
-    else if (s != sign) return false;
-  }
-  return true;
+  double u[4], v[4];
+  for (int i = 0; i < 4; ++i) u[i] = q[i].x(), v[i] = q[i].y();
+  return vs_nav_common::isConvexQuad(u, v);
 }
 
 double quadArea(const Quad& q) {
