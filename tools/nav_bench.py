@@ -11,6 +11,11 @@ The poster's size is the goal's: the scenario's poster_size, or, when the scenar
 silent, the size of the world's poster the reference shows (said in the output); none when
 the scenario says `poster_size: unknown` or with --poster-size none (measured from the
 motion); --poster-size-factor F gives every size F times too large (the mismatch check).
+A route scenario (`route:`) runs the same way, launched with scenario:= a copy of the
+scenario file with the run's world and start (render_reference.py sends the route from it,
+each waypoint's reference and size its own), scored waypoint by waypoint at the navigator's
+hand-overs; its rows carry the route columns (ROUTE_COLUMNS, lists ';'-joined), empty for a
+single goal.
 """
 import argparse
 import csv
@@ -42,10 +47,32 @@ COLUMNS = ["scenario", "run", "seed", "success", "collision", "timeout", "final_
            "size_source", "false_success", "not_found_but_visible", "detections_untracked", "untracked_time",
            "detection_ms_median", "max_detection_gap_s", "avoidance_episodes", "max_episodes_one_obstacle",
            "livelock", "time_per_metre", "model_free_steps"]
+# a route run's (vs_nav_sim.scoring.score_route), empty for a single goal: per waypoint in route
+# order (leg_*), per stop waypoint (stop_*), per pass waypoint (pass_*); "-" where not reached
+ROUTE_COLUMNS = ["waypoints", "waypoints_reached", "waypoint_modes", "route_failure", "leg_times", "leg_losses",
+                 "leg_searches", "stop_position_errors", "stop_heading_errors_deg", "pass_position_errors"]
+COLUMNS += ROUTE_COLUMNS
+
+
+def cell(v):
+    """A runs.csv value: floats to 4 decimals, lists ';'-joined ("-" for None), else as is."""
+    if isinstance(v, float):
+        return round(v, 4)
+    if isinstance(v, list):
+        return ";".join("-" if x is None else str(round(x, 4) if isinstance(x, float) else x) for x in v)
+    return v
+
+
+def csv_row(r):
+    """A result's runs.csv row (the columns it lacks empty)."""
+    return {c: cell(r.get(c)) for c in COLUMNS}
 
 
 def goal_poster_size(s, args):
-    """The size the goal gives (m, m), or None, and where it came from."""
+    """The size the goal gives (m, m), or None, and where it came from. A route's sizes are
+    render_reference.py's, per waypoint, from the run's scenario file: none given here."""
+    if s.route:
+        return None, "per waypoint, by render_reference.py from the scenario"
     if args.poster_size == "none":
         return None, "not given"
     ps, where = scenario.goal_poster_size(s)
@@ -56,10 +83,31 @@ def goal_poster_size(s, args):
 
 
 def make_run(s, k, seed, tmp):
-    """The world file of run k (randomized start and obstacles)."""
+    """The world file of run k (randomized start and obstacles) and the world's document."""
     path = os.path.join(tmp, "%s_run%02d_world.yaml" % (s.name, k))
-    yaml.safe_dump(scenario.run_world(s, k, seed), open(path, "w"), default_flow_style=None, sort_keys=False)
+    world = scenario.run_world(s, k, seed)
+    yaml.safe_dump(world, open(path, "w"), default_flow_style=None, sort_keys=False)
+    return path, world
+
+
+def make_run_scenario(s, k, world_path, world):
+    """A route scenario's file for run k: the scenario's own document with the run's world and
+    start (navigate.launch scenario:= it; the simulator and render_reference.py read it)."""
+    from vs_nav_sim.world import read_document
+    doc = dict(read_document(s.file))
+    doc["world"] = world_path
+    doc["start"] = list(world["robot"]["start"])
+    path = os.path.join(os.path.dirname(world_path), "%s_run%02d_scenario.yaml" % (s.name, k))
+    yaml.safe_dump(doc, open(path, "w"), default_flow_style=None, sort_keys=False)
     return path
+
+
+def route_args(s):
+    """nav_monitor.py's --waypoint arguments of a route scenario."""
+    out = []
+    for w in s.route:
+        out += ["--waypoint"] + [str(v) for v in w["pose"]] + [w["mode"], str(w.get("switch_distance", 0.0))]
+    return out
 
 
 def free_port():
@@ -69,7 +117,7 @@ def free_port():
 
 
 def run_one(s, k, seed, args, tmp, log_dir):
-    world = make_run(s, k, seed, log_dir)
+    world, world_doc = make_run(s, k, seed, log_dir)
     gx, gy, gyaw = s.goal
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
@@ -89,6 +137,7 @@ def run_one(s, k, seed, args, tmp, log_dir):
            "--trace", os.path.join(log_dir, "%s_run%02d_trace.txt" % (s.name, k))]
     if args.snapshots:
         cmd += ["--snapshots", args.snapshots]
+    cmd += route_args(s)
     for f in s.faults:
         cmd += ["--fault", f]
     if os.path.exists(out):
@@ -107,11 +156,13 @@ def run_one(s, k, seed, args, tmp, log_dir):
             break
         time.sleep(0.1)
     size, _ = goal_poster_size(s, args)
+    # a route: its waypoints from the run's copy of the scenario file
+    route = ["scenario:=" + make_run_scenario(s, k, world, world_doc)] if s.route else []
     launch = subprocess.Popen(
         ["roslaunch", "-p", str(port), "vs_nav_sim", "navigate.launch", "world:=" + world,
          "goal:=[%f, %f, %f]" % (gx, gy, math.radians(gyaw)), "rate_factor:=%g" % args.rate,
          "law:=" + args.law, "poster_size:=[%s]" % (", ".join("%g" % v for v in size) if size else "")] +
-        args.launch_arg,
+        route + args.launch_arg,
         env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     t0 = time.time()
     died = False
@@ -154,11 +205,13 @@ def run_one(s, k, seed, args, tmp, log_dir):
         r = {"scenario": s.name, "run": k, "seed": seed, "success": False, "collision": False, "timeout": False,
              "behaviour": "NO_RESULT", "failure": "the monitor wrote nothing (see the log)", "wall": wall,
              "survivors": survivors}
+        if s.route:
+            r.update(waypoints=len(s.route), waypoints_reached=0, route_failure="the monitor wrote nothing")
         json.dump(r, open(out, "w"), indent=1)
         return r
     r = json.load(open(out))
     r.update(scenario=s.name, run=k, seed=seed, wall=wall, world_file=world,
-             poster_size_given="%gx%g" % tuple(size) if size else "no")
+             poster_size_given="%gx%g" % tuple(size) if size else ("per waypoint" if s.route else "no"))
     loop_measures(r, load_world(world))
     r["survivors"] = survivors
     if died:
@@ -256,7 +309,7 @@ def main():
             wr = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
             wr.writeheader()
             for r in rows:
-                wr.writerow({c: (round(r[c], 4) if isinstance(r.get(c), float) else r.get(c)) for c in COLUMNS})
+                wr.writerow(csv_row(r))
         md = summary(rows, args)
         open(os.path.join(args.out, "summary.md"), "w").write(md)
         print(md)
@@ -269,12 +322,16 @@ def main():
                 seed = k + 1000 * i
                 r = run_one(s, k, seed, args, tmp, log_dir)
                 rows.append(r)
-                wr.writerow({c: (round(r[c], 4) if isinstance(r.get(c), float) else r.get(c)) for c in COLUMNS})
+                wr.writerow(csv_row(r))
                 f.flush()
                 print("nav_bench: %-14s run %2d: %-7s %s, error %.3f m %.1f deg, clearance %.3f m, %.0f s sim, %.0f s wall" % (
                     s.name, k, "ok" if r.get("success") else "FAILED", r.get("behaviour"),
                     r.get("final_position_error", float("nan")), r.get("final_heading_error_deg", float("nan")),
                     r.get("min_clearance", float("nan")), r.get("time", float("nan")), r["wall"]), flush=True)
+                if "waypoints" in r:
+                    print("nav_bench: %-14s run %2d route: %s/%s waypoints reached%s" % (
+                        s.name, k, r.get("waypoints_reached"), r.get("waypoints"),
+                        (": " + r["route_failure"]) if r.get("route_failure") else ""), flush=True)
                 if r.get("survivors"):
                     print("nav_bench: %-14s run %2d left running (killed): %s" % (s.name, k, ", ".join(r["survivors"])),
                           flush=True)

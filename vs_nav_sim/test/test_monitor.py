@@ -2,7 +2,9 @@
 """The monitor's bookkeeping (vs_nav_sim.monitor) through its callbacks, with stand-in messages
 and no master: the poster's losses, recoveries and re-detections, the estimate scored against
 a re-detection on the same frame, the time the poster was not tracked, the odometry placed at
-the world's start, nothing counted after the navigator is done."""
+the world's start, nothing counted after the navigator is done; a route run's bookkeeping
+(RouteBookkeeping): the waypoint changes and hand-overs, an intermediate stop waypoint's
+GOAL_REACHED not ending the run, a new waypoint's reference no loss, the action's result."""
 import math
 import os
 import sys
@@ -29,20 +31,27 @@ class Stamp:
         return int(round(self.t * 1e9))
 
 
-def target(t, status, corners=(0.0,) * 8, reason=""):
+def target(t, status, corners=(0.0,) * 8, reason="", goal_id=1):
     return NS(header=NS(stamp=Stamp(t)), status=status, corners=list(corners), reason=reason, size_source="given",
-              poster_size=[0.558, 0.735])
+              poster_size=[0.558, 0.735], goal_id=goal_id)
 
 
-def detection(t, found=True, corners=(0.0,) * 8):
-    return NS(header=NS(stamp=Stamp(t)), found=found, corners=list(corners), ms_total=60.0, inliers=12, matches=30)
+def detection(t, found=True, corners=(0.0,) * 8, goal_id=1):
+    return NS(header=NS(stamp=Stamp(t)), found=found, corners=list(corners), ms_total=60.0, inliers=12, matches=30,
+              goal_id=goal_id)
 
 
-def state(t, behaviour):
+def state(t, behaviour, waypoint=-1, waypoints=0, transition=""):
     return NS(header=NS(stamp=Stamp(t)), behaviour=behaviour, failure="", cmd=NS(linear=NS(x=0.0), angular=NS(z=0.0)),
-              lambda_=0.0, image_latency=0.02, missing="", request_detection=False, last_transition="",
-              last_transition_time=0.0, model_free=False, controller="IJP", positioning_step=0, goal_check="",
-              emergency_stop=False, goal_pose=NS(x=0.0, y=0.0, theta=0.0), goal_pose_known=False, feature_error=0.0)
+              lambda_=0.0, image_latency=0.02, missing="", request_detection=False, last_transition=transition,
+              last_transition_time=t, model_free=False, controller="IJP", positioning_step=0, goal_check="",
+              emergency_stop=False, goal_pose=NS(x=0.0, y=0.0, theta=0.0), goal_pose_known=False, feature_error=0.0,
+              route_waypoint=waypoint, route_waypoints=waypoints)
+
+
+def truth(t, x, y, yaw=0.0):
+    q = NS(x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2))
+    return NS(header=NS(stamp=Stamp(t)), pose=NS(pose=NS(position=NS(x=x, y=y), orientation=q)))
 
 
 class MonitorBookkeeping(unittest.TestCase):
@@ -103,6 +112,82 @@ class MonitorBookkeeping(unittest.TestCase):
         self.assertAlmostEqual(abs(th), math.pi)
 
 
+ROUTE = [{"pose": [2.0, 0.0, 0.0], "mode": "stop", "switch_distance": 0.0},
+         {"pose": [3.0, 0.0, 0.0], "mode": "pass", "switch_distance": 0.5},
+         {"pose": [5.0, 0.0, 0.0], "mode": "stop", "switch_distance": 0.0}]
+
+
+class RouteBookkeeping(unittest.TestCase):
+    def drive(self, m):
+        """The robot along y = 0 at 0.5 m/s from t = 1 (x = 0), a 3-waypoint route: waypoint 0
+        at 5 s (x = 2, GOAL_REACHED there for a cycle), handed over at 6; the pass waypoint 1
+        handed over at 7.5 (x = 2.75); the end at x = 5 (t = 12.5), GOAL_REACHED at 13."""
+        for k in range(0, 651):
+            t = 1.0 + k / 50
+            x = min(2.0, 0.5 * (t - 1.0)) if t < 6.0 else min(5.0, 2.0 + 0.5 * (t - 6.0))
+            m.on_gt(truth(t, x, 0.0))
+        m.on_state(state(1.0, "OBJECT_RECOGNITION"))  # before the route: -1
+        m.on_state(state(1.5, "GOAL_DRIVEN", 0, 3))
+        m.on_detection(detection(1.6))                  # waypoint 0's poster (goal 1)
+        m.on_target(target(1.6, TRACKING))
+        m.on_state(state(5.0, "GOAL_REACHED", 0, 3))   # an intermediate stop: not the end
+        m.on_state(state(6.0, "ODOMETRIC_LEG", 1, 3, "GOAL_REACHED -> ODOMETRIC_LEG: waypoint 1"))
+        m.on_target(target(6.1, LOST, goal_id=2))       # the next reference: not a loss
+        m.on_detection(detection(6.5, goal_id=2))
+        m.on_target(target(6.5, TRACKING, goal_id=2))
+        m.on_target(target(7.0, ESTIMATED, goal_id=2))  # lost on leg 1
+        m.on_target(target(7.2, TRACKING, goal_id=2))
+        m.on_state(state(7.5, "ODOMETRIC_LEG", 2, 3, "GOAL_DRIVEN -> ODOMETRIC_LEG: waypoint 2"))
+        m.on_state(state(9.0, "SEARCH", 2, 3, "ODOMETRIC_LEG -> SEARCH: leg ended"))
+        m.on_detection(detection(10.0, goal_id=3))
+        m.on_target(target(10.0, TRACKING, goal_id=3))
+        m.on_state(state(10.1, "GOAL_DRIVEN", 2, 3, "SEARCH -> GOAL_DRIVEN: detected"))
+
+    def test_a_route_run(self):
+        m = Monitor(WORLD, (5.0, 0.0, 0.0), 180.0, route=ROUTE)
+        self.drive(m)
+        self.assertIsNone(m.record.done_at)  # waypoint 0's GOAL_REACHED was a hand-over
+        m.on_state(state(13.0, "GOAL_REACHED", 2, 3))
+        self.assertEqual(m.record.done_at, 13.0)
+        rec = m.record
+        self.assertEqual(rec.route_waypoints, [(1.0, -1), (1.5, 0), (6.0, 1), (7.5, 2)])
+        self.assertEqual(rec.route_size, 3)
+        self.assertEqual((rec.target_losses, rec.recoveries), (1, 1))  # the hand-over's LOST is none
+        kinds = [(round(t, 2), k) for t, k, _ in rec.events if k in ("hand-over", "detected", "poster lost")]
+        self.assertEqual(kinds, [(1.6, "detected"), (6.0, "hand-over"), (6.5, "detected"), (7.0, "poster lost"),
+                                 (7.5, "hand-over"), (10.0, "detected")])
+        r = m.result(1.0)
+        self.assertTrue(r["success"], r["route_failure"])
+        self.assertEqual(r["waypoints_reached"], 3)
+        self.assertEqual(r["leg_losses"], [0, 1, 0])
+        self.assertEqual(r["leg_searches"], [0, 0, 1])
+        self.assertAlmostEqual(r["pass_position_errors"][0], 0.25)  # x = 2.75 at 7.5 s
+        self.assertEqual([w["handover_t"] for w in r["route"]], [5.0, 6.5, 12.0])
+
+    def test_the_routes_result_ends_the_run(self):
+        m = Monitor(WORLD, (5.0, 0.0, 0.0), 180.0, route=ROUTE)
+        self.drive(m)
+        result = NS(outcome=1, reason="waypoint 2: poster not found", reached=2, failed_waypoint=2,
+                    reached_at=[4.0, 6.0], leg_duration=[4.0, 2.0], losses=[0, 1], searches=[0, 0],
+                    position_error=0.01, heading_error=0.01, duration=9.0)
+        m.on_route_result(NS(result=result))
+        self.assertEqual(m.record.done_at, 10.1)  # the last state's stamp
+        self.assertEqual(m.record.route_result["outcome"], "FAILED")
+        self.assertEqual(m.record.route_result["failed_waypoint"], 2)
+        r = m.result(1.0)
+        self.assertFalse(r["success"])
+        self.assertEqual(r["waypoints_reached"], 2)
+        self.assertIn("waypoint 2 (stop) not reached", r["route_failure"])
+
+    def test_a_single_goal_ignores_the_route_fields(self):
+        m = Monitor(WORLD, (5.0, 0.0, 0.0), 180.0)
+        m.on_state(state(1.0, "GOAL_DRIVEN", 0, 3))
+        m.on_state(state(2.0, "GOAL_REACHED", 0, 3))
+        self.assertEqual(m.record.done_at, 2.0)
+        self.assertEqual(m.record.route_waypoints, [])
+        self.assertNotIn("waypoints", m.result(0.0))
+
+
 if __name__ == "__main__":
     import rosunit
-    rosunit.unitrun("vs_nav_sim", "monitor", MonitorBookkeeping)
+    rosunit.unitrun("vs_nav_sim", "monitor", "__main__")  # every class of this file

@@ -2,13 +2,23 @@
 """The scoring of a run (vs_nav_sim.scoring, vs_nav_sim.geometry) on hand-made data with known
 answers: final errors, the success rule, the footprint's clearance (a contact found or not at
 known distances), path length, smoothness, latency, the stop after a fault, the whole result
-document, the behaviour loop's measures, the posters in the camera's view."""
+document, the behaviour loop's measures, the posters in the camera's view; a route run's
+scoring waypoint by waypoint (RouteScoring: all reached, a stop waypoint 15 cm off, a
+waypoint skipped or driven out of order, a pass waypoint beyond its switch distance, a
+collision, a waypoint never reached), the benchmark's route columns and summary table from a
+synthetic runs.csv, and the route's top-down picture of a synthetic run (RouteBenchmark)."""
+import csv
+import json
 import math
 import os
+import shutil
 import sys
+import tempfile
 import unittest
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src"))
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "src"))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tools"))
 from vs_nav_sim import geometry, scoring  # noqa: E402
 from vs_nav_sim.world import Box, Cylinder, Poster, Robot, Wall, World  # noqa: E402
 
@@ -186,6 +196,297 @@ class Scoring(unittest.TestCase):
         self.assertTrue(math.isnan(scoring.loop_measures(r, w)["time_per_metre"]))
 
 
+# a 3-waypoint route in room(): stop at (2, 1), pass at (3.5, 1) with a 0.5 m switch distance,
+# stop at (5, 1), all facing +x, along y = 1 (0.25 m clear of the box's face)
+ROUTE = [{"pose": [2.0, 1.0, 0.0], "mode": "stop", "switch_distance": 0.0},
+         {"pose": [3.5, 1.0, 0.0], "mode": "pass", "switch_distance": 0.5},
+         {"pose": [5.0, 1.0, 0.0], "mode": "stop", "switch_distance": 0.0}]
+
+
+def still(x, t0, t1, y=1.0, rate=50):
+    """True poses standing at (x, y) from t0 to t1."""
+    return [(t0 + k / rate, x, y, 0.0) for k in range(1, int(round((t1 - t0) * rate)) + 1)]
+
+
+def route_record(stop0=2.0, pass_at=3.1, changes=None, behaviour="GOAL_REACHED", collisions=(), failure=""):
+    """A route run from t = 100: the robot drives along y = 1 from x = 0 to `stop0` (0.5 m/s),
+    stands there until 106, when the navigator hands waypoint 0 over, drives on to x = 5, the
+    pass waypoint handed over at x = `pass_at`, GOAL_REACHED at 112 (unless `behaviour` says
+    otherwise, then it ends there at 112 too). The poster is lost once on leg 1 (at 107, back
+    at 107.5) and once on leg 2, which also searches (at 110)."""
+    gt = [(100.0 + t, x, y, th) for t, x, y, th in straight(0.0, stop0, 1.0)]
+    gt += still(stop0, gt[-1][0], 106.0)
+    drive = [(106.0 + t, x, y, th) for t, x, y, th in straight(stop0, 5.0, 1.0)][1:]
+    gt += drive
+    t_pass = 106.0 + (pass_at - stop0) / 0.5
+    gt += still(5.0, gt[-1][0], 113.0)
+    done = 112.0 if gt[-1][0] >= 112.0 else gt[-1][0]
+    states = [(100.5 + k / 10, "GOAL_DRIVEN", 0.5, 0.0, 0.0, 0.02) for k in range(115)]
+    states.append((done, behaviour, 0.0, 0.0, 0.0, 0.02))
+    if changes is None:
+        changes = [(100.0, -1), (100.5, 0), (106.0, 1), (t_pass, 2)]
+    events = [(100.7, "detected", "poster detected"),
+              (107.0, "poster lost", "poster lost (out of view)"), (107.5, "poster re-acquired", "after 0.5 s"),
+              (110.0, "poster lost", "poster lost (out of view)"),
+              (110.0, "transition", "GOAL_DRIVEN -> SEARCH: poster lost"),
+              (112.5, "poster lost", "after the end: not counted")]
+    return scoring.RunRecord(gt=gt, est=gt, states=states, behaviour=behaviour, failure=failure, done_at=done,
+                             events=events, collisions=list(collisions), route_waypoints=changes, route_size=3)
+
+
+def route_score(rec, route=ROUTE):
+    return scoring.score(rec, room(), (5.0, 1.0, 0.0), 100.0, route=route)
+
+
+class RouteScoring(unittest.TestCase):
+    def test_the_truth_at_a_moment_and_the_hand_overs(self):
+        gt = [(0.0, 0.0, 0.0, math.radians(170.0)), (1.0, 1.0, 2.0, math.radians(-170.0))]
+        x, y, yaw = scoring.pose_at(gt, 0.25)
+        self.assertAlmostEqual(x, 0.25)
+        self.assertAlmostEqual(y, 0.5)
+        self.assertAlmostEqual(abs(math.degrees(yaw)), 175.0)  # across +-180 deg, not through 0
+        self.assertEqual(scoring.pose_at(gt, 5.0), gt[-1][1:4])
+        self.assertIsNone(scoring.pose_at([], 1.0))
+        changes = [(1.0, -1), (2.0, 0), (5.0, 1), (8.0, 2)]
+        self.assertEqual([scoring.waypoint_at(changes, t) for t in (0.5, 1.5, 2.0, 4.9, 5.0, 9.0)],
+                         [-1, -1, 0, 0, 1, 2])
+        handover, start, errors, skipped = scoring.route_handovers(changes, "GOAL_REACHED", 11.0, 3)
+        self.assertEqual((handover, start, errors, skipped), ([5.0, 8.0, 11.0], 2.0, [], set()))
+        # no final GOAL_REACHED: the last waypoint is not handed over
+        self.assertEqual(scoring.route_handovers(changes, "FAILED", 11.0, 3)[0], [5.0, 8.0, None])
+        # the navigator back to no route after the end changes nothing
+        self.assertEqual(scoring.route_handovers(changes + [(11.0, -1)], "GOAL_REACHED", 11.0, 3)[0], [5.0, 8.0, 11.0])
+
+    def test_every_waypoint_reached(self):
+        r = route_score(route_record())
+        self.assertTrue(r["success"], r["route_failure"])
+        self.assertFalse(r["false_success"])
+        self.assertEqual(r["route_failure"], "")
+        self.assertEqual((r["waypoints"], r["waypoints_reached"]), (3, 3))
+        self.assertEqual(r["waypoint_modes"], ["stop", "pass", "stop"])
+        self.assertEqual([w["handover_t"] for w in r["route"]], [6.0, 8.2, 12.0])  # s from the beginning
+        for got, want in zip(r["leg_times"], [5.5, 2.2, 3.8]):  # the first from the route's start at 100.5
+            self.assertAlmostEqual(got, want)
+        self.assertEqual(r["leg_losses"], [0, 1, 1])      # the loss after the end not counted
+        self.assertEqual(r["leg_searches"], [0, 0, 1])
+        self.assertEqual(len(r["stop_position_errors"]), 2)
+        self.assertTrue(all(e < 1e-9 for e in r["stop_position_errors"] + r["stop_heading_errors_deg"]))
+        self.assertAlmostEqual(r["pass_position_errors"][0], 0.4)  # handed over 0.4 m before it
+        self.assertEqual(r["gt_path"][0][5], -1)   # before the route began
+        self.assertEqual(r["gt_path"][-1][5], 2)   # on the last leg
+        # the loop measures: time per metre of the route's straight legs (0 -> 2 -> 3.5 -> 5 m along y = 1)
+        scoring.loop_measures(r, room())
+        self.assertAlmostEqual(r["time_per_metre"], r["time"] / 5.0)
+
+    def test_a_stop_waypoint_15_cm_off_fails_naming_it(self):
+        r = route_score(route_record(stop0=2.15))
+        self.assertFalse(r["success"])
+        self.assertTrue(r["false_success"])  # the navigator said GOAL_REACHED: the truth contradicts it
+        self.assertEqual(r["waypoints_reached"], 2)
+        self.assertFalse(r["route"][0]["reached"])
+        self.assertAlmostEqual(r["stop_position_errors"][0], 0.15)
+        self.assertIn("waypoint 0 (stop) missed by the truth at its hand-over: 15.0 cm / 0.0 deg", r["route_failure"])
+        self.assertNotIn("waypoint 1", r["route_failure"])
+        self.assertNotIn("waypoint 2", r["route_failure"])
+
+    def test_a_waypoint_skipped_or_out_of_order_fails(self):
+        r = route_score(route_record(changes=[(100.0, -1), (100.5, 0), (106.0, 2)]))
+        self.assertFalse(r["success"])
+        self.assertIn("waypoint 1 skipped: the navigator went from waypoint 0 to 2", r["route_failure"])
+        self.assertEqual([w["handover_t"] is not None for w in r["route"]], [True, False, True])
+        self.assertNotIn("not reached", r["route_failure"])  # the skip says it
+        self.assertEqual(r["waypoints_reached"], 2)
+        r = route_score(route_record(changes=[(100.0, -1), (100.5, 0), (106.0, 1), (107.0, 0), (108.2, 2)]))
+        self.assertFalse(r["success"])
+        self.assertIn("out of order: the navigator went back from waypoint 1 to 0", r["route_failure"])
+        r = route_score(route_record(changes=[(100.0, -1), (100.5, 1), (108.2, 2)]))
+        self.assertFalse(r["success"])
+        self.assertIn("the route began at waypoint 1, not 0", r["route_failure"])
+
+    def test_a_pass_waypoint_beyond_its_switch_distance_fails(self):
+        r = route_score(route_record(pass_at=2.8))  # 0.7 m short of it: beyond 0.5 + 0.1 m
+        self.assertFalse(r["success"])
+        self.assertIn("waypoint 1 (pass) missed by the truth at its hand-over: 70.0 cm", r["route_failure"])
+        self.assertIn("(0.50 m + 0.10 m)", r["route_failure"])
+        self.assertEqual(r["waypoints_reached"], 2)
+        # 0.55 m: beyond its switch distance, within the slack for the estimate the navigator hands over on
+        self.assertTrue(route_score(route_record(pass_at=2.95))["success"])
+        # a pass waypoint without a switch distance has the navigator's default, 0.6 m (+ 0.1)
+        route = [dict(w, switch_distance=0.0) for w in ROUTE]
+        self.assertTrue(route_score(route_record(pass_at=2.85), route)["success"])
+        self.assertFalse(route_score(route_record(pass_at=2.75), route)["success"])
+
+    def test_a_collision_fails_the_route(self):
+        r = route_score(route_record(collisions=["obstacle[0]"]))
+        self.assertFalse(r["success"])
+        self.assertTrue(r["collision"])
+        self.assertEqual(r["waypoints_reached"], 3)  # every waypoint reached, all the same
+        self.assertIn("collision with obstacle[0]", r["route_failure"])
+
+    def test_a_route_that_ends_on_a_waypoint(self):
+        rec = route_record(behaviour="FAILED", failure="waypoint 2: poster not found",
+                           changes=[(100.0, -1), (100.5, 0), (106.0, 1), (108.2, 2)])
+        r = route_score(rec)
+        self.assertFalse(r["success"] or r["false_success"])
+        self.assertEqual(r["waypoints_reached"], 2)
+        self.assertIn("waypoint 2 (stop) not reached: the navigator FAILED: waypoint 2: poster not found",
+                      r["route_failure"])
+        self.assertIsNone(r["leg_times"][2])
+        rec = route_record(changes=[(100.0, -1)], behaviour="FAILED", failure="refused")
+        r = route_score(rec)
+        self.assertIn("the navigator never drove the route", r["route_failure"])
+        self.assertEqual(r["waypoints_reached"], 0)
+        rec = route_record()
+        rec.route_size = 4
+        self.assertIn("the navigator's route has 4 waypoints, the scenario's 3", route_score(rec)["route_failure"])
+
+    def test_a_single_goal_document_is_unchanged(self):
+        r = scoring.score(route_record(), room(), (5.0, 1.0, 0.0), 100.0)
+        self.assertTrue(r["success"])
+        self.assertFalse(set(r) & {"waypoints", "route", "route_failure", "leg_times"})
+        self.assertEqual(len(r["gt_path"][0]), 5)
+
+
+def route_result(name, run, reached=3, errors=(0.01, 0.02), legs=(20.0, 10.0, 30.0), losses=(0, 1, 2),
+                 searches=(0, 0, 1), success=True):
+    """A route run's result as nav_bench keeps it (the columns the summary reads)."""
+    return {"scenario": name, "run": run, "seed": run, "success": success, "collision": False, "timeout": False,
+            "final_position_error": 0.01, "final_heading_error_deg": 0.5, "behaviour": "GOAL_REACHED",
+            "time": sum(legs), "waypoints": 3, "waypoints_reached": reached,
+            "waypoint_modes": ["stop", "pass", "stop"], "route_failure": "" if success else "waypoint 2 (stop) missed",
+            "leg_times": list(legs), "leg_losses": list(losses), "leg_searches": list(searches),
+            "stop_position_errors": list(errors), "stop_heading_errors_deg": [100 * e for e in errors],
+            "pass_position_errors": [0.4]}
+
+
+class RouteBenchmark(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp()
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp)
+
+    def write_csv(self, rows):
+        import nav_bench
+        path = os.path.join(self.tmp, "runs.csv")
+        with open(path, "w", newline="") as f:
+            wr = csv.DictWriter(f, fieldnames=nav_bench.COLUMNS, extrasaction="ignore")
+            wr.writeheader()
+            for r in rows:
+                wr.writerow(nav_bench.csv_row(r))
+        return path
+
+    def test_the_route_columns(self):
+        import nav_bench
+        row = nav_bench.csv_row(dict(route_result("loop", 0), leg_times=[20.123456, None, 3.0]))
+        self.assertEqual(row["leg_times"], "20.1235;-;3.0")
+        self.assertEqual(row["stop_position_errors"], "0.01;0.02")
+        self.assertEqual(row["waypoint_modes"], "stop;pass;stop")
+        self.assertEqual(row["leg_losses"], "0;1;2")
+        single = nav_bench.csv_row({"scenario": "thesis", "run": 0, "final_position_error": 0.0123456})
+        self.assertEqual(single["final_position_error"], 0.0123)
+        self.assertTrue(all(single[c] is None for c in nav_bench.ROUTE_COLUMNS))  # empty cells
+
+    def test_a_route_run_is_launched_and_scored_from_its_scenario(self):
+        import nav_bench
+        import yaml
+        from types import SimpleNamespace
+        doc = {"name": "three_rooms", "world": "../worlds/x.yaml", "start": [0.0, 0.0, 0.0], "runs": 10,
+               "route": [{"pose": [2.0, 1.0, 90.0], "mode": "stop"},
+                         {"pose": [3.5, 1.0, 0.0], "mode": "pass", "switch_distance": 0.5}]}
+        sf = os.path.join(self.tmp, "three_rooms.yaml")
+        yaml.safe_dump(doc, open(sf, "w"))
+        route = [{"pose": [2.0, 1.0, 90.0], "mode": "stop", "switch_distance": 0.0},
+                 {"pose": [3.5, 1.0, 0.0], "mode": "pass", "switch_distance": 0.5}]
+        s = SimpleNamespace(name="three_rooms", file=sf, route=route)
+        self.assertEqual(nav_bench.route_args(s), ["--waypoint", "2.0", "1.0", "90.0", "stop", "0.0",
+                                                   "--waypoint", "3.5", "1.0", "0.0", "pass", "0.5"])
+        world_path = os.path.join(self.tmp, "three_rooms_run03_world.yaml")
+        path = nav_bench.make_run_scenario(s, 3, world_path, {"robot": {"start": [0.1, -0.2, 3.0]}})
+        self.assertEqual(os.path.basename(path), "three_rooms_run03_scenario.yaml")
+        run = yaml.safe_load(open(path))
+        # the run's world and start; the route as the scenario file gives it
+        self.assertEqual((run["world"], run["start"], run["route"]), (world_path, [0.1, -0.2, 3.0], doc["route"]))
+        self.assertEqual(nav_bench.goal_poster_size(s, SimpleNamespace(poster_size="scenario"))[0], None)
+
+    def test_the_summarys_route_table_from_a_runs_csv(self):
+        import nav_summary
+        from types import SimpleNamespace
+        rows = [route_result("three_rooms", 0, errors=(0.01, 0.03), legs=(20.0, 10.0, 30.0)),
+                route_result("three_rooms", 1, errors=(0.02, 0.05), legs=(22.0, 12.0, 34.0), losses=(1, 0, 0)),
+                route_result("three_rooms", 2, reached=2, errors=(0.04, 0.15), legs=(24.0, 14.0, 50.0),
+                             searches=(0, 1, 2), success=False),
+                {"scenario": "thesis", "run": 0, "seed": 0, "success": True, "collision": False, "timeout": False,
+                 "final_position_error": 0.01, "final_heading_error_deg": 0.5, "behaviour": "GOAL_REACHED"}]
+        back = nav_summary.read_csv(self.write_csv(rows))
+        self.assertEqual(back[0]["leg_times"], [20.0, 10.0, 30.0])
+        self.assertEqual(back[0]["waypoint_modes"], ["stop", "pass", "stop"])
+        self.assertIs(back[0]["success"], True)
+        self.assertNotIn("waypoints", back[3])  # a single goal's empty route cells: missing
+        md = nav_summary.summary(back, SimpleNamespace(rate=1.0, law="IJP"))
+        table = md.split("## Routes")[1].splitlines()
+        line = [l for l in table if l.startswith("| three_rooms |")]
+        # stop errors pooled (1, 3, 2, 5, 4, 15 cm: median 3.5 cm, 3.5 deg); the worst stop
+        # waypoint is 2 (3, 5, 15 cm: 5 cm); legs' medians; losses and searches summed per leg
+        self.assertEqual(line, ["| three_rooms | 3 | 2/3 | 0 | 8/9 | 3.5 / 3.50 | 2: 5.0 / 5.00 | 22.0; 12.0; 34.0 | "
+                                "1; 2; 4 | 0; 1; 4 |"])
+        self.assertFalse([l for l in table if l.startswith("| thesis |")])  # single goals are not routes
+        self.assertIn("- three_rooms run 2 (seed 2): GOAL_REACHED, final error 0.010 m / 0.5 deg; route 2/3 "
+                      "waypoints: waypoint 2 (stop) missed", md)
+        # without a route run there is no route table; an old runs.csv (no route columns) reads
+        old = os.path.join(self.tmp, "old.csv")
+        with open(old, "w") as f:
+            f.write("scenario,run,seed,success,collision,timeout,final_position_error\n"
+                    "thesis,0,0,True,False,False,0.01\n")
+        md = nav_summary.summary(nav_summary.read_csv(old), SimpleNamespace(rate=1.0, law="IJP"))
+        self.assertNotIn("Routes", md)
+        self.assertIn("| thesis | 1 | 1/1 |", md)
+
+    def test_the_route_picture_of_a_synthetic_run(self):
+        import matplotlib.image
+        import nav_plot
+        import yaml
+        # two rooms, a partition at x = 3 with a 0.9 m door between y = 0.55 and 1.45, a poster
+        # in each room; the route's waypoints face them
+        poster = os.path.join(HERE, "..", "worlds", "posters", "starry_night_portrait.jpg")
+        world = {"name": "two_rooms", "robot": {"start": [0.0, 1.0, 0.0]},
+                 "walls": [{"from": [-1, -2], "to": [7, -2]}, {"from": [7, -2], "to": [7, 4]},
+                           {"from": [7, 4], "to": [-1, 4]}, {"from": [-1, 4], "to": [-1, -2]},
+                           {"from": [3, -2], "to": [3, 0.55]}, {"from": [3, 1.45], "to": [3, 4]}],
+                 "posters": [{"image": poster, "center": [2.0, 3.94, 1.0], "yaw_deg": -90, "width": 0.558,
+                              "height": 0.735},
+                             {"image": poster, "center": [6.94, 1.0, 1.0], "yaw_deg": 180, "width": 0.558,
+                              "height": 0.735}],
+                 "obstacles": [{"type": "cylinder", "center": [5.0, 2.5], "radius": 0.3, "height": 1.0}]}
+        wf = os.path.join(self.tmp, "two_rooms.yaml")
+        yaml.safe_dump(world, open(wf, "w"))
+        from vs_nav_sim.world import load_world
+        w = load_world(wf)
+        self.assertEqual([round(d[2], 3) for d in nav_plot.doors(w)], [0.9])
+        route = [{"pose": [2.0, 1.0, 90.0], "mode": "stop", "switch_distance": 0.0},
+                 {"pose": [3.5, 1.0, 0.0], "mode": "pass", "switch_distance": 0.5},
+                 {"pose": [5.0, 1.0, 0.0], "mode": "stop", "switch_distance": 0.0}]
+        rec = route_record()
+        r = json.loads(json.dumps(scoring.score(rec, w, (5.0, 1.0, 0.0), 100.0, route=route)))  # as written
+        self.assertEqual([nav_plot.geometry.poster_in_view(w.posters, (x, y, math.radians(t)))[0]
+                          for x, y, t in (wp["pose"] for wp in route)], [0, 1, 1])
+        out = os.path.join(self.tmp, "route.png")
+        nav_plot.plot(r, wf, out)
+        img = matplotlib.image.imread(out)[:, :, :3]
+        self.assertGreater(img.shape[0] * img.shape[1], 500 * 500)
+        # every leg's colour is drawn (the path by leg, the waypoints' marks)
+        for k in range(3):
+            c = nav_plot.leg_colour(k)[:3]
+            near = (abs(img - c) < 0.02).all(axis=2).sum()
+            self.assertGreater(near, 200, "leg %d's colour %s is not in the picture" % (k, c))
+        # the same run as a single goal is drawn by behaviour (GOAL_DRIVEN throughout): leg 1's
+        # orange, which a route's path and marks have, is not there
+        single = json.loads(json.dumps(scoring.score(rec, w, (5.0, 1.0, 0.0), 100.0)))
+        nav_plot.plot(single, wf, os.path.join(self.tmp, "single.png"))
+        img = matplotlib.image.imread(os.path.join(self.tmp, "single.png"))[:, :, :3]
+        self.assertLess((abs(img - nav_plot.leg_colour(1)[:3]) < 0.02).all(axis=2).sum(), 50)
+
+
 if __name__ == "__main__":
     import rosunit
-    rosunit.unitrun("vs_nav_sim", "scoring", Scoring)
+    rosunit.unitrun("vs_nav_sim", "scoring", "__main__")  # every class of this file

@@ -2,7 +2,12 @@
 rostests (test_scenario.py): subscribes to what the navigator, the tracker, the detector and
 the laser pipeline publish and to the ground truth (only this scorer and the tests may),
 injects the faults, records a RunRecord and scores it (scoring.score) when the navigator is
-done or the time is up."""
+done or the time is up. A route run (`route`: a scenario's waypoints) also records the
+navigator's current waypoint (NavigatorState.route_waypoint) each time it changes — the
+hand-overs, which scoring.score_route checks against the truth at their stamps — and the
+NavigateRoute action's result (navigate_route/result); it is done at FAILED, at GOAL_REACHED
+on the last waypoint (an intermediate stop waypoint's GOAL_REACHED is a hand-over), or when
+the action's result comes."""
 import math
 import os
 import threading
@@ -10,7 +15,7 @@ import threading
 import rospy
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Image
-from vs_nav_msgs.msg import CollisionEvent, Detection, NavigatorState, ObstacleArray, Target
+from vs_nav_msgs.msg import CollisionEvent, Detection, NavigateRouteActionResult, NavigatorState, ObstacleArray, Target
 from vs_nav_msgs.srv import SetSensorEnabled
 
 from vs_nav_sim import scoring
@@ -28,9 +33,12 @@ def yaw_of(q):
 
 
 class Monitor:
-    def __init__(self, world_file, goal, timeout, d0=0.5, snapshots=None, faults=()):
+    def __init__(self, world_file, goal, timeout, d0=0.5, snapshots=None, faults=(), route=None):
         self.world = load_world(world_file)
         self.goal = goal  # x, y, yaw (rad)
+        self.route = list(route or [])  # [{pose: [x, y, yaw_deg], mode, switch_distance}]; []: a single goal
+        self.last_target_goal = None  # the goal_id of the last target (a new one: a hand-over, no loss)
+        self.detected_goals = set()  # route: the goal_ids of the detections found (a waypoint's poster each)
         self.timeout = timeout
         self.d0 = d0
         self.snap_dir = snapshots
@@ -97,6 +105,15 @@ class Monitor:
                     c = list(m.corners)
                     rec.recovery_errors.append(sum(math.hypot(e[2 * i] - c[2 * i], e[2 * i + 1] - c[2 * i + 1])
                                                    for i in range(4)) / 4)
+            gid, leg = getattr(m, "goal_id", 0), self.current_waypoint()
+            if self.route and gid not in self.detected_goals and not again and rec.done_at is None:
+                # a route: the first detection of each waypoint's reference (each its own goal_id)
+                self.detected_goals.add(gid)
+                if not first and leg >= 0:
+                    self.event(t, "detected", "poster of waypoint %d detected (%d inliers of %d matches, %.0f ms)" % (
+                        leg, m.inliers, m.matches, m.ms_total))
+                    self.key_moment(t, "detected")
+                    return
             if not (first or again):
                 return
             if first:
@@ -115,6 +132,13 @@ class Monitor:
             t = m.header.stamp.to_sec()
             prev = self.last_target_status
             self.last_target_status = m.status
+            # a new goal's target (a route's next waypoint: the detector has its reference): the
+            # change of status that comes with it is no loss and no recovery, nothing was lost
+            gid = getattr(m, "goal_id", 0)
+            new_goal = self.last_target_goal is not None and gid != self.last_target_goal
+            self.last_target_goal = gid
+            if new_goal:
+                self.lost_since = None
             if prev is not None and prev != TRACKING and self.detections_found and rec.done_at is None:
                 rec.untracked_time += max(0.0, t - self.last_target_t)
             self.last_target_t = t
@@ -129,7 +153,7 @@ class Monitor:
                 self.estimates[m.header.stamp.to_nsec()] = list(m.corners)
                 if len(self.estimates) > 200:
                     self.estimates.pop(next(iter(self.estimates)))  # the oldest (insertion order)
-            if rec.done_at is not None or prev is None or prev == m.status:
+            if rec.done_at is not None or prev is None or prev == m.status or new_goal:
                 return
             if prev == TRACKING:
                 rec.target_losses += 1
@@ -177,6 +201,15 @@ class Monitor:
             prev = self.last_state
             self.last_state = m
             rec.behaviour, rec.failure = m.behaviour, m.failure
+            k = getattr(m, "route_waypoint", -1)
+            if self.route and (not rec.route_waypoints or rec.route_waypoints[-1][1] != k) and rec.done_at is None:
+                if rec.route_waypoints and 0 <= rec.route_waypoints[-1][1] < k:
+                    left = rec.route_waypoints[-1][1]
+                    self.event(t, "hand-over", "waypoint %d (%s) left for waypoint %d" % (
+                        left, self.route[left]["mode"] if left < len(self.route) else "?", k))
+                    self.key_moment(t, "waypoint %d" % left)
+                rec.route_waypoints.append((t, k))
+            rec.route_size = max(rec.route_size, getattr(m, "route_waypoints", 0))
             rec.states.append((t, m.behaviour, m.cmd.linear.x, m.cmd.angular.z, getattr(m, "lambda_", 0.0),
                                m.image_latency, m.missing))
             if getattr(m, "request_detection", False) and self.last_detection_t is not None and rec.done_at is None:
@@ -190,7 +223,7 @@ class Monitor:
                 self.event(t, "model-free", "inside the concave part of the obstacle: model-free steps towards its opening")
             if prev is not None and prev.missing != m.missing and m.missing and t - self.t0 > 2.0:
                 self.event(t, "missing", "stopped: missing %s" % m.missing)
-            if m.behaviour in ("GOAL_REACHED", "FAILED") and rec.done_at is None:
+            if m.behaviour in ("GOAL_REACHED", "FAILED") and rec.done_at is None and self.route_done(m):
                 rec.done_at = t
             self.trace_state(t, m)
 
@@ -204,9 +237,39 @@ class Monitor:
             t - self.t0, m.behaviour, m.controller, m.positioning_step, m.cmd.linear.x, m.cmd.angular.z,
             "%.3f %.3f %.3f" % (g.x, g.y, g.theta) if m.goal_pose_known else "-", m.feature_error,
             m.image_latency, " missing " + m.missing if m.missing else "", " e-stop" if m.emergency_stop else "",
-            " | " + m.goal_check if m.goal_check else ""))
+            " | " + m.goal_check if m.goal_check else "") + (
+            " wp %d/%d" % (getattr(m, "route_waypoint", -1), getattr(m, "route_waypoints", 0)) if self.route else ""))
+
+    def on_route_result(self, m):
+        """The NavigateRoute action's result: kept in the document; the run is done."""
+        r = m.result
+        with self.lock:
+            self.record.route_result = {
+                "outcome": {0: "GOAL_REACHED", 1: "FAILED", 2: "PREEMPTED"}.get(r.outcome, str(r.outcome)),
+                "reason": r.reason, "reached": r.reached, "failed_waypoint": r.failed_waypoint,
+                "reached_at": list(r.reached_at), "leg_duration": list(r.leg_duration), "losses": list(r.losses),
+                "searches": list(r.searches), "position_error": r.position_error, "heading_error": r.heading_error,
+                "duration": r.duration}
+            if self.record.done_at is None and self.last_state is not None:
+                self.record.done_at = self.last_state.header.stamp.to_sec()
 
     # ---- helpers (lock held) -------------------------------------------------------
+    def current_waypoint(self):
+        """The route's current waypoint as the navigator last said (-1: none)."""
+        w = self.record.route_waypoints
+        return w[-1][1] if w else -1
+
+    def route_done(self, m):
+        """Whether a GOAL_REACHED or FAILED state ends the run: always for a single goal and
+        for FAILED; on a route, GOAL_REACHED only on its last waypoint (or after it, the
+        navigator back to no route): an intermediate stop waypoint's is its hand-over."""
+        if not self.route or m.behaviour == "FAILED":
+            return True
+        k = getattr(m, "route_waypoint", -1)
+        n = getattr(m, "route_waypoints", 0) or len(self.route)
+        began = any(w >= 0 for _, w in self.record.route_waypoints)
+        return k >= n - 1 or (k < 0 and began)
+
     def event(self, t, kind, text):
         self.record.events.append((t, kind, text))
 
@@ -245,6 +308,9 @@ class Monitor:
                 rospy.Subscriber("/target", Target, self.on_target, queue_size=50),
                 rospy.Subscriber("/detection", Detection, self.on_detection, queue_size=10),
                 rospy.Subscriber("/obstacles", ObstacleArray, self.on_obstacles, queue_size=2)]
+        if self.route:
+            subs.append(rospy.Subscriber("/navigate_route/result", NavigateRouteActionResult, self.on_route_result,
+                                         queue_size=2))
         if self.snap_dir:
             os.makedirs(self.snap_dir, exist_ok=True)
             subs.append(rospy.Subscriber("/target/overlay", Image, self.on_overlay, queue_size=2, buff_size=2 ** 24))
@@ -293,4 +359,4 @@ class Monitor:
     def result(self, begin):
         with self.lock:  # the callbacks are unregistered; a copy all the same
             rec = scoring.RunRecord(**{k: list(v) if isinstance(v, list) else v for k, v in vars(self.record).items()})
-        return scoring.score(rec, self.world, self.goal, begin, self.d0)
+        return scoring.score(rec, self.world, self.goal, begin, self.d0, route=self.route)

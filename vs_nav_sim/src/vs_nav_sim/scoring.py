@@ -1,7 +1,13 @@
 """The scoring of a navigation run against the ground truth (vs_nav_sim/README.md, "The
 benchmark"): pure functions of what the monitor recorded (a RunRecord) and of a run's result,
 no ROS. score() gives the result document nav_monitor.py writes; loop_measures() adds the
-behaviour loop's measures nav_bench computes from a result, old results included."""
+behaviour loop's measures nav_bench computes from a result, old results included.
+
+A route run (a scenario's `route:`, issue 21) is scored waypoint by waypoint (score_route):
+each waypoint's hand-over is the moment the navigator left it (NavigatorState.route_waypoint
+going from k to k+1; for the last, the final GOAL_REACHED), and the true pose at that moment
+must be within 10 cm / 5 deg of a stop waypoint, within its switch distance + PASS_SLACK of a
+pass waypoint; every waypoint in order, nothing hit."""
 import math
 from dataclasses import dataclass, field
 
@@ -12,6 +18,9 @@ SUCCESS_HEADING = 5.0    # deg
 LIVELOCK_EPISODES = 3    # avoidance episodes of one obstacle in a run beyond which it is flagged
 TURNING = 0.02           # rad/s: |w| below this has no sign (w_sign_changes)
 STILL = 0.01             # m/s: the robot stands still below this (stop_after_fault)
+PASS_SLACK = 0.10        # m: a pass waypoint is reached within its switch distance + this, by the truth
+                         # (the navigator hands over on its estimate, which the truth may put a little further)
+SWITCH_DEFAULT = 0.6     # m: a pass waypoint's switch distance when it gives 0 (the navigator's RouteParams default)
 NAN = float("nan")
 INF = float("inf")
 
@@ -38,6 +47,11 @@ class RunRecord:
     recoveries: int = 0
     re_detections: int = 0
     recovery_errors: list = field(default_factory=list)  # px: the estimate against a re-detection, same frame
+    # a route run: (t, k) each time NavigatorState.route_waypoint changed (its first value
+    # included; -1: no route), the most waypoints it said the route has, the action's result
+    route_waypoints: list = field(default_factory=list)
+    route_size: int = 0
+    route_result: dict = None
 
 
 def upper_median(values):
@@ -132,9 +146,149 @@ def behaviour_at(states, t):
     return b
 
 
-def score(rec, world, goal, begin, d0=0.5):
+def pose_at(gt, t):
+    """The true pose (x, y, yaw) at sim time t, interpolated between the samples around it
+    (held at the ends); None without a sample."""
+    if not gt:
+        return None
+    if t <= gt[0][0]:
+        return tuple(gt[0][1:4])
+    for a, b in zip(gt, gt[1:]):
+        if a[0] <= t <= b[0]:
+            u = (t - a[0]) / (b[0] - a[0]) if b[0] > a[0] else 0.0
+            return (a[1] + u * (b[1] - a[1]), a[2] + u * (b[2] - a[2]),
+                    geometry.wrap(a[3] + u * geometry.wrap(b[3] - a[3])))
+    return tuple(gt[-1][1:4])
+
+
+def waypoint_at(changes, t):
+    """The route's current waypoint at sim time t from the (t, k) changes of
+    NavigatorState.route_waypoint (a change at t counts from t); -1 before the route."""
+    k = -1
+    for tc, kc in changes:
+        if tc > t:
+            break
+        k = kc
+    return k
+
+
+def route_handovers(changes, behaviour, done_at, n):
+    """When the navigator left each of the n waypoints, from its (t, k) changes of
+    route_waypoint: k -> k+1 hands k over at t; the last is handed over by the final
+    GOAL_REACHED (done_at). Returns (hand-over t or None per waypoint, the route's start t or
+    None, the order errors: a waypoint skipped, a step back, a route not begun at 0, the set
+    of waypoints skipped)."""
+    handover, errors, skipped = [None] * n, [], set()
+    start, cur = None, None
+    for t, k in changes:
+        if k < 0:
+            if cur is not None:
+                break  # the route ended (the navigator back to no route)
+            continue
+        if cur is None:
+            start, cur = t, k
+            if k != 0:
+                errors.append("the route began at waypoint %d, not 0" % k)
+                skipped.update(range(0, k))
+            continue
+        if k == cur:
+            continue
+        if k < cur:
+            errors.append("out of order: the navigator went back from waypoint %d to %d" % (cur, k))
+        elif k > cur + 1:
+            errors.append("waypoint%s %s skipped: the navigator went from waypoint %d to %d" % (
+                "s" if k > cur + 2 else "", ", ".join(str(j) for j in range(cur + 1, k)), cur, k))
+            skipped.update(range(cur + 1, k))
+        if 0 <= cur < n and k > cur and handover[cur] is None:
+            handover[cur] = t
+        cur = k
+    if behaviour == "GOAL_REACHED" and done_at is not None and cur == n - 1 and n:
+        handover[n - 1] = done_at
+    return handover, start, errors, skipped
+
+
+def waypoint_ok(w, position_error, heading_error_deg):
+    """A waypoint reached by the truth at its hand-over: stop within 10 cm / 5 deg, pass within
+    its switch distance (SWITCH_DEFAULT when 0) + PASS_SLACK, heading free."""
+    if w["mode"] == "pass":
+        return position_error <= (w.get("switch_distance") or SWITCH_DEFAULT) + PASS_SLACK
+    return position_error <= SUCCESS_POSITION and heading_error_deg <= SUCCESS_HEADING
+
+
+def score_route(rec, route, begin, behaviour, collision):
+    """The route part of a result: `route` the scenario's waypoints ({pose: [x, y, yaw_deg],
+    mode: stop | pass, switch_distance: m}), `rec` the RunRecord. Per waypoint (0-based, as the
+    navigator counts): its hand-over (s from `begin`), the true position and heading error
+    there, its leg's time (from the previous hand-over; the first from when the navigator
+    began the route), its leg's losses (the monitor's "poster lost" events) and searches
+    (transitions into SEARCH), whether it was reached; the route's success (every waypoint
+    reached in order, GOAL_REACHED at the end, nothing hit) and, when not, why, naming the
+    waypoint."""
+    n = len(route)
+    end = rec.done_at if rec.done_at is not None else INF
+    handover, start, errors, skipped = route_handovers(rec.route_waypoints, behaviour, rec.done_at, n)
+    reasons = ["collision with %s" % ", ".join(rec.collisions)] if collision else []
+    if rec.route_size and rec.route_size != n:
+        reasons.append("the navigator's route has %d waypoints, the scenario's %d" % (rec.route_size, n))
+    if start is None:
+        reasons.append("the navigator never drove the route (route_waypoint stayed -1)")
+    reasons += errors
+    legs, missing_said = [], False
+    for k, w in enumerate(route):
+        x, y, yaw_deg = w["pose"]
+        leg = {"pose": list(w["pose"]), "mode": w["mode"], "switch_distance": w.get("switch_distance", 0.0),
+               "handover_t": None, "position_error": None, "heading_error_deg": None, "leg_time": None,
+               "losses": 0, "searches": 0, "reached": False}
+        t = handover[k]
+        if t is not None and rec.gt:
+            px, py, pyaw = pose_at(rec.gt, t)
+            leg["handover_t"] = round(t - begin, 3)
+            leg["position_error"] = math.hypot(px - x, py - y)
+            leg["heading_error_deg"] = abs(math.degrees(geometry.wrap(pyaw - math.radians(yaw_deg))))
+            previous = handover[k - 1] if k else start
+            leg["leg_time"] = t - previous if previous is not None else None
+            leg["reached"] = waypoint_ok(w, leg["position_error"], leg["heading_error_deg"])
+            if not leg["reached"]:
+                reasons.append("waypoint %d (%s) missed by the truth at its hand-over: %.1f cm / %.1f deg from its "
+                               "pose (%s)" % (k, w["mode"], 100 * leg["position_error"], leg["heading_error_deg"],
+                                              "10 cm / 5 deg" if w["mode"] != "pass" else "%.2f m + %.2f m" % (
+                                                  w.get("switch_distance") or SWITCH_DEFAULT, PASS_SLACK)))
+        elif not missing_said and k not in skipped:
+            missing_said = True
+            reasons.append("waypoint %d (%s) not reached: %s" % (k, w["mode"], (
+                "the navigator %s%s" % (behaviour, (": " + rec.failure) if rec.failure else ""))
+                if rec.done_at is not None else "timeout (the navigator in %s)" % behaviour))
+        legs.append(leg)
+    for t, kind, text in rec.events:
+        if t > end:
+            continue
+        k = waypoint_at(rec.route_waypoints, t)
+        if not 0 <= k < n:
+            continue
+        if kind == "poster lost":
+            legs[k]["losses"] += 1
+        elif kind == "transition" and "-> SEARCH" in text:
+            legs[k]["searches"] += 1
+    if behaviour != "GOAL_REACHED" and not missing_said and not reasons:
+        reasons.append("the navigator %s%s" % (behaviour, (": " + rec.failure) if rec.failure else ""))
+    stops = [g for g in legs if g["mode"] != "pass"]
+    passes = [g for g in legs if g["mode"] == "pass"]
+    return {"waypoints": n, "waypoints_reached": sum(1 for g in legs if g["reached"]),
+            "route_success": not reasons and behaviour == "GOAL_REACHED" and all(g["reached"] for g in legs),
+            "waypoint_modes": [g["mode"] for g in legs],
+            "route_failure": "; ".join(reasons), "route": legs, "route_result": rec.route_result,
+            "leg_times": [g["leg_time"] for g in legs], "leg_losses": [g["losses"] for g in legs],
+            "leg_searches": [g["searches"] for g in legs],
+            "stop_position_errors": [g["position_error"] for g in stops],
+            "stop_heading_errors_deg": [g["heading_error_deg"] for g in stops],
+            "pass_position_errors": [g["position_error"] for g in passes]}
+
+
+def score(rec, world, goal, begin, d0=0.5, route=None):
     """The result document of a run: `rec` a RunRecord, `world` the World it ran in, `goal`
-    (x, y, yaw rad), `begin` the sim time it began at, `d0` the envelope distance (m)."""
+    (x, y, yaw rad), `begin` the sim time it began at, `d0` the envelope distance (m); `route`
+    a route scenario's waypoints (Scenario.route; None or []: a single goal): then success is
+    score_route's and the document has its fields (single-goal documents are unchanged)."""
     said = rec.behaviour is not None
     r = {"world": world.name, "goal": [goal[0], goal[1], math.degrees(goal[2])]}
     behaviour = rec.behaviour if said else "NO_NAVIGATOR"
@@ -145,6 +299,9 @@ def score(rec, world, goal, begin, d0=0.5):
     r["collisions"] = rec.collisions
     r["final_position_error"], r["final_heading_error_deg"] = final_errors(rec.gt, goal)
     r["success"] = succeeded(behaviour, r["collision"], r["final_position_error"], r["final_heading_error_deg"])
+    if route:
+        r.update(score_route(rec, route, begin, behaviour, r["collision"]))
+        r["success"] = r.pop("route_success")
     # a "reached" the truth contradicts: worse than a failure (nothing downstream can tell)
     r["false_success"] = behaviour == "GOAL_REACHED" and not r["success"]
     # a search that gave up while a poster could be seen from where the robot stood
@@ -175,6 +332,9 @@ def score(rec, world, goal, begin, d0=0.5):
     r["stop_after_fault_s"] = stop_after_fault(rec.events, rec.gt)
     # paths, thinned to 10 Hz, the true one with the behaviour
     r["gt_path"] = [p + [behaviour_at(rec.states, p[0] + begin)] for p in thin(rec.gt, begin)]
+    if route:  # and the waypoint the robot was on (-1 before the route began)
+        for p in r["gt_path"]:
+            p.append(waypoint_at(rec.route_waypoints, p[0] + begin))
     r["est_path"] = thin(rec.est, begin)
     r["splines"] = [{"t": round(t - begin, 2), "label": l, "curves": c} for t, l, c in rec.splines]
     r["snapshots"] = [{"t": round(t - begin, 2), "label": l, "file": f} for t, l, f in rec.snapshots]
@@ -193,7 +353,8 @@ def loop_measures(r, world):
     """Adds to a result `r` (its events, gt_path, goal, time) in `world` the behaviour loop's
     measures: avoidance_episodes, max_episodes_one_obstacle (each episode attributed by the
     truth to the nearest obstacle group), livelock, time_per_metre (of straight-line distance
-    from the start to the goal) and model_free_steps (steps model-free out of a concavity)."""
+    from the start to the goal; a route's: from the start through every waypoint) and
+    model_free_steps (steps model-free out of a concavity)."""
     rects, circles = geometry.shapes(world)
     groups = geometry.obstacle_groups(rects, circles, 2 * world.robot.radius)
     counts = [0] * len(groups)
@@ -214,7 +375,8 @@ def loop_measures(r, world):
     r["livelock"] = r["max_episodes_one_obstacle"] > LIVELOCK_EPISODES
     goal = r.get("goal")
     if gt and goal:
-        straight = math.hypot(goal[0] - gt[0][1], goal[1] - gt[0][2])
+        via = [w["pose"] for w in r.get("route") or []] or [goal]
+        straight = sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip([gt[0][1:3]] + via, via))
         r["time_per_metre"] = r.get("time", NAN) / straight if straight > 0.1 else NAN
     else:
         r["time_per_metre"] = NAN
