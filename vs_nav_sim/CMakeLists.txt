@@ -38,6 +38,7 @@ add_library(vs_nav_sim_core
   src/core/physics.cpp
   src/core/renderer.cpp
   src/core/simulation.cpp
+  src/core/visibility.cpp
 )
 target_include_directories(vs_nav_sim_core PUBLIC include ${vs_nav_common_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS})
 target_link_libraries(vs_nav_sim_core PUBLIC
@@ -78,15 +79,19 @@ if(CATKIN_ENABLE_TESTING)
     test/test_lens_distortion.cpp
     test/test_odometry.cpp
     test/test_simulation.cpp
+    test/test_visibility.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_compile_definitions(test_sim_core PRIVATE VS_NAV_SIM_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(test_sim_core vs_nav_sim_core)
-  # the Python package: the file formats against world.h and scenario.h, the scoring, the monitor's bookkeeping (no master)
+  # the Python package: the file formats against world.h and scenario.h, the scoring, occlusion, the monitor's bookkeeping (no master)
   catkin_run_tests_target("rosunit" "world_format" "rosunit-world_format.xml"
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_world_format.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-world_format.xml"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   catkin_run_tests_target("rosunit" "scoring" "rosunit-scoring.xml"
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_scoring.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-scoring.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  catkin_run_tests_target("rosunit" "visibility" "rosunit-visibility.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_visibility.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-visibility.xml"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   catkin_run_tests_target("rosunit" "monitor" "rosunit-monitor.xml"
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_monitor.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-monitor.xml"

@@ -190,6 +190,50 @@ TEST(Scenario, BadScenariosNameTheField) {
   check(base + "poster_size: [0.9]\n", "poster_size");
   check(base + "poster_size: [0.9, -1]\n", "poster_size");
   check(base + "poster_size: big\n", "poster_size");
+  // routes
+  const std::string head = "world: " + world + "\nstart: [0, 0, 0]\n";
+  check(head, "'goal' or 'route' is required");
+  check(base + "route: [[1, 0, 0]]\n", "either 'goal' or 'route', not both");
+  check(head + "route: []\n", "route: must be a list of at least one waypoint");
+  check(head + "route: [[1, 0]]\n", "route[0]: must be [x, y, yaw_deg]");
+  check(head + "route: [[1, 0, 0], {pose: [2, 0, .nan]}]\n", "route[1].pose: not finite");
+  check(head + "route: [{pose: [1, 0, 0], mode: hop}, [2, 0, 0]]\n", "route[0].mode: must be stop or pass (got 'hop')");
+  check(head + "route: [{pose: [1, 0, 0], speed: 1}, [2, 0, 0]]\n", "route[0]: unknown key 'speed'");
+  check(head + "route: [{mode: pass}, [2, 0, 0]]\n", "route[0].pose: missing");
+  check(head + "route: [[1, 0, 0], {pose: [2, 0, 0], mode: pass}]\n", "route[1].mode: the last waypoint must be a stop");
+  check(head + "route: [{pose: [1, 0, 0], mode: pass, switch_distance: -0.1}, [2, 0, 0]]\n",
+        "route[0].switch_distance: must be a finite number >= 0 m");
+  check(head + "route: [{pose: [1, 0, 0], mode: pass, switch_distance: .inf}, [2, 0, 0]]\n",
+        "route[0].switch_distance: must be a finite number >= 0 m");
+  check(head + "route: [{pose: [1, 0, 0], mode: pass, switch_distance: far}, [2, 0, 0]]\n",
+        "route[0].switch_distance: must be a number");
+  check(head + "route: [{pose: [1, 0, 0], switch_distance: 0.5}, [2, 0, 0]]\n",
+        "route[0].switch_distance: only a pass waypoint has one");
+}
+
+TEST(Scenario, ARouteIsReadWaypointByWaypoint) {
+  const auto dir = std::filesystem::temp_directory_path() / "vsnav_scenario_test";
+  std::filesystem::create_directories(dir);
+  const auto f = (dir / "route.yaml").string();
+  std::ofstream(f) << "world: " << kWorlds << "/thesis_experiment.yaml\nstart: [0, 0, 0]\n"
+                   << "route:\n  - [1, 0, 90]\n  - {pose: [2, 1, 0], mode: pass, switch_distance: 0.6}\n"
+                   << "  - {pose: [3, 0, -90], mode: pass}\n  - {pose: [4, 0, 0], mode: stop}\n";
+  const Scenario s = loadScenario(f);
+  ASSERT_EQ(s.route.size(), 4u);
+  EXPECT_EQ(s.route[0].mode, WaypointMode::Stop);
+  EXPECT_NEAR(s.route[0].pose.theta, M_PI / 2, 1e-12);
+  EXPECT_EQ(s.route[0].switch_distance, 0.0);
+  EXPECT_EQ(s.route[1].mode, WaypointMode::Pass);
+  EXPECT_EQ(s.route[1].switch_distance, 0.6);
+  EXPECT_EQ(s.route[2].switch_distance, 0.0);  // the navigator's
+  EXPECT_EQ(s.route[3].mode, WaypointMode::Stop);
+  EXPECT_NEAR(s.goal.x, 4.0, 1e-12);  // the goal is the route's last pose
+  const auto goals = scenarioGoals(s);
+  ASSERT_EQ(goals.size(), 4u);
+  EXPECT_NEAR(goals[2].theta, -M_PI / 2, 1e-12);
+  const Scenario single = loadScenario(std::string(VS_NAV_SIM_DIR) + "/scenarios/thesis.yaml");
+  EXPECT_TRUE(single.route.empty());
+  ASSERT_EQ(scenarioGoals(single).size(), 1u);
 }
 
 TEST(Scenario, PosterSizeIsTheGoals) {

@@ -113,6 +113,13 @@ class WorldFormat(unittest.TestCase):
         self.assertEqual(s.timeout_s, numbers(h["timeout_s"]))
         self.assertIsNone(s.poster_size)
         self.assertEqual((s.randomize, s.faults), ({}, []))
+        self.assertEqual((s.route, s.is_route(), s.route_poses()), ([], False, [(1, 0, 0.0)]))
+        # a waypoint's defaults: scenario.h's Waypoint
+        w = members(source("include/vs_nav_sim/scenario.h"))["Waypoint"]
+        r = scenario.parse_scenario({"world": "w.yaml", "start": [0, 0, 0], "route": [[1, 0, 0]]}, "s.yaml", "/")
+        self.assertEqual(r.route, [{"pose": [1, 0, 0], "mode": "stop", "switch_distance": numbers(w["switch_distance"])}])
+        self.assertIn("WaypointMode mode = WaypointMode::%s;" % scenario.MODES[0].capitalize(),
+                      source("include/vs_nav_sim/scenario.h"))
 
     def test_the_camera_is_the_simulators(self):
         cam = yaml.safe_load(source("config/simulator.yaml"))["camera"]
@@ -165,7 +172,7 @@ class WorldFormat(unittest.TestCase):
         ok = "world: w.yaml\nstart: [0, 0, 0]\ngoal: [5, 0, 0]\n"
         load = scenario.load_scenario
         self.assertRefused(ok + "timeout: 10\n", "unknown keys ['timeout']", name="s.yaml", load=load)
-        self.assertRefused("world: w.yaml\nstart: [0, 0, 0]\n", "'goal' is required", name="s.yaml", load=load)
+        self.assertRefused("world: w.yaml\nstart: [0, 0, 0]\n", "'goal' or 'route' is required", name="s.yaml", load=load)
         self.assertRefused(ok.replace("[5, 0, 0]", "[5, 0]"), "goal: must be [x, y, yaw_deg]", name="s.yaml", load=load)
         self.assertRefused(ok + "poster_size: [0.5]\n", "poster_size must be", name="s.yaml", load=load)
         self.assertRefused(ok + "randomize: {start: {dz: 1}}\n", "randomize.start: unknown key 'dz'",
@@ -174,11 +181,69 @@ class WorldFormat(unittest.TestCase):
                            name="s.yaml", load=load)
         self.assertRefused(ok + "runs: 0\n", "runs must be >= 1", name="s.yaml", load=load)
         self.assertRefused(ok + "faults: [camera]\n", "SENSOR@SECONDS", name="s.yaml", load=load)
+        head = "world: w.yaml\nstart: [0, 0, 0]\n"
+        for text, said in [
+                (ok + "route: [[1, 0, 0]]\n", "either 'goal' or 'route', not both"),
+                (head + "route: []\n", "route: must be a list of at least one waypoint"),
+                (head + "route: {pose: [1, 0, 0]}\n", "route: must be a list of at least one waypoint"),
+                (head + "route: [[1, 0]]\n", "route[0]: must be [x, y, yaw_deg]"),
+                (head + "route: [[1, 0, 0], {pose: [2, 0, .nan]}]\n", "route[1].pose: must be [x, y, yaw_deg]"),
+                (head + "route: [[1, 0, 0], 7]\n", "route[1]: must be [x, y, yaw_deg] or {pose"),
+                (head + "route: [{pose: [1, 0, 0], mode: hop}, [2, 0, 0]]\n", "route[0].mode: must be stop or pass (got 'hop')"),
+                (head + "route: [{pose: [1, 0, 0], speed: 1}, [2, 0, 0]]\n", "route[0]: unknown key 'speed'"),
+                (head + "route: [{mode: pass}, [2, 0, 0]]\n", "route[0].pose: missing"),
+                (head + "route: [[1, 0, 0], {pose: [2, 0, 0], mode: pass}]\n", "route[1].mode: the last waypoint must be a stop"),
+                (head + "route: [{pose: [1, 0, 0], mode: pass, switch_distance: -0.1}, [2, 0, 0]]\n",
+                 "route[0].switch_distance: must be a finite number >= 0 m"),
+                (head + "route: [{pose: [1, 0, 0], mode: pass, switch_distance: .inf}, [2, 0, 0]]\n",
+                 "route[0].switch_distance: must be a finite number >= 0 m"),
+                (head + "route: [{pose: [1, 0, 0], mode: pass, switch_distance: far}, [2, 0, 0]]\n",
+                 "route[0].switch_distance: must be a number"),
+                (head + "route: [{pose: [1, 0, 0], switch_distance: 0.5}, [2, 0, 0]]\n",
+                 "route[0].switch_distance: only a pass waypoint has one")]:
+            self.assertRefused(text, said, name="s.yaml", load=load)
         with tempfile.TemporaryDirectory() as d:
             write(d, "w.yaml", MINIMAL)
             s = scenario.load_scenario(write(d, "s.yaml", ok + "randomize: {obstacles: [{index: 0, dx: 1}]}\n"))
             with self.assertRaisesRegex(WorldError, "index 0 but the world has 0 obstacles"):
                 scenario.run_world(s, 1, 1)
+
+    def test_a_route_is_read_normalized_and_its_goal_is_its_last_pose(self):
+        doc = {"world": "w.yaml", "start": [0, 0, 0],
+               "route": [[1, 0, 90], {"pose": [2, 1, 0], "mode": "pass", "switch_distance": 0.6},
+                         {"pose": [3, 0, -90], "mode": "pass"}, {"pose": [4, 0, 0], "mode": "stop"}]}
+        s = scenario.parse_scenario(doc, "s.yaml", "/")
+        self.assertTrue(s.is_route())
+        self.assertEqual(s.route, [{"pose": [1, 0, 90], "mode": "stop", "switch_distance": 0.0},
+                                   {"pose": [2, 1, 0], "mode": "pass", "switch_distance": 0.6},
+                                   {"pose": [3, 0, -90], "mode": "pass", "switch_distance": 0.0},
+                                   {"pose": [4, 0, 0], "mode": "stop", "switch_distance": 0.0}])
+        self.assertEqual(s.goal, [4, 0, 0])
+        self.assertEqual(s.goal_pose(), (4, 0, 0.0))
+        self.assertEqual([(x, y, round(math.degrees(t), 9)) for x, y, t in s.route_poses()],
+                         [(1, 0, 90), (2, 1, 0), (3, 0, -90), (4, 0, 0)])
+
+    def test_a_route_whose_waypoint_shows_no_poster_or_two_is_refused_naming_it(self):
+        two = MINIMAL + ("posters: [{image: p.png, center: [6, -0.7, 0.9], yaw_deg: 180, width: 0.45, height: 0.6},"
+                         " {image: p.png, center: [6, 0.7, 0.9], yaw_deg: 180, width: 0.45, height: 0.6}]\n")
+        with tempfile.TemporaryDirectory() as d:
+            write(d, "w.yaml", two)
+            write(d, "p.png", "")
+            # facing both posters: two; 1.5 m in front of the right one, facing it: one; facing away: none
+            for route, said in [("[[0, 0, 0]]", "route[0]: the reference at [0, 0, 0] must show exactly one poster "
+                                                "wholly and unoccluded, it shows posters [0, 1]"),
+                                ("[[4.5, -0.7, 0], [4.5, -0.7, 180]]", "route[1]: the reference at [4.5, -0.7, 180] "
+                                                                    "must show exactly one poster wholly and "
+                                                                    "unoccluded, it shows none")]:
+                f = write(d, "s.yaml", "world: w.yaml\nstart: [0, 0, 0]\nroute: %s\n" % route)
+                with self.assertRaises(WorldError) as e:
+                    scenario.load_scenario(f)
+                self.assertIn(f, str(e.exception))
+                self.assertIn(said, str(e.exception))
+            # a partition hides the left one: accepted
+            write(d, "w.yaml", two + "walls: [{from: [3, 0.15], to: [3, 2.0]}]\n")
+            s = scenario.load_scenario(write(d, "s.yaml", "world: w.yaml\nstart: [0, 0, 0]\nroute: [[0, 0, 0]]\n"))
+            self.assertEqual(scenario.waypoint_views(s), [[0]])
 
     def test_faults(self):
         self.assertEqual(scenario.fault("camera@20"), ("camera", 20.0))

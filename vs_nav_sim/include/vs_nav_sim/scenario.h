@@ -16,11 +16,22 @@ struct ObstacleJitter {
   double dx = 0.0, dy = 0.0;  ///< m, uniform in [-d, d]
 };
 
+enum class WaypointMode { Stop, Pass };
+
+/// A waypoint of a route scenario (`route:`): where its reference is rendered, and whether
+/// the robot stops there or passes on to the next one.
+struct Waypoint {
+  Pose2D pose;  ///< map; the file gives yaw in degrees
+  WaypointMode mode = WaypointMode::Stop;
+  double switch_distance = 0.0;  ///< m, pass only: switch to the next waypoint within it (0: the navigator's)
+};
+
 struct Scenario {
   std::string file;        ///< absolute path of the scenario file
   std::string world_file;  ///< absolute
   Pose2D start;            ///< map; the file gives yaw in degrees
-  Pose2D goal;             ///< map; the reference image is rendered here
+  Pose2D goal;             ///< map; the reference image is rendered here (a route's: its last waypoint)
+  std::vector<Waypoint> route;  ///< `route:` instead of `goal:`; empty for a single goal
   /// the poster's printed [width, height] (m) the goal gives (for the estimation); nothing
   /// when the scenario is silent or says `unknown` (then `poster_size_unknown`)
   std::optional<std::pair<double, double>> poster_size;
@@ -32,8 +43,12 @@ struct Scenario {
 };
 
 /// Reads and validates a scenario file: unknown keys are errors, `world` is relative to the
-/// scenario file. Throws WorldError naming the file and the field.
+/// scenario file, exactly one of `goal` and `route`, a route ends with a stop waypoint.
+/// Throws WorldError naming the file and the field (and a waypoint by its index).
 Scenario loadScenario(const std::string& path);
+
+/// The poses to reach in order: the route's, or the goal alone.
+std::vector<Pose2D> scenarioGoals(const Scenario& s);
 
 /// The scenario's world with the robot at the scenario's start.
 World scenarioWorld(const Scenario& s);

@@ -20,6 +20,7 @@
 #include "vs_nav_sim/physics.h"
 #include "vs_nav_sim/renderer.h"
 #include "vs_nav_sim/unicycle.h"
+#include "vs_nav_sim/visibility.h"
 #include "vs_nav_sim/world.h"
 
 namespace vs_nav_sim {
@@ -142,7 +143,10 @@ class Simulation {
   cv::Mat renderCamera(const Pose2D& robot);
 
   /// The corners (TL, TR, BR, BL of the printed image, pixels) of every poster wholly in
-  /// the forward camera's view for a robot at `robot`, and not hidden behind the camera.
+  /// the forward camera's view for a robot at `robot`: all four corners inside the image,
+  /// the printed face towards the camera, and nothing solid between the camera's centre
+  /// and any corner or the centre (walls, boxes, cylinders with their true heights:
+  /// visibility.h's `posterUnoccluded`).
   std::vector<std::array<Eigen::Vector2d, 4>> posterCornersInView(const Pose2D& robot) const;
 
  private:

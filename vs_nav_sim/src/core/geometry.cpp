@@ -1,4 +1,5 @@
 #include "vs_nav_sim/geometry.h"
+#include "vs_nav_sim/visibility.h"
 
 #include <algorithm>
 #include <cmath>
@@ -200,14 +201,9 @@ SceneGeometry buildGeometry(const World& world, double cylinder_tolerance) {
     const int tex = b.texture(padded);
     const double u0 = double(kPad) / padded.cols, u1 = 1.0 - u0;
     const double v0 = double(kPad) / padded.rows, v1 = 1.0 - v0;
-    // The printed face looks along n = (cos yaw, sin yaw). A viewer in front looks along
-    // -n; their right is -n turned clockwise: r = (-sin yaw, cos yaw).
-    const Vector3d r(-std::sin(p.yaw), std::cos(p.yaw), 0.0);
-    const Vector3d up(0, 0, 1);
-    const Vector3d c = p.center;
-    const double hw = p.width / 2, hh = p.height / 2;
     // ccw seen from the front: bottom-left, bottom-right, top-right, top-left
-    b.quad({c - hw * r - hh * up, c + hw * r - hh * up, c + hw * r + hh * up, c - hw * r + hh * up},
+    const auto c = posterCorners(p);  // TL, TR, BR, BL
+    b.quad({c[3], c[2], c[1], c[0]},
            {Vector2d(u0, v1), Vector2d(u1, v1), Vector2d(u1, v0), Vector2d(u0, v0)}, Color{1, 1, 1}, tex, false, own);
   }
 

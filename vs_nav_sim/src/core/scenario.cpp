@@ -25,6 +25,39 @@ double nonNegative(const YAML::Node& n, const char* key, const std::string& wher
   return v;
 }
 
+/// One waypoint of `route:`: [x, y, yaw_deg] (a stop) or {pose, mode, switch_distance}.
+Waypoint waypoint(const YAML::Node& n, const std::string& where) {
+  Waypoint w;
+  if (n.IsSequence()) {
+    w.pose = pose3(n, where);
+    return w;
+  }
+  if (!n.IsMap()) throw WorldError(where + ": must be [x, y, yaw_deg] or {pose: [x, y, yaw_deg], mode, switch_distance}");
+  for (const auto& kv : n) {
+    const auto k = kv.first.as<std::string>();
+    if (k != "pose" && k != "mode" && k != "switch_distance") throw WorldError(where + ": unknown key '" + k + "'");
+  }
+  if (!n["pose"]) throw WorldError(where + ".pose: missing");
+  w.pose = pose3(n["pose"], where + ".pose");
+  if (const auto m = n["mode"]) {
+    const std::string mode = m.IsScalar() ? m.as<std::string>() : "";
+    if (mode == "stop") w.mode = WaypointMode::Stop;
+    else if (mode == "pass") w.mode = WaypointMode::Pass;
+    else throw WorldError(where + ".mode: must be stop or pass (got '" + mode + "')");
+  }
+  if (const auto d = n["switch_distance"]) {
+    if (w.mode != WaypointMode::Pass) throw WorldError(where + ".switch_distance: only a pass waypoint has one");
+    try {
+      w.switch_distance = d.as<double>();
+    } catch (const YAML::Exception&) {
+      throw WorldError(where + ".switch_distance: must be a number (m)");
+    }
+    if (!(w.switch_distance >= 0) || !std::isfinite(w.switch_distance))
+      throw WorldError(where + ".switch_distance: must be a finite number >= 0 m");
+  }
+  return w;
+}
+
 void onlyKeys(const YAML::Node& n, const std::set<std::string>& keys, const std::string& where) {
   for (const auto& kv : n) {
     const auto k = kv.first.as<std::string>();
@@ -46,14 +79,27 @@ Scenario loadScenario(const std::string& path) {
   s.file = fs::absolute(path).lexically_normal().string();
   try {
     onlyKeys(root,
-             {"name", "description", "world", "start", "goal", "poster_size", "runs", "timeout_s", "randomize", "faults"},
+             {"name", "description", "world", "start", "goal", "route", "poster_size", "runs", "timeout_s", "randomize",
+              "faults"},
              path);
     if (!root["world"]) throw WorldError(path + ": 'world' is required");
     fs::path w(root["world"].as<std::string>());
     if (w.is_relative()) w = fs::path(s.file).parent_path() / w;
     s.world_file = w.lexically_normal().string();
     s.start = pose3(root["start"], path + ": start");
-    s.goal = pose3(root["goal"], path + ": goal");
+    if (root["goal"] && root["route"]) throw WorldError(path + ": give either 'goal' or 'route', not both");
+    if (!root["goal"] && !root["route"]) throw WorldError(path + ": 'goal' or 'route' is required");
+    if (const auto r = root["route"]) {
+      if (!r.IsSequence() || r.size() == 0) throw WorldError(path + ": route: must be a list of at least one waypoint");
+      for (std::size_t i = 0; i < r.size(); ++i)
+        s.route.push_back(waypoint(r[i], path + ": route[" + std::to_string(i) + "]"));
+      if (s.route.back().mode != WaypointMode::Stop)
+        throw WorldError(path + ": route[" + std::to_string(s.route.size() - 1) +
+                         "].mode: the last waypoint must be a stop (a route ends stopping)");
+      s.goal = s.route.back().pose;
+    } else {
+      s.goal = pose3(root["goal"], path + ": goal");
+    }
     if (const auto ps = root["poster_size"]) {
       if (ps.IsScalar() && ps.as<std::string>() == "unknown") {
         s.poster_size_unknown = true;
@@ -93,6 +139,13 @@ Scenario loadScenario(const std::string& path) {
     throw WorldError(path + ": " + e.what());
   }
   return s;
+}
+
+std::vector<Pose2D> scenarioGoals(const Scenario& s) {
+  if (s.route.empty()) return {s.goal};
+  std::vector<Pose2D> out;
+  for (const auto& w : s.route) out.push_back(w.pose);
+  return out;
 }
 
 World scenarioWorld(const Scenario& s) {

@@ -211,9 +211,7 @@ std::vector<std::array<Eigen::Vector2d, 4>> Simulation::posterCornersInView(cons
   const auto T = opticalInWorld(robot, config_.camera.mount);
   const auto& K = config_.camera.K;
   for (const auto& p : world_.posters) {
-    const Eigen::Vector3d r(-std::sin(p.yaw), std::cos(p.yaw), 0.0), up(0, 0, 1);
-    const Eigen::Vector3d c[4] = {p.center - p.width / 2 * r + p.height / 2 * up, p.center + p.width / 2 * r + p.height / 2 * up,
-                                  p.center + p.width / 2 * r - p.height / 2 * up, p.center - p.width / 2 * r - p.height / 2 * up};
+    const auto c = posterCorners(p);
     std::array<Eigen::Vector2d, 4> q;
     bool in = true;
     for (int k = 0; k < 4 && in; ++k) {
@@ -221,9 +219,11 @@ std::vector<std::array<Eigen::Vector2d, 4>> Simulation::posterCornersInView(cons
       in = m && m->x() >= 0 && m->y() >= 0 && m->x() <= K.width - 1 && m->y() <= K.height - 1;
       if (in) q[k] = *m;
     }
-    // the printed face must look towards the camera
+    // the printed face must look towards the camera, and nothing solid stand in between
     const Eigen::Vector3d to_cam = T.translation() - p.center;
-    if (in && to_cam.dot(Eigen::Vector3d(std::cos(p.yaw), std::sin(p.yaw), 0)) > 0) out.push_back(q);
+    if (in && to_cam.dot(Eigen::Vector3d(std::cos(p.yaw), std::sin(p.yaw), 0)) > 0 &&
+        posterUnoccluded(*physics_, p, T.translation()))
+      out.push_back(q);
   }
   return out;
 }

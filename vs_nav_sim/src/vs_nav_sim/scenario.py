@@ -1,5 +1,5 @@
-"""A navigation scenario (vs_nav_sim/README.md, "Scenario files"): a world, a start and a goal,
-how the benchmark runs and randomizes it, the faults it injects. The simulator reads the same
+"""A navigation scenario (vs_nav_sim/README.md, "Scenario files"): a world, a start and a goal
+or a route of waypoints, how the benchmark runs and randomizes it, the faults it injects. The simulator reads the same
 files in C++ (include/vs_nav_sim/scenario.h, src/core/scenario.cpp: the defaults below are
 its, held to it by test/test_world_format.py). Values are kept as the file gives them."""
 import math
@@ -11,7 +11,10 @@ from vs_nav_sim import geometry
 from vs_nav_sim.world import WorldError, absolute_paths, load_world, read_document
 
 UNKNOWN = "unknown"  # poster_size: no size is given, the tracker measures it
-KEYS = {"name", "description", "world", "start", "goal", "poster_size", "runs", "timeout_s", "randomize", "faults"}
+KEYS = {"name", "description", "world", "start", "goal", "route", "poster_size", "runs", "timeout_s", "randomize",
+        "faults"}
+MODES = ("stop", "pass")  # a waypoint's mode; the first is the default
+WAYPOINT_KEYS = {"pose", "mode", "switch_distance"}
 RANDOMIZE = {"start": {"dx", "dy", "dyaw_deg"}, "obstacles": {"index", "dx", "dy"}}
 
 
@@ -19,7 +22,7 @@ RANDOMIZE = {"start": {"dx", "dy", "dyaw_deg"}, "obstacles": {"index", "dx", "dy
 class Scenario:
     world: str  # the world file
     start: list  # [x, y, yaw_deg] in map
-    goal: list   # [x, y, yaw_deg]: where the reference is rendered
+    goal: list   # [x, y, yaw_deg]: where the reference is rendered (a route's: its last waypoint's pose)
     name: str = ""  # a file's: its name without .yaml unless it says
     file: str = ""  # absolute, when read from a file
     poster_size: object = None  # [w, h] m, UNKNOWN, or None (silent)
@@ -28,10 +31,22 @@ class Scenario:
     randomize: dict = field(default_factory=dict)  # start: {dx, dy, dyaw_deg}, obstacles: [{index, dx, dy}]
     faults: list = field(default_factory=list)  # "SENSOR@S"
     description: str = ""
+    # a route scenario's waypoints, in order, each {"pose": [x, y, yaw_deg], "mode": "stop" |
+    # "pass", "switch_distance": m (0: the navigator's)}, every key present; [] for one goal
+    route: list = field(default_factory=list)
 
     def goal_pose(self):
         """The goal as (x, y, yaw rad)."""
         return (self.goal[0], self.goal[1], math.radians(self.goal[2]))
+
+    def is_route(self):
+        """Whether the scenario is a route (`route:`) rather than a single goal."""
+        return bool(self.route)
+
+    def route_poses(self):
+        """The poses to reach in order as (x, y, yaw rad): the route's waypoints, or the goal."""
+        poses = [w["pose"] for w in self.route] if self.route else [self.goal]
+        return [(x, y, math.radians(yaw)) for x, y, yaw in poses]
 
 
 def fault(text):
@@ -48,6 +63,46 @@ def _pose(v, where):
             isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v)):
         raise WorldError("%s: must be [x, y, yaw_deg]" % where)
     return v
+
+
+def _number(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _waypoint(w, where):
+    """One `route:` entry, normalized: [x, y, yaw_deg] is a stop; a mapping has pose, and
+    optionally mode (stop or pass) and switch_distance (m >= 0, pass only)."""
+    if isinstance(w, list):
+        return {"pose": _pose(w, where), "mode": MODES[0], "switch_distance": 0.0}
+    if not isinstance(w, dict):
+        raise WorldError("%s: must be [x, y, yaw_deg] or {pose: [x, y, yaw_deg], mode, switch_distance}" % where)
+    for k in w:
+        if k not in WAYPOINT_KEYS:
+            raise WorldError("%s: unknown key '%s'" % (where, k))
+    if "pose" not in w:
+        raise WorldError("%s.pose: missing" % where)
+    mode = w.get("mode", MODES[0])
+    if mode not in MODES:
+        raise WorldError("%s.mode: must be stop or pass (got '%s')" % (where, mode))
+    d = w.get("switch_distance", 0.0)
+    if "switch_distance" in w:
+        if mode != "pass":
+            raise WorldError("%s.switch_distance: only a pass waypoint has one" % where)
+        if not _number(d):
+            raise WorldError("%s.switch_distance: must be a number (m)" % where)
+        if not (math.isfinite(d) and d >= 0):
+            raise WorldError("%s.switch_distance: must be a finite number >= 0 m" % where)
+    return {"pose": _pose(w["pose"], where + ".pose"), "mode": mode, "switch_distance": float(d)}
+
+
+def _route(r, path):
+    if not (isinstance(r, list) and r):
+        raise WorldError("%s: route: must be a list of at least one waypoint" % path)
+    route = [_waypoint(w, "%s: route[%d]" % (path, i)) for i, w in enumerate(r)]
+    if route[-1]["mode"] != "stop":
+        raise WorldError("%s: route[%d].mode: the last waypoint must be a stop (a route ends stopping)" % (
+            path, len(route) - 1))
+    return route
 
 
 def _randomize(r, path):
@@ -82,15 +137,21 @@ def parse_scenario(doc, path, base_dir):
     bad = set(doc) - KEYS
     if bad:
         raise WorldError("%s: unknown keys %s" % (path, sorted(bad)))
-    for k in ("world", "start", "goal"):
+    for k in ("world", "start"):
         if k not in doc:
             raise WorldError("%s: '%s' is required" % (path, k))
+    if "goal" in doc and "route" in doc:
+        raise WorldError("%s: give either 'goal' or 'route', not both" % path)
+    if "goal" not in doc and "route" not in doc:
+        raise WorldError("%s: 'goal' or 'route' is required" % path)
+    route = _route(doc["route"], path) if "route" in doc else []
     ps = doc.get("poster_size")
     if ps is not None and ps != UNKNOWN and not (
             isinstance(ps, list) and len(ps) == 2 and all(isinstance(v, (int, float)) and v > 0 for v in ps)):
         raise WorldError("%s: poster_size must be [width, height] in m or 'unknown'" % path)
     s = Scenario(name=doc.get("name") or "", world=os.path.normpath(os.path.join(base_dir, str(doc["world"]))),
-                 start=_pose(doc["start"], path + ": start"), goal=_pose(doc["goal"], path + ": goal"),
+                 start=_pose(doc["start"], path + ": start"),
+                 goal=list(route[-1]["pose"]) if route else _pose(doc["goal"], path + ": goal"), route=route,
                  poster_size=ps, description=doc.get("description") or "",
                  randomize=_randomize(doc.get("randomize"), path), faults=doc.get("faults") or [])
     s.runs = doc.get("runs", s.runs)
@@ -109,11 +170,32 @@ def parse_scenario(doc, path, base_dir):
     return s
 
 
+def waypoint_views(s, w=None):
+    """For each pose to reach (the route's waypoints, or the goal) the indices of the world's
+    posters wholly in the camera's view there, unoccluded (geometry.posters_in_view)."""
+    w = w or load_world(s.world)
+    return [[i for i, _, _ in geometry.posters_in_view(w.posters, pose, world=w)] for pose in s.route_poses()]
+
+
+def check_route_views(s, w=None):
+    """A route scenario's references are posters: each waypoint must show exactly one poster
+    wholly and unoccluded (none: nothing to servo on; two: which one is the reference?).
+    Raises WorldError naming the file and the waypoint; a single goal is not checked."""
+    if not s.is_route():
+        return
+    for k, seen in enumerate(waypoint_views(s, w)):
+        if len(seen) != 1:
+            raise WorldError("%s: route[%d]: the reference at %s must show exactly one poster wholly and "
+                             "unoccluded, it shows %s" % (s.file or s.name, k, s.route[k]["pose"],
+                                                         "none" if not seen else "posters %s" % seen))
+
+
 def load_scenario(path):
-    """Reads and checks a scenario file."""
+    """Reads and checks a scenario file (a route's waypoints each showing one poster)."""
     s = parse_scenario(read_document(path), path, os.path.dirname(os.path.abspath(path)))
     s.file = os.path.abspath(path)
     s.name = s.name or os.path.splitext(os.path.basename(path))[0]
+    check_route_views(s)
     return s
 
 
@@ -135,7 +217,8 @@ def goal_poster_size(s):
         return None, "not given"
     if s.poster_size is not None:
         return list(s.poster_size), "the scenario"
-    seen = geometry.poster_in_view(load_world(s.world).posters, s.goal_pose())
+    w = load_world(s.world)
+    seen = geometry.poster_in_view(w.posters, s.goal_pose(), world=w)
     if seen is None:
         return None, "not given (no poster wholly in the reference view)"
     i, p, _ = seen
