@@ -40,6 +40,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target("rosunit" "reference" "rosunit-reference.xml"
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_reference.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-reference.xml"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  catkin_run_tests_target("rosunit" "route" "rosunit-route.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_route.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-route.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  add_rostest(test/route_client.test)
   # every offline tool and benchmark of the workspace (built before the tests run)
   catkin_run_tests_target("rosunit" "cli" "rosunit-cli.xml"
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_cli.py ${CATKIN_DEVEL_PREFIX}/lib --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-cli.xml"

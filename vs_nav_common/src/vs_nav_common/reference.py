@@ -26,6 +26,45 @@ def numbers(text, n, what):
     return v
 
 
+def check_region(region, w, h):
+    """"" when `region` (px, TL TR BR BL: u0 v0 .. u3 v3) is empty (the whole image) or a convex,
+    not degenerate quadrilateral inside the w x h image, else why not. The detector's own rules
+    (vs_nav_perception: LandmarkDetector, isConvexQuad; vs_nav_common/reference_format.h):
+    8 finite numbers, every corner within half a pixel of the image, every turn the same way."""
+    if len(region) == 0:
+        return ""
+    try:
+        p = [float(v) for v in region]
+    except (TypeError, ValueError):
+        return "the region must be 8 numbers (u0 v0 .. u3 v3, px) or empty, got %r" % (region,)
+    if len(p) != 8 or not all(math.isfinite(v) for v in p):
+        return "the region must be 8 finite numbers (u0 v0 .. u3 v3, px) or empty, got %d" % len(p)
+    q = [(p[2 * i], p[2 * i + 1]) for i in range(4)]
+    if any(u < -0.5 or v < -0.5 or u > w - 0.5 or v > h - 0.5 for u, v in q):
+        return "the region leaves the %dx%d image" % (w, h)
+    turns = []
+    for i in range(4):
+        a, b, c = q[i], q[(i + 1) % 4], q[(i + 2) % 4]
+        turns.append((b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]))
+    if not (all(z > 1e-9 for z in turns) or all(z < -1e-9 for z in turns)):
+        return "the region is not a convex quadrilateral (corners in the order TL TR BR BL?)"
+    return ""
+
+
+def check_poster_size(size):
+    """"" when `size` is empty (not given) or [width, height] in m, both finite and > 0, else why not
+    (vs_nav_common/reference_format.h: checkPosterSize)."""
+    if len(size) == 0:
+        return ""
+    try:
+        s = [float(v) for v in size]
+    except (TypeError, ValueError):
+        s = []
+    if len(s) == 2 and all(math.isfinite(v) and v > 0 for v in s):
+        return ""
+    return "poster_size must be [width, height] in m, both > 0, or empty, got %r" % (list(size),)
+
+
 def load(path):
     """(BGR image, region or [], poster size or []) from a reference folder or an image file."""
     import cv2
@@ -38,6 +77,8 @@ def load(path):
                 doc = yaml.safe_load(open(meta)) or {}
             except yaml.YAMLError as e:
                 raise ReferenceError("%s is not YAML: %s" % (meta, e))
+            if not isinstance(doc, dict):
+                raise ReferenceError("%s must be a mapping (image:, region:, poster_size:, ...)" % meta)
         image = os.path.join(path, doc.get("image", "reference.png"))
         try:
             region = [float(v) for v in doc.get("region", [])]
