@@ -39,6 +39,8 @@ add_library(vs_nav_control_core
   src/core/navigator_goal_check.cpp
   src/core/navigator_looking.cpp
   src/core/navigator_leg.cpp
+  src/core/navigator_passage.cpp
+  src/core/passage.cpp
   src/core/odometric_leg.cpp
   src/core/route_session.cpp
   src/core/goal_session.cpp)

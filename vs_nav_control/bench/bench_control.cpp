@@ -1,6 +1,6 @@
 // ./vsnav bench control [--runs N] [--seed S] [--law IJP] [--method path_following|potential_field]
 //                       [--switching smooth|direct] [--positioning axis|four_step|spherical]
-//                       [--positioning-check S] [--force-distance M] [--csv FILE]
+//                       [--positioning-check S] [--force-distance M] [--passage 0|1] [--csv FILE]
 //                       [--trace RUN]  (prints that run cycle by cycle)
 // The navigator in the closed-loop kinematic harness (ideal corner projections and ideal
 // estimation; a laser with 1 cm noise and 0.5 % outliers through the obstacle core) over
@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
       ("positioning", cli::po::value(&positioning), "axis, four_step, spherical or none")
       ("positioning-check", cli::po::value(&np.positioning_check_time)->default_value(np.positioning_check_time), "s")
       ("force-distance", cli::po::value(&np.positioning_force_distance)->default_value(np.positioning_force_distance), "m")
+      ("passage", cli::po::value(&np.passage.enabled)->default_value(np.passage.enabled), "1: doors through their centre line (passage.h), 0: the envelope avoidance alone")
       ("csv", cli::po::value(&csv), "a CSV line per run")
       ("trace", cli::po::value(&trace_run)->default_value(trace_run), "print this run's every cycle");
   cmd.parse(argc, argv);

@@ -29,6 +29,7 @@
 #include "vs_nav_control/avoidance_supervisor.h"
 #include "vs_nav_control/laser_memory.h"
 #include "vs_nav_control/odometric_leg.h"
+#include "vs_nav_control/passage.h"
 #include "vs_nav_control/positioning.h"
 #include "vs_nav_control/safety.h"
 #include "vs_nav_control/search.h"
@@ -107,6 +108,7 @@ struct NavigatorParams {
   double reacquisition_max_sigma = 0.35;  ///< rad: re-acquisition turns towards an estimate only while its bearing's sigma is below; else SEARCH
   SearchParams search;
   OdometricLegParams leg;             ///< a route's odometric leg
+  PassageParams passage;              ///< doors: through their centre line instead of round an edge
   double max_avoidance_time = 90.0;   ///< s for one avoidance
   int max_avoidances = 20;            ///< avoidances in a mission
   double max_mission_time = 900.0;    ///< s
@@ -159,6 +161,7 @@ struct NavigatorOutput {
   std::optional<ObstacleModel> followed;  ///< the obstacle avoided, odom
   std::optional<Vec2> target_point;   ///< where the poster is believed to be, odom
   std::optional<Pose2D> leg_end;      ///< a route's odometric leg: where it ends (the waypoint by odometry), odom
+  std::optional<Passage> passage;     ///< the passage (door) being driven through, odom
   Pose2D robot;                       ///< odom
 };
 
@@ -249,6 +252,9 @@ class Navigator {
   std::optional<GoalMotion> goalMotion(double now, const Pose2D& robot, bool avoiding, NavigatorOutput& out);
   /// The positioning's command; nothing: the cycle ended (at the goal, or failed).
   std::optional<Command> positioningCommand(double now, bool avoiding, NavigatorOutput& out);
+  /// navigator_passage.cpp: a passage (door) the way ahead crosses replaces the goal-driven
+  /// motion by its centre line until the robot is through (not while avoiding or positioning).
+  void throughPassage(const Pose2D& robot, bool avoiding, GoalMotion& m, NavigatorOutput& out);
   /// The poster out of view: what follows the avoidance is predicted instead.
   void predictOutOfView(const Pose2D& robot, bool avoiding, GoalMotion& m) const;
   /// The avoidance supervisor on this cycle's obstacles and the remembered points.
@@ -323,6 +329,7 @@ class Navigator {
   std::optional<Pose2D> leg_pending_;  ///< startLeg's, in the robot's frame: placed at the next update
   bool leg_arrived_ = false;           ///< at its end by position: turning to its heading
   double leg_started_ = -1.0;          ///< s, -1: when the first update runs
+  std::optional<Passage> passage_;     ///< the passage being driven through
   // goal confirmation
   double reached_waiting_since_ = -1.0;
   double stopped_at_ = -1.0;  ///< when the positioning last said "at the goal" (the stop); -1: it does not

@@ -101,6 +101,16 @@ void forEachParameter(NavigatorParams& p, Visit&& visit) {
   visit("leg/position_tolerance", p.leg.position_tolerance);
   visit("leg/heading_tolerance", p.leg.heading_tolerance);
   visit("leg/max_time", p.leg.max_time);
+  visit("passage/enabled", p.passage.enabled);
+  visit("passage/min_width", p.passage.min_width);
+  visit("passage/max_width", p.passage.max_width);
+  visit("passage/look_ahead", p.passage.look_ahead);
+  visit("passage/clear_radius", p.passage.clear_radius);
+  visit("passage/lead", p.passage.lead);
+  visit("passage/speed", p.passage.speed);
+  visit("passage/turn_gain", p.passage.turn_gain);
+  visit("passage/w_max", p.passage.w_max);
+  visit("passage/beyond", p.passage.beyond);
   visit("max_avoidance_time", p.max_avoidance_time);
   visit("max_avoidances", p.max_avoidances);
   visit("max_mission_time", p.max_mission_time);

@@ -58,7 +58,7 @@ std::string validate(const NavigatorParams& p) {
   if (!(p.estimation_grace >= 0)) os << "estimation_grace must be >= 0 s; ";
   if (!(p.positioning_blind_time >= 0)) os << "positioning_blind_time must be >= 0 s; ";
   if (!(p.reacquisition_timeout > 0)) os << "reacquisition_timeout must be > 0 s; ";
-  os << validate(p.search) << validate(p.leg);
+  os << validate(p.search) << validate(p.leg) << validate(p.passage);
   if (!(p.search.step < 2 * p.half_fov)) os << "search_step must be < 2 half_fov rad (headings between pauses unseen); ";
   if (!(p.max_avoidance_time > 0) || p.max_avoidances < 1 || !(p.max_mission_time > 0))
     os << "max_avoidance_time, max_avoidances and max_mission_time must be > 0; ";

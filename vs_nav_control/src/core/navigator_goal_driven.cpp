@@ -47,7 +47,11 @@ Command Navigator::driveToGoal(double now, const Pose2D& robot, double dt, bool 
   if (!m) return Command{};
   // positioning on odometry goes on blind: its own roll-out is the one to check
   if (!visible() && target_point_ && !(positioning_active_ && goal_pose_)) predictOutOfView(robot, avoiding, *m);
-  return supervise(now, robot, dt, *m, out);
+  throughPassage(robot, avoiding, *m, out);
+  const Command c = supervise(now, robot, dt, *m, out);
+  if (passage_ && !out.avoidance_active && out.lambda <= 0)
+    out.controller = "passage (" + fmt(100 * passage_->width(), 0) + " cm)";
+  return c;
 }
 
 void Navigator::takeOverPositioning(double now, const Pose2D& robot, NavigatorOutput& out) {

@@ -1,0 +1,33 @@
+// Through a passage (passage.h): where the goal-driven way crosses a door too narrow for the
+// envelope avoidance, its centre line is followed instead until the robot is through.
+#include <cmath>
+
+#include "vs_nav_control/navigator.h"
+
+namespace vs_nav_control {
+
+void Navigator::throughPassage(const Pose2D& robot, bool avoiding, GoalMotion& m, NavigatorOutput& out) {
+  if (avoiding || positioning_active_ || !p_.passage.enabled) {
+    passage_.reset();
+    return;
+  }
+  const Vec2 at(robot.x, robot.y);
+  if (passage_ && (passed(robot, *passage_, p_.passage) || (passage_->centre() - at).norm() > p_.passage.look_ahead + 1.0))
+    passage_.reset();
+  if (!passage_) {
+    // where the way goes: the leg's end, the poster, the goal; else straight on
+    Vec2 towards = at + 3.0 * Vec2(std::cos(robot.theta), std::sin(robot.theta));
+    if (leg_) towards = Vec2(leg_->x, leg_->y);
+    else if (target_point_) towards = target_point_->head<2>();
+    else if (goal_odom_) towards = Vec2(goal_odom_->x, goal_odom_->y);
+    passage_ = findPassage(obstacles_, at, towards, p_.passage);
+  }
+  if (!passage_) return;
+  const Passage s = *passage_;
+  const PassageParams pp = p_.passage;
+  m.go = passageCommand(robot, s, pp);
+  m.predict = [s, pp](const Pose2D& q, double) { return passageCommand(q, s, pp); };
+  out.passage = s;
+}
+
+}  // namespace vs_nav_control
