@@ -116,12 +116,13 @@ passage:                    # doors narrower than the envelope avoidance passes:
   min_width: 0.7            # [m] between the edges (two obstacles' ends): narrower is no way through
   max_width: 1.0            # [m] wider, the envelope avoidance passes it (2 d0)
   look_ahead: 3.0           # [m] a passage this far along the way ahead is taken
-  clear_radius: 0.3         # [m] nothing this close to the gap between the edges
+  station: 0.1              # [m] between the stations along the way where its free width is measured
   lead: 0.6                 # [m] pursuit point on the centre line ahead of the robot's projection
   speed: 0.2                # [m/s] through it
   turn_gain: 1.5            # [1/s]
   w_max: 0.8                # [rad/s]
   beyond: 0.5               # [m] past its line, done
+  clearance: 0.05           # [m] beyond robot_radius: its roll-out checked against the laser's points (no avoidance starts while clear)
 route:
   switch_distance: 0.6      # [m] a pass waypoint hands over to the next this close (estimated); a waypoint's own switch_distance wins
 max_avoidance_time: 90.0    # [s] one avoidance longer fails

@@ -3,11 +3,13 @@
 // door, the second room's poster out of view from the first waypoint.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 
 #include "vs_nav_control/goal_session.h"
 #include "vs_nav_control/harness.h"
 #include "vs_nav_control/odometric_leg.h"
+#include "vs_nav_control/passage.h"
 #include "vs_nav_control/route_session.h"
 #include "vs_nav_obstacles/pose2d.h"
 
@@ -310,4 +312,78 @@ TEST(RouteHarness, AWaypointWhosePosterCannotBeFoundFailsTheRouteNamingIt) {
   for (const auto& t : rr.transitions[1]) seq.push_back(t.to);
   EXPECT_NE(std::find(seq.begin(), seq.end(), Behaviour::kObjectRecognition), seq.end()) << "the leg ended, looking";
   EXPECT_NE(std::find(seq.begin(), seq.end(), Behaviour::kSearch), seq.end());
+}
+
+// ---- passages -------------------------------------------------------------------------------
+
+namespace {
+
+/// A wall across x = 2 with a gap of `width` centred on y = `centre`, sampled every 2 cm.
+vs_nav_obstacles::Points wallWithGap(double width, double centre = 0.0) {
+  vs_nav_obstacles::Points pts;
+  for (double y = -3.0; y <= 3.0; y += 0.02)
+    if (std::abs(y - centre) > width / 2) pts.emplace_back(2.0, y);
+  return pts;
+}
+
+}  // namespace
+
+TEST(Passage, ADoorOnTheWayIsFoundBetweenItsEdges) {
+  const PassageParams p;
+  const auto s = findPassage(wallWithGap(0.9, 0.2), Vec2(0, 0), Vec2(5, 0.4), p);
+  ASSERT_TRUE(s);
+  EXPECT_NEAR(s->width(), 0.9, 0.05);
+  EXPECT_NEAR(s->centre().x(), 2.0, 1e-9);
+  EXPECT_NEAR(s->centre().y(), 0.2, 0.03);
+  EXPECT_NEAR(s->normal.x(), 1.0, 1e-6) << "pointing the way the robot crosses it";
+  // wide enough for the envelope avoidance: not a passage; too narrow: no way through
+  EXPECT_FALSE(findPassage(wallWithGap(1.3), Vec2(0, 0), Vec2(5, 0), p));
+  EXPECT_FALSE(findPassage(wallWithGap(0.5), Vec2(0, 0), Vec2(5, 0), p));
+  // beyond the look-ahead, or behind the robot
+  EXPECT_FALSE(findPassage(wallWithGap(0.9), Vec2(-2, 0), Vec2(5, 0), p));
+  EXPECT_FALSE(findPassage(wallWithGap(0.9), Vec2(3, 0), Vec2(6, 0), p));
+  // one obstacle beside the way is no passage
+  vs_nav_obstacles::Points one;
+  for (double x = 0.5; x < 3; x += 0.02) one.emplace_back(x, 0.4);
+  EXPECT_FALSE(findPassage(one, Vec2(0, 0), Vec2(5, 0), p));
+  PassageParams off = p;
+  off.enabled = false;
+  EXPECT_FALSE(findPassage(wallWithGap(0.9), Vec2(0, 0), Vec2(5, 0), off));
+}
+
+TEST(Passage, ItsCentreLineIsFollowedThroughAndThenLeft) {
+  const PassageParams p;
+  const auto s = findPassage(wallWithGap(0.9, 0.2), Vec2(0, 0), Vec2(5, 0.2), p);
+  ASSERT_TRUE(s);
+  Pose2D q{0.0, -0.3, 0.3};  // off the line, heading across it
+  double worst = 0.0;
+  for (int k = 0; k < 400 && !passed(q, *s, p); ++k) {
+    const Command c = passageCommand(q, *s, p);
+    q = vs_nav_obstacles::unicycleStep(q, c.v, c.w, 0.05);
+    if (std::abs(q.x - 2.0) < 0.3) worst = std::max(worst, std::abs(q.y - 0.2));
+  }
+  EXPECT_TRUE(passed(q, *s, p));
+  EXPECT_LT(worst, 0.1) << "within 10 cm of the door's centre while in it";
+}
+
+TEST(RouteHarness, ADoorOnTheStraightWayIsPassedOnItsCentreLineWithoutAvoidance) {
+  // waypoint 0 -> waypoint 1 crosses the partition at y = -0.31: a door there
+  const auto np = harness::defaultNavigatorParams();
+  TwoRoomRoute tr = twoRoomRoute();
+  harness::HarnessParams hp = routeHarnessParams();
+  hp.keep_trace = true;
+  harness::Harness h(twoRooms(-0.3), tr.truth[0].poster, tr.truth[0].goal, np.mount, np.safety.robot_radius, hp);
+  const auto rr = harness::runRoute(h, tr.truth, tr.route, RouteParams{}, np, Pose2D{0.0, -0.5, 1.0});
+  SCOPED_TRACE(describe(rr));
+  ASSERT_TRUE(rr.completed);
+  EXPECT_FALSE(rr.run.collided);
+  int passage_cycles = 0;
+  double in_door = 0.0;
+  for (const auto& q : rr.run.trace) {
+    if (q.controller.rfind("passage", 0) == 0) ++passage_cycles;
+    if (std::abs(q.pose.x - 4.0) < 0.25) in_door = std::max(in_door, std::abs(q.pose.y + 0.3));
+  }
+  EXPECT_GT(passage_cycles, 10);
+  EXPECT_LT(in_door, 0.15) << "the door's centre within 15 cm (its edges 45 cm away)";
+  for (const auto& t : rr.transitions[1]) EXPECT_NE(t.to, Behaviour::kCollisionAvoidance) << t.cause;
 }

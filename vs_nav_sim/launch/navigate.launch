@@ -70,6 +70,7 @@
     <rosparam param="pose" subst_value="true">$(arg goal)</rosparam>
     <rosparam param="poster_size" subst_value="true">$(arg poster_size)</rosparam>
     <rosparam if="$(eval scenario != '')" command="load" file="$(arg scenario)" ns="scenario"/>
+    <param if="$(eval scenario != '')" name="scenario_file" value="$(arg scenario)"/>
   </node>
 
   <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="--opengl 210 -d $(find vs_nav_sim)/rviz/navigate.rviz"/>

@@ -16,7 +16,8 @@ used when none is given).
 
 A route scenario (`route:`) is taught as a user teaches one: a reference rendered at each
 waypoint's pose (the region: the one poster render_camera reports wholly and unoccluded in
-view), `from_previous` the true relative pose between waypoints with the simulated wheel
+view; its printed size, as a user measures it, unless the scenario says `poster_size:
+unknown`), `from_previous` the true relative pose between waypoints with the simulated wheel
 odometry's errors over that motion (route_odometry_error: scale, drift, random walk of
 config/simulator.yaml's odometry, seeded by the run's start), all written as a route file
 (--out DIR, default a temporary folder: DIR/route.yaml + DIR/wpKK/) and sent through the
@@ -35,7 +36,7 @@ from cv_bridge import CvBridge
 from geometry_msgs.msg import Pose2D
 from vs_nav_common import goal_client, reference, route
 from vs_nav_msgs.srv import RenderCamera
-from vs_nav_sim.scenario import parse_scenario
+from vs_nav_sim.scenario import load_scenario, parse_scenario
 from vs_nav_sim.world import WorldError
 
 
@@ -99,13 +100,21 @@ def render(service, pose):
 
 
 def teach_route(sc, service, out):
-    """The scenario's route as a route file in `out` (see the module's text); its path. No
-    poster size is given (each waypoint's poster is measured from the motion)."""
+    """The scenario's route as a route file in `out` (see the module's text); its path. Each
+    waypoint's poster size is given as a user measures it (the world's poster its reference
+    shows), unless the scenario says `poster_size: unknown` (measured from the motion)."""
+    from vs_nav_sim import geometry
+    from vs_nav_sim.world import load_world
+    world = load_world(sc.world) if sc.poster_size != "unknown" else None
     rng = random.Random("%s %s" % (sc.name, sc.start))
     entries, prev = [], None
     for k, (w, pose) in enumerate(zip(sc.route, sc.route_poses())):
         img, region, info = render(service, pose)
         wsize = []
+        if world is not None:
+            seen = geometry.poster_in_view(world.posters, pose, world=world)
+            if seen:
+                wsize = [seen[1].width, seen[1].height]
         folder = os.path.join(out, "wp%02d" % k)
         reference.write(folder, img, region, info, "vs_nav_sim render_reference.py (route)",
                         extra={"rendered_at": {"x": pose[0], "y": pose[1], "yaw": pose[2]}}, poster_size=wsize)
@@ -143,7 +152,10 @@ def main():
             size = reference.numbers(str(rospy.get_param("~poster_size")), 2, "~poster_size")
         sc = None
         if rospy.has_param("~scenario"):  # the scenario file, loaded by the launch file
-            sc = parse_scenario(rospy.get_param("~scenario"), "the scenario (~scenario)", "")
+            if rospy.has_param("~scenario_file"):  # its world's path is relative to it
+                sc = load_scenario(rospy.get_param("~scenario_file"))
+            else:
+                sc = parse_scenario(rospy.get_param("~scenario"), "the scenario (~scenario)", "")
             pose = [float(v) for v in sc.goal_pose()]
             if not size and isinstance(sc.poster_size, list):  # `unknown` or silent: not given
                 size = [float(v) for v in sc.poster_size]

@@ -35,7 +35,7 @@ class Scenario(unittest.TestCase):
         if fault:
             faults.append(parse_fault(fault))
             timeout = faults[0][1] + 4.0
-        m = Monitor(sc.world, sc.goal_pose(), timeout, faults=faults)
+        m = Monitor(sc.world, sc.goal_pose(), timeout, faults=faults, route=sc.route)
         r = m.run()
         timeline = "\n".join("  %7.2f %s" % (e["t"], e["text"]) for e in r["events"])
         rospy.loginfo("%s: %s, final error %.3f m %.2f deg, clearance %.3f m\n%s", os.path.basename(path),
@@ -52,6 +52,23 @@ class Scenario(unittest.TestCase):
         said = "navigator: %d states, last at %.2f s: %s, controller %s, missing '%s', cmd %.2f %.2f, robot (%.2f, %.2f)" % (
             len(st), st[-1][0] if st else -1, last.behaviour, last.controller, last.missing, last.cmd.linear.x,
             last.cmd.angular.z, last.robot.x, last.robot.y)
+        if sc.is_route() and expect == "success":
+            # every waypoint in order by the ground truth at its hand-over (stop: 10 cm / 5 deg;
+            # pass: within its switch distance), no collision
+            legs = "\n".join("  waypoint %d %s: reached %s at %s s, error %s m %s deg, losses %d, searches %d" % (
+                k, g["mode"], g["reached"], g["handover_t"], g["position_error"], g["heading_error_deg"], g["losses"],
+                g["searches"]) for k, g in enumerate(r["route"]))
+            self.assertEqual(r["waypoints_reached"], r["waypoints"], "%s\n%s\n%s" % (r["route_failure"], legs, timeline))
+            self.assertTrue(r["route_success"], "%s\n%s\n%s" % (r["route_failure"], legs, timeline))
+            self.assertEqual(r["behaviour"], "GOAL_REACHED", timeline)
+            for g in r["route"]:
+                if g["mode"] == "stop":
+                    self.assertLess(g["position_error"], rospy.get_param("~max_position_error", 0.10), legs)
+                    self.assertLess(g["heading_error_deg"], rospy.get_param("~max_heading_error_deg", 5.0), legs)
+            if rospy.get_param("~need_leg", False):
+                self.assertTrue(any("ODOMETRIC_LEG -> " in e["text"] for e in r["events"]), timeline)
+            self.assertEqual(last.cmd.linear.x, 0.0)
+            return
         if expect == "success":
             self.assertEqual(r["behaviour"], "GOAL_REACHED", "%s\n%s\n%s\nthe navigator's last states:\n%s" % (
                 r["failure"], said, timeline, "\n".join(m.trace[-40:])))

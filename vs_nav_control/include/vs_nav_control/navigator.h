@@ -255,6 +255,9 @@ class Navigator {
   /// navigator_passage.cpp: a passage (door) the way ahead crosses replaces the goal-driven
   /// motion by its centre line until the robot is through (not while avoiding or positioning).
   void throughPassage(const Pose2D& robot, bool avoiding, GoalMotion& m, NavigatorOutput& out);
+  /// The passage's roll-out from `robot`, through it and beyond, clear of the laser's points
+  /// (the latest scan's and the remembered) by passage/clearance.
+  bool passageClear(const Pose2D& robot) const;
   /// The poster out of view: what follows the avoidance is predicted instead.
   void predictOutOfView(const Pose2D& robot, bool avoiding, GoalMotion& m) const;
   /// The avoidance supervisor on this cycle's obstacles and the remembered points.

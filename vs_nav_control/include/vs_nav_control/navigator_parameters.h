@@ -105,12 +105,13 @@ void forEachParameter(NavigatorParams& p, Visit&& visit) {
   visit("passage/min_width", p.passage.min_width);
   visit("passage/max_width", p.passage.max_width);
   visit("passage/look_ahead", p.passage.look_ahead);
-  visit("passage/clear_radius", p.passage.clear_radius);
+  visit("passage/station", p.passage.station);
   visit("passage/lead", p.passage.lead);
   visit("passage/speed", p.passage.speed);
   visit("passage/turn_gain", p.passage.turn_gain);
   visit("passage/w_max", p.passage.w_max);
   visit("passage/beyond", p.passage.beyond);
+  visit("passage/clearance", p.passage.clearance);
   visit("max_avoidance_time", p.max_avoidance_time);
   visit("max_avoidances", p.max_avoidances);
   visit("max_mission_time", p.max_mission_time);

@@ -20,12 +20,13 @@ struct PassageParams {
   double min_width = 0.7;      ///< m between the edges: narrower is no way through (2 (robot radius + margin) + 0.1)
   double max_width = 1.0;      ///< m: wider, the envelope avoidance passes it (2 d0)
   double look_ahead = 3.0;     ///< m: a passage this far ahead along the way is taken
-  double clear_radius = 0.3;   ///< m: no obstacle point this close to the segment between the edges
+  double station = 0.1;        ///< m between the stations along the way where its free width is measured
   double lead = 0.6;           ///< m: the pursuit point on the centre line, ahead of the robot's projection
   double speed = 0.2;          ///< m/s through it
   double turn_gain = 1.5;      ///< 1/s
   double w_max = 0.8;          ///< rad/s
   double beyond = 0.5;         ///< m past its line, the passage is done
+  double clearance = 0.05;     ///< m beyond the robot's radius its roll-out must keep from every laser point
 };
 
 std::string validate(const PassageParams& p);
@@ -39,10 +40,12 @@ struct Passage {
 };
 
 /// The passage that the straight way from `from` to `towards` crosses within look_ahead:
-/// between an end of one obstacle and an end of another (the ends of the laser's clusters, in
-/// scan order), min_width..max_width apart, nothing else near the gap; the nearest along the
-/// way. None when there is none.
-std::optional<Passage> findPassage(const std::vector<ObstacleModel>& obstacles, const Vec2& from, const Vec2& towards,
+/// station by station along it (every `station` m), the nearest laser point on its left and
+/// on its right; where the free width between them is narrowest, if it lies within
+/// min_width..max_width, those two points are its edges. None when the way is wider
+/// everywhere, has no point on one side, or is narrower than min_width somewhere (no way
+/// through: the avoidance's case).
+std::optional<Passage> findPassage(const vs_nav_obstacles::Points& points, const Vec2& from, const Vec2& towards,
                                    const PassageParams& p);
 
 /// Following its centre line from `q` (odom): pursuit of the point `lead` m beyond q's

@@ -47,11 +47,24 @@ Command Navigator::driveToGoal(double now, const Pose2D& robot, double dt, bool 
   if (!m) return Command{};
   // positioning on odometry goes on blind: its own roll-out is the one to check
   if (!visible() && target_point_ && !(positioning_active_ && goal_pose_)) predictOutOfView(robot, avoiding, *m);
+  const GoalMotion base = *m;
   throughPassage(robot, avoiding, *m, out);
-  const Command c = supervise(now, robot, dt, *m, out);
-  if (passage_ && !out.avoidance_active && out.lambda <= 0)
-    out.controller = "passage (" + fmt(100 * passage_->width(), 0) + " cm)";
-  return c;
+  if (passage_) {
+    // the convex-chain models of two door edges are ambiguous (their splines bend into the
+    // gap): the passage's own roll-out is checked against the laser's points instead, and
+    // while it is clear no avoidance starts (the emergency stop still holds)
+    const Command go = m->go;
+    if (passageClear(robot)) {
+      out.go = go;
+      out.controller = "passage (" + fmt(100 * passage_->width(), 0) + " cm)";
+      out.predicted.clear();
+      return go;
+    }
+    passage_.reset();
+    out.passage.reset();
+    *m = base;
+  }
+  return supervise(now, robot, dt, *m, out);
 }
 
 void Navigator::takeOverPositioning(double now, const Pose2D& robot, NavigatorOutput& out) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "vs_nav_control/navigator.h"
+#include "vs_nav_obstacles/collision.h"
 
 namespace vs_nav_control {
 
@@ -20,7 +21,9 @@ void Navigator::throughPassage(const Pose2D& robot, bool avoiding, GoalMotion& m
     if (leg_) towards = Vec2(leg_->x, leg_->y);
     else if (target_point_) towards = target_point_->head<2>();
     else if (goal_odom_) towards = Vec2(goal_odom_->x, goal_odom_->y);
-    passage_ = findPassage(obstacles_, at, towards, p_.passage);
+    vs_nav_obstacles::Points pts = memory_.within(at, p_.passage.look_ahead + p_.passage.max_width);
+    for (const auto& o : obstacles_) pts.insert(pts.end(), o.points.begin(), o.points.end());
+    passage_ = findPassage(pts, at, towards, p_.passage);
   }
   if (!passage_) return;
   const Passage s = *passage_;
@@ -28,6 +31,25 @@ void Navigator::throughPassage(const Pose2D& robot, bool avoiding, GoalMotion& m
   m.go = passageCommand(robot, s, pp);
   m.predict = [s, pp](const Pose2D& q, double) { return passageCommand(q, s, pp); };
   out.passage = s;
+}
+
+bool Navigator::passageClear(const Pose2D& robot) const {
+  const PassageParams pp = p_.passage;
+  const Passage s = *passage_;
+  const Vec2 at(robot.x, robot.y);
+  // through and beyond it, at its speed
+  const double horizon = ((s.centre() - at).norm() + pp.beyond + pp.lead) / pp.speed;
+  vs_nav_obstacles::Points near = memory_.within(at, horizon * pp.speed + 1.0);
+  for (const auto& o : obstacles_) near.insert(near.end(), o.points.begin(), o.points.end());
+  const auto pred = vs_nav_obstacles::predictCollision(
+      {near}, robot,
+      [&](const Pose2D& q, double, double& v, double& w) {
+        const Command c = passageCommand(q, s, pp);
+        v = c.v;
+        w = c.w;
+      },
+      horizon, p_.avoidance.dt, p_.safety.robot_radius + pp.clearance);
+  return !pred.collides;
 }
 
 }  // namespace vs_nav_control
