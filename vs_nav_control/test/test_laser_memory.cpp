@@ -67,3 +67,22 @@ TEST(LaserMemory, OnePointPerCellTheNewest) {
   m.add(Points{Vec2(-0.01, -0.01), Vec2(0.01, 0.01), Vec2(-0.01, 0.01), Vec2(0.01, -0.01)}, 2.0);
   EXPECT_EQ(m.size(), 6u);
 }
+
+TEST(LaserMemory, WhatTheLaserNowSeesThroughIsForgottenTheRestKept) {
+  LaserMemory m(60.0, 0.05);
+  // a door's edge seen earlier where the odometry misplaced it: 1 m ahead, in the doorway
+  m.add(Points{Vec2(1.0, 0.0), Vec2(-1.0, 0.0), Vec2(0.0, 1.0)}, 0.0);
+  // now the laser, at the origin, sees a wall 3 m ahead through the ghost, nothing behind
+  // (out of its view), and the point to the left where it was
+  m.add(Points{Vec2(3.0, 0.0), Vec2(0.0, 1.08)}, 1.0, Vec2(0.0, 0.0));
+  const auto w = m.within(Vec2(0.0, 0.0), 5.0);
+  auto has = [&](const Vec2& q) {
+    for (const auto& p : w)
+      if ((p - q).norm() < 1e-9) return true;
+    return false;
+  };
+  EXPECT_FALSE(has(Vec2(1.0, 0.0))) << "seen through: forgotten";
+  EXPECT_TRUE(has(Vec2(-1.0, 0.0))) << "a direction the scan has no point in: kept";
+  EXPECT_TRUE(has(Vec2(0.0, 1.0))) << "as far as what the scan sees there (within the margin): kept";
+  EXPECT_TRUE(has(Vec2(3.0, 0.0)));
+}

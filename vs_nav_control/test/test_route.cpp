@@ -387,3 +387,50 @@ TEST(RouteHarness, ADoorOnTheStraightWayIsPassedOnItsCentreLineWithoutAvoidance)
   EXPECT_LT(in_door, 0.15) << "the door's centre within 15 cm (its edges 45 cm away)";
   for (const auto& t : rr.transitions[1]) EXPECT_NE(t.to, Behaviour::kCollisionAvoidance) << t.cause;
 }
+
+TEST(RouteHarness, TheShippedThreeRoomsFirstDoorWithThickWallsIsPassedOnItsCentreLine) {
+  // three_rooms.yaml's rooms A and B (walls 0.1 m thick, the cylinder 0.8 m beside the door's
+  // axis), its first two waypoints and start
+  const auto np = harness::defaultNavigatorParams();
+  Scene s;
+  auto wall = [&](Vec2 a, Vec2 b) {
+    const Vec2 c = (a + b) / 2, d = b - a;
+    s.box(c, d.norm(), 0.1, std::atan2(d.y(), d.x()));
+  };
+  wall({0, 0}, {10, 0});
+  wall({10, 0}, {10, 4.5});
+  wall({0, 4.5}, {10, 4.5});
+  wall({0, 0}, {0, 4.5});
+  wall({5, 0}, {5, 1.8});
+  wall({5, 2.7}, {5, 4.5});
+  s.circles.push_back({Vec2(5.85, 1.45), 0.2});
+  s.box({1.4, 0.8}, 0.6, 0.5, 0.5);
+  harness::Poster p0, p1;
+  p0.center = Vec3(0.056, 2.25, 1.0);
+  p0.yaw = 0;
+  p0.width = p0.height = 0.8;
+  p1.center = Vec3(9.944, 2.25, 1.0);
+  p1.yaw = M_PI;
+  p1.width = p1.height = 0.8;
+  const Pose2D g0{2.0, 2.25, M_PI}, g1{8.0, 2.25, 0.0};
+  std::vector<harness::RouteStopTruth> truth{{p0, g0}, {p1, g1}};
+  std::vector<RouteWaypoint> route{waypoint("a"), waypoint("b", WaypointMode::kStop, vs_nav_obstacles::between(g0, g1))};
+  harness::HarnessParams hp = routeHarnessParams();
+  hp.keep_trace = true;
+  harness::Harness h(s, p0, g0, np.mount, np.safety.robot_radius, hp);
+  const auto rr = harness::runRoute(h, truth, route, RouteParams{}, np, Pose2D{3.6, 1.3, 160 * M_PI / 180});
+  SCOPED_TRACE(describe(rr));
+  EXPECT_TRUE(rr.completed);
+  EXPECT_FALSE(rr.run.collided);
+  ASSERT_EQ(rr.position_errors.size(), 2u);
+  EXPECT_LT(rr.position_errors[1], 0.05);
+  double in_door = 0.0;
+  int passage_cycles = 0;
+  for (const auto& q : rr.run.trace) {
+    if (q.controller.rfind("passage", 0) == 0) ++passage_cycles;
+    if (std::abs(q.pose.x - 5.0) < 0.3) in_door = std::max(in_door, std::abs(q.pose.y - 2.25));
+  }
+  EXPECT_GT(passage_cycles, 10);
+  EXPECT_LT(in_door, 0.1);
+  for (const auto& t : rr.transitions[1]) EXPECT_NE(t.to, Behaviour::kCollisionAvoidance) << t.cause;
+}

@@ -19,6 +19,13 @@ class LaserMemory {
   /// One scan's points (odom) taken at `stamp`: each replaces what its cell held, and the
   /// points older than `duration` are forgotten (only a scan makes the memory forget).
   void add(const vs_nav_obstacles::Points& scan, double stamp);
+  /// The same, and first forgets what this scan, taken from `origin` (odom), sees through: a
+  /// remembered point closer than every point of the scan in its direction (1-degree
+  /// bins and their neighbours, by `margin` m) is gone — or was never there: the odometry drifted since it was
+  /// seen (a turn in place misjudged by a few percent moves a door's edges seen before it
+  /// into the doorway). Directions the scan has no point in are kept (behind the laser, or
+  /// free).
+  void add(const vs_nav_obstacles::Points& scan, double stamp, const Vec2& origin, double margin = 0.15);
 
   /// The points within `reach` of `at` (odom) seen by scans stamped before `before`.
   vs_nav_obstacles::Points within(const Vec2& at, double reach,

@@ -72,6 +72,7 @@ struct OdometrySample {
 /// One scan's obstacles in base_link at the scan's stamp.
 struct ObstacleObservation {
   double stamp = 0.0;
+  Vec2 sensor_origin = Vec2::Zero();  ///< base_link: where the laser's rays start
   std::vector<ObstacleModel> obstacles;
 };
 
@@ -255,8 +256,8 @@ class Navigator {
   /// navigator_passage.cpp: a passage (door) the way ahead crosses replaces the goal-driven
   /// motion by its centre line until the robot is through (not while avoiding or positioning).
   void throughPassage(const Pose2D& robot, bool avoiding, GoalMotion& m, NavigatorOutput& out);
-  /// The passage's roll-out from `robot`, through it and beyond, clear of the laser's points
-  /// (the latest scan's and the remembered) by passage/clearance.
+  /// The passage's roll-out from `robot`, through it and beyond, clear of the latest scan's
+  /// points by passage/clearance (the emergency stop still watches the remembered ones).
   bool passageClear(const Pose2D& robot) const;
   /// The poster out of view: what follows the avoidance is predicted instead.
   void predictOutOfView(const Pose2D& robot, bool avoiding, GoalMotion& m) const;

@@ -89,6 +89,7 @@ ObstacleObservation Harness::sense(const Pose2D& robot, double stamp) {
   const auto ex = extractor_.extract(scan, p_.laser_in_base);
   ObstacleObservation o;
   o.stamp = stamp;
+  o.sensor_origin = Vec2(p_.laser_in_base.x, p_.laser_in_base.y);
   for (const auto& ob : ex.obstacles) o.obstacles.push_back(ObstacleModel{ob.spline, ob.points});
   return o;
 }

@@ -2,6 +2,7 @@
 
 #include "vs_nav_control/avoidance_supervisor.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "vs_nav_obstacles/pose2d.h"
@@ -23,6 +24,30 @@ void LaserMemory::add(const vs_nav_obstacles::Points& scan, double stamp) {
       ++it;
     }
   }
+}
+
+void LaserMemory::add(const vs_nav_obstacles::Points& scan, double stamp, const Vec2& origin, double margin) {
+  // 1-degree bins
+  constexpr int kBins = 360;
+  std::vector<double> nearest(kBins, std::numeric_limits<double>::infinity());
+  auto bin = [&](const Vec2& q) {
+    const double a = std::atan2(q.y() - origin.y(), q.x() - origin.x());
+    return std::clamp(static_cast<int>(std::floor((a + M_PI) / (2 * M_PI) * kBins)), 0, kBins - 1);
+  };
+  for (const auto& q : scan) {
+    const int b = bin(q);
+    nearest[b] = std::min(nearest[b], (q - origin).norm());
+  }
+  for (auto it = cells_.begin(); it != cells_.end();) {
+    const Vec2& q = it->second.p;
+    // the nearest of its bin and both neighbours (a remembered point at the edge of what is
+    // seen now is not cleared by a beam passing just beside it); inf: no point there
+    const int b = bin(q);
+    const double seen = std::min({nearest[(b + kBins - 1) % kBins], nearest[b], nearest[(b + 1) % kBins]});
+    if (std::isfinite(seen) && (q - origin).norm() < seen - margin) it = cells_.erase(it);
+    else ++it;
+  }
+  add(scan, stamp);
 }
 
 vs_nav_obstacles::Points LaserMemory::within(const Vec2& at, double reach, double before) const {

@@ -131,6 +131,7 @@ std::string Navigator::onTarget(const TargetObservation& t) {
 
 std::string Navigator::onObstacles(const ObstacleObservation& o) {
   if (!std::isfinite(o.stamp)) return rejected_ = "obstacles with a non-finite stamp";
+  if (!o.sensor_origin.allFinite()) return rejected_ = "obstacles with a non-finite sensor origin";
   for (const auto& m : o.obstacles) {
     for (const auto& q : m.points)
       if (!finite(q)) return rejected_ = "obstacle with non-finite points";
@@ -155,7 +156,7 @@ std::string Navigator::onObstacles(const ObstacleObservation& o) {
   // the memory: what the laser has seen lately, for what it cannot see now
   vs_nav_obstacles::Points seen;
   for (const auto& m : obstacles_) seen.insert(seen.end(), m.points.begin(), m.points.end());
-  memory_.add(seen, o.stamp);
+  memory_.add(seen, o.stamp, transformPoint(*pose, o.sensor_origin));
   return "";
 }
 

@@ -21,7 +21,10 @@ void Navigator::throughPassage(const Pose2D& robot, bool avoiding, GoalMotion& m
     if (leg_) towards = Vec2(leg_->x, leg_->y);
     else if (target_point_) towards = target_point_->head<2>();
     else if (goal_odom_) towards = Vec2(goal_odom_->x, goal_odom_->y);
-    vs_nav_obstacles::Points pts = memory_.within(at, p_.passage.look_ahead + p_.passage.max_width);
+    // the latest scan only: the remembered points drift with the odometry, and a door's
+    // edges seen twice a few cm apart narrow it below min_width (the laser's 240 deg still
+    // sees the edges beside the robot in the door)
+    vs_nav_obstacles::Points pts;
     for (const auto& o : obstacles_) pts.insert(pts.end(), o.points.begin(), o.points.end());
     passage_ = findPassage(pts, at, towards, p_.passage);
   }
@@ -39,7 +42,7 @@ bool Navigator::passageClear(const Pose2D& robot) const {
   const Vec2 at(robot.x, robot.y);
   // through and beyond it, at its speed
   const double horizon = ((s.centre() - at).norm() + pp.beyond + pp.lead) / pp.speed;
-  vs_nav_obstacles::Points near = memory_.within(at, horizon * pp.speed + 1.0);
+  vs_nav_obstacles::Points near;  // the latest scan's (as findPassage); the emergency stop keeps the memory
   for (const auto& o : obstacles_) near.insert(near.end(), o.points.begin(), o.points.end());
   const auto pred = vs_nav_obstacles::predictCollision(
       {near}, robot,

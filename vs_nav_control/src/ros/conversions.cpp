@@ -55,6 +55,7 @@ TargetObservation fromMsg(const vs_nav_msgs::Target& m) {
 ObstacleObservation fromMsg(const vs_nav_msgs::ObstacleArray& m, std::string* why) {
   ObstacleObservation o;
   o.stamp = m.header.stamp.toSec();
+  o.sensor_origin = Vec2(m.sensor_origin.x, m.sensor_origin.y);
   if (!m.status.empty() && m.status != "ok") {
     if (why) *why = "obstacles: " + m.status;
     return o;

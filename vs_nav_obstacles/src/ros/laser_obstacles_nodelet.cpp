@@ -93,7 +93,10 @@ class LaserObstaclesNodelet : public nodelet::Nodelet {
     }
     problem_.clear();
     obstacles_ = static_cast<int>(ex.obstacles.size());
-    obstacles_pub_.publish(toMsg(ex, header, style_.curve_samples));
+    auto msg = toMsg(ex, header, style_.curve_samples);
+    msg.sensor_origin.x = mount.pose.x;
+    msg.sensor_origin.y = mount.pose.y;
+    obstacles_pub_.publish(msg);
     if (markers_pub_.getNumSubscribers() > 0) markers_pub_.publish(toMarkers(ex, header, style_));
   }
 
