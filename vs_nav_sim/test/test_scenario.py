@@ -59,7 +59,7 @@ class Scenario(unittest.TestCase):
                 k, g["mode"], g["reached"], g["handover_t"], g["position_error"], g["heading_error_deg"], g["losses"],
                 g["searches"]) for k, g in enumerate(r["route"]))
             self.assertEqual(r["waypoints_reached"], r["waypoints"], "%s\n%s\n%s" % (r["route_failure"], legs, timeline))
-            self.assertTrue(r["route_success"], "%s\n%s\n%s" % (r["route_failure"], legs, timeline))
+            self.assertTrue(r["success"], "%s\n%s\n%s" % (r["route_failure"], legs, timeline))
             self.assertEqual(r["behaviour"], "GOAL_REACHED", timeline)
             for g in r["route"]:
                 if g["mode"] == "stop":
