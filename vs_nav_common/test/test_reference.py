@@ -12,18 +12,9 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from vs_nav_common import reference  # noqa: E402
 
 
-class FakeInfo:
-    class header:
-        frame_id = "camera_optical"
+import fake_camera_info  # noqa: E402  (test/, beside this file)
 
-        class stamp:
-            @staticmethod
-            def to_sec():
-                return 12.5
-
-    K = [554.0, 0, 319.5, 0, 554.0, 239.5, 0, 0, 1]
-    D = [-0.28, 0.09, 0.0008, -0.0005, 0.0]
-    distortion_model = "plumb_bob"
+FakeInfo = fake_camera_info.camera_info(12.5, D=[-0.28, 0.09, 0.0008, -0.0005, 0.0])
 
 
 class Reference(unittest.TestCase):

@@ -26,18 +26,9 @@ SEND_GOAL = os.path.join(HERE, "..", "..", "vs_nav_control", "scripts", "send_go
 REGION = [100.0, 80.0, 700.0, 90.0, 690.0, 560.0, 110.0, 550.0]  # in graf1.png's 800x640
 
 
-class FakeInfo:
-    class header:
-        frame_id = "camera_optical"
+import fake_camera_info  # noqa: E402  (test/, beside this file)
 
-        class stamp:
-            @staticmethod
-            def to_sec():
-                return 3.0
-
-    K = [554.0, 0, 319.5, 0, 554.0, 239.5, 0, 0, 1]
-    D = [0.0] * 5
-    distortion_model = "plumb_bob"
+FakeInfo = fake_camera_info.camera_info(3.0)
 
 
 def make_reference(folder, image="graf1.png", region=REGION, poster_size=None):

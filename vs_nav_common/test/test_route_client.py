@@ -26,18 +26,9 @@ from vs_nav_common import reference  # noqa: E402
 SEND_GOAL = os.path.join(HERE, "..", "..", "vs_nav_control", "scripts", "send_goal")
 
 
-class Info:
-    class header:
-        frame_id = "camera_optical"
+import fake_camera_info  # noqa: E402  (test/, beside this file)
 
-        class stamp:
-            @staticmethod
-            def to_sec():
-                return 0.0
-
-    K = [554.0, 0, 319.5, 0, 554.0, 239.5, 0, 0, 1]
-    D = [0.0] * 5
-    distortion_model = "plumb_bob"
+Info = fake_camera_info.camera_info(0.0)
 
 
 class RouteClient(unittest.TestCase):
