@@ -434,3 +434,29 @@ TEST(RouteHarness, TheShippedThreeRoomsFirstDoorWithThickWallsIsPassedOnItsCentr
   EXPECT_LT(in_door, 0.1);
   for (const auto& t : rr.transitions[1]) EXPECT_NE(t.to, Behaviour::kCollisionAvoidance) << t.cause;
 }
+
+TEST(RouteHarness, APosterNeverTrackedIsNotPlacedFromTheTrackersEstimate) {
+  // on the leg, the tracker reports the next poster ESTIMATED (a detection it did not go on
+  // tracking), with corners and a plane: the navigator neither places the goal from it nor
+  // starts positioning towards it; it stays on the leg
+  const auto np = harness::defaultNavigatorParams();
+  Navigator nav(np);
+  nav.startLeg(Pose2D{3.0, 0.0, 0.0});
+  NavigatorOutput out;
+  for (int k = 0; k <= 20; ++k) {
+    const double t = 0.1 * k;
+    nav.onOdometry(OdometrySample{t, Pose2D{}, 0.0, 0.0});
+    nav.onObstacles(ObstacleObservation{t, {}});
+    TargetObservation e;
+    e.stamp = t;
+    e.status = TargetState::kEstimated;
+    e.corners = {Vec2(-0.1, -0.1), Vec2(0.1, -0.1), Vec2(0.1, 0.1), Vec2(-0.1, 0.1)};
+    e.plane = Plane{Vec3(0, 0, 1), 1.5};
+    nav.onTarget(e);
+    out = nav.update(t);
+  }
+  EXPECT_EQ(out.behaviour, Behaviour::kOdometricLeg);
+  EXPECT_FALSE(out.goal_pose) << "placed from an estimate of a poster never tracked";
+  EXPECT_EQ(out.controller, "odometric leg");
+  EXPECT_GT(out.command.v, 0.0);
+}

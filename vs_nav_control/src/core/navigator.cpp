@@ -235,7 +235,11 @@ void Navigator::locateTarget(const Pose2D& robot, bool camera_fresh, NavigatorOu
   }
   goal_pose_.reset();
   std::optional<Pose2D> seen;
-  if (haveCorners() && target_->plane) seen = poseFromHomography(target_->H_N, *target_->plane, p_.mount);
+  // a poster never tracked is not placed from the tracker's estimate (a route's next poster,
+  // detected once and not tracked: a wrong homography put its goal behind the robot and the
+  // blind positioning drove there)
+  const bool tracked_once = last_seen_ > -1e8;
+  if (haveCorners() && target_->plane && tracked_once) seen = poseFromHomography(target_->H_N, *target_->plane, p_.mount);
   // the image is of the robot where it was at the image's stamp: the goal goes into odom
   // from there (a turn during the image's latency is not a heading error), and odometry
   // carries it to now — and on while the poster cannot be projected
