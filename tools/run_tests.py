@@ -65,6 +65,27 @@ def count(results_dir):
     return passed, failed, skipped, failures, details
 
 
+def slowest(results_dir, n=8):
+    """The n slowest suites (gtest binaries and rostests, by their result files' time): one
+    line, for keeping `./vsnav test` within its budget."""
+    times = []
+    for path in glob.glob(os.path.join(results_dir, "**", "*.xml"), recursive=True):
+        base = os.path.basename(path)
+        if not (base.startswith("rostest-") or base.startswith("gtest-")):
+            continue
+        try:
+            root = ET.parse(path).getroot()
+            t = float(root.get("time") or sum(float(c.get("time") or 0) for c in root.iter("testcase")))
+        except (ET.ParseError, ValueError):
+            continue
+        name = base[:-len(".xml")].replace("rostest-test_", "").replace("rostest-", "").replace("gtest-", "")
+        if "install_space" in path:
+            name = "install_space"
+        times.append((t, name))
+    times.sort(reverse=True)
+    return ", ".join("%s %.0f s" % (name, t) for t, name in times[:n])
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--root", required=True)
@@ -94,6 +115,7 @@ def main():
         failures.append("install space: tools/install_check.sh failed (its output above)")
     print("\nvsnav test: built tests in %.0f s, ran them in %.0f s (the install-space check %.0f s of it)"
           % (t1 - t0, t2 - t1, t2 - t_install))
+    print("slowest: " + slowest(results))
     # what each failure said beyond its first line (a scenario's timeline and the navigator's
     # trace): the CI log keeps only the tail, so it comes last, bounded
     for first, rest in details[:3]:

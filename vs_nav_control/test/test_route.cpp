@@ -90,9 +90,14 @@ TEST(RouteSession, ABadRouteIsRefusedWholeNamingTheWaypointAndTheField) {
   EXPECT_NE(e.find("waypoint 0 (hall): switch_distance is for pass waypoints only"), std::string::npos) << e;
   EXPECT_NE(e.find("waypoint 1 (door): "), std::string::npos) << e;
   EXPECT_NE(e.find("waypoint 2 (lab): from_previous must be 3 finite numbers"), std::string::npos) << e;
+  EXPECT_EQ(check(r).first_bad, 0);
+  r[0].switch_distance = 0;
+  EXPECT_EQ(check(r).first_bad, 1);  // the action's result names it
+  EXPECT_EQ(check(std::vector<RouteWaypoint>{}).first_bad, -1);
   EXPECT_THROW(RouteSession(r, RouteParams{}, 0.0), std::invalid_argument);
   std::vector<RouteWaypoint> ends_passing{waypoint("a"), waypoint("b", WaypointMode::kPass)};
   EXPECT_NE(validate(ends_passing).find("waypoint 1 (b): the last waypoint must be STOP"), std::string::npos);
+  EXPECT_EQ(check(ends_passing).first_bad, 1);
   RouteParams rp;
   rp.switch_distance = 0;
   EXPECT_NE(validate(rp).find("route/switch_distance"), std::string::npos);

@@ -78,14 +78,6 @@ def route_odometry_error(rel, rng, odo=ODOMETRY):
     return [mx, my, math.atan2(math.sin(myaw), math.cos(myaw))]
 
 
-def relative(a, b):
-    """b (x, y, yaw rad) in a's frame."""
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    c, s = math.cos(a[2]), math.sin(a[2])
-    d = b[2] - a[2]
-    return [c * dx + s * dy, -s * dx + c * dy, math.atan2(math.sin(d), math.cos(d))]
-
-
 def render(service, pose):
     """(BGR image, region or [], camera_info) of the forward camera at pose (x, y, yaw rad)."""
     x, y, yaw = pose
@@ -97,6 +89,11 @@ def render(service, pose):
         rospy.logwarn("render_reference: no poster wholly in view from %s: the reference is the whole image", pose)
         region = []
     return CvBridge().imgmsg_to_cv2(r.image, "bgr8"), region, r.camera_info
+
+
+def deg(pose):
+    """(x, y, yaw rad) as route.py's [x, y, yaw_deg]"""
+    return [pose[0], pose[1], math.degrees(pose[2])]
 
 
 def teach_route(sc, service, out):
@@ -122,7 +119,8 @@ def teach_route(sc, service, out):
         if w["mode"] == "pass" and w["switch_distance"] > 0:
             e["switch_distance"] = w["switch_distance"]
         if prev is not None:
-            fp = route_odometry_error(relative(prev, pose), rng)
+            rel = route.relative(deg(prev), deg(pose))
+            fp = route_odometry_error([rel[0], rel[1], math.radians(rel[2])], rng)
             e["from_previous"] = [fp[0], fp[1], math.degrees(fp[2])]
         entries.append(e)
         prev = pose

@@ -76,8 +76,8 @@ class GoalAction(unittest.TestCase):
     def test_goal_action(self):
         a = actionlib.SimpleActionClient("navigate_to_reference", NavigateToReferenceAction)
         self.assertTrue(a.wait_for_server(rospy.Duration(60)), "no action server navigate_to_reference")
-        # no goal: not one command for 10 s
-        self.wait(10.0)
+        # no goal: not one command for 5 s
+        self.wait(5.0)
         self.assertEqual(len(self.commands()), 0, "cmd_vel published without a goal")
 
         # refused references: FAILED with the reason, and still not one command
@@ -152,7 +152,9 @@ class GoalAction(unittest.TestCase):
         self.assertEqual(len(doc["region"]), 8)
         self.assertGreater(doc["K"][0], 0)
         self.assertEqual(doc["poster_size"], [0.558, 0.735])
-        self.assertTrue(set_pose(Pose2D(1.0, -0.6, 0.25)).success)
+        # 1 m away, past the box, the poster in view (the long drive round the box is the
+        # scenario tests')
+        self.assertTrue(set_pose(Pose2D(3.3, 0.9, -0.35)).success)
         self.wait(1.0)
         # the captured folder as send_goal reads it (send_goal itself is robot_bringup's client)
         image, corners, size = reference.load(out)

@@ -304,6 +304,7 @@ class Navigator {
   double target_received_ = -1e9;
   double obstacles_stamp_ = -1e9;
   std::vector<ObstacleModel> obstacles_;  ///< odom
+  vs_nav_obstacles::Points scan_points_;   ///< odom: all of the latest scan's obstacle points
   LaserMemory memory_;
   double missing_since_ = -1.0;
   std::string rejected_;
@@ -334,6 +335,7 @@ class Navigator {
   bool leg_arrived_ = false;           ///< at its end by position: turning to its heading
   double leg_started_ = -1.0;          ///< s, -1: when the first update runs
   std::optional<Passage> passage_;     ///< the passage being driven through
+  double passage_searched_ = -1e9;     ///< the scan's stamp findPassage last found none in
   // goal confirmation
   double reached_waiting_since_ = -1.0;
   double stopped_at_ = -1.0;  ///< when the positioning last said "at the goal" (the stop); -1: it does not

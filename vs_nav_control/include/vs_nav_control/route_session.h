@@ -32,9 +32,15 @@ struct RouteParams {
 };
 
 std::string validate(const RouteParams& p);
-/// "" when every waypoint can be driven, else each bad one: "waypoint K (NAME): why; ...".
+
+/// What is wrong with a route: every bad waypoint's reasons, and the first one's index.
+struct RouteCheck {
+  std::string why;     ///< "" when every waypoint can be driven, else "waypoint K (NAME): why; ..."
+  int first_bad = -1;  ///< the first bad waypoint's index (-1: none, or the route is empty)
+};
 /// A route is never started half-valid.
-std::string validate(const std::vector<RouteWaypoint>& route);
+RouteCheck check(const std::vector<RouteWaypoint>& route);
+inline std::string validate(const std::vector<RouteWaypoint>& route) { return check(route).why; }
 
 /// What the action's result says of a waypoint reached.
 struct WaypointRecord {

@@ -153,10 +153,10 @@ std::string Navigator::onObstacles(const ObstacleObservation& o) {
     obstacles_.push_back(std::move(w));
   }
   obstacles_stamp_ = o.stamp;
+  scan_points_.clear();
+  for (const auto& m : obstacles_) scan_points_.insert(scan_points_.end(), m.points.begin(), m.points.end());
   // the memory: what the laser has seen lately, for what it cannot see now
-  vs_nav_obstacles::Points seen;
-  for (const auto& m : obstacles_) seen.insert(seen.end(), m.points.begin(), m.points.end());
-  memory_.add(seen, o.stamp, transformPoint(*pose, o.sensor_origin));
+  memory_.add(scan_points_, o.stamp, transformPoint(*pose, o.sensor_origin));
   return "";
 }
 

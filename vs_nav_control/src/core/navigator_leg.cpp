@@ -22,6 +22,7 @@ std::unique_ptr<Navigator> Navigator::handOver(const NavigatorParams& p, const s
   auto n = std::make_unique<Navigator>(p);
   n->odom_ = odom_;
   n->obstacles_ = obstacles_;
+  n->scan_points_ = scan_points_;
   n->obstacles_stamp_ = obstacles_stamp_;
   n->memory_ = memory_;
   n->last_command_ = last_command_;

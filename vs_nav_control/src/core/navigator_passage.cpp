@@ -15,7 +15,8 @@ void Navigator::throughPassage(const Pose2D& robot, bool avoiding, GoalMotion& m
   const Vec2 at(robot.x, robot.y);
   if (passage_ && (passed(robot, *passage_, p_.passage) || (passage_->centre() - at).norm() > p_.passage.look_ahead + 1.0))
     passage_.reset();
-  if (!passage_) {
+  // a passage is looked for once per scan: the robot moves a few cm between two
+  if (!passage_ && passage_searched_ != obstacles_stamp_) {
     // where the way goes: the leg's end, the poster, the goal; else straight on
     Vec2 towards = at + 3.0 * Vec2(std::cos(robot.theta), std::sin(robot.theta));
     if (leg_) towards = Vec2(leg_->x, leg_->y);
@@ -24,9 +25,8 @@ void Navigator::throughPassage(const Pose2D& robot, bool avoiding, GoalMotion& m
     // the latest scan only: the remembered points drift with the odometry, and a door's
     // edges seen twice a few cm apart narrow it below min_width (the laser's 240 deg still
     // sees the edges beside the robot in the door)
-    vs_nav_obstacles::Points pts;
-    for (const auto& o : obstacles_) pts.insert(pts.end(), o.points.begin(), o.points.end());
-    passage_ = findPassage(pts, at, towards, p_.passage);
+    passage_ = findPassage(scan_points_, at, towards, p_.passage);
+    if (!passage_) passage_searched_ = obstacles_stamp_;
   }
   if (!passage_) return;
   const Passage s = *passage_;
@@ -42,10 +42,9 @@ bool Navigator::passageClear(const Pose2D& robot) const {
   const Vec2 at(robot.x, robot.y);
   // through and beyond it, at its speed
   const double horizon = ((s.centre() - at).norm() + pp.beyond + pp.lead) / pp.speed;
-  vs_nav_obstacles::Points near;  // the latest scan's (as findPassage); the emergency stop keeps the memory
-  for (const auto& o : obstacles_) near.insert(near.end(), o.points.begin(), o.points.end());
+  // the latest scan's points (as findPassage's); the emergency stop keeps the memory
   const auto pred = vs_nav_obstacles::predictCollision(
-      {near}, robot,
+      {scan_points_}, robot,
       [&](const Pose2D& q, double, double& v, double& w) {
         const Command c = passageCommand(q, s, pp);
         v = c.v;

@@ -11,8 +11,12 @@ std::string validate(const RouteParams& p) {
   return "";
 }
 
-std::string validate(const std::vector<RouteWaypoint>& route) {
-  if (route.empty()) return "the route has no waypoint";
+RouteCheck check(const std::vector<RouteWaypoint>& route) {
+  RouteCheck c;
+  if (route.empty()) {
+    c.why = "the route has no waypoint";
+    return c;
+  }
   std::ostringstream os;
   for (std::size_t k = 0; k < route.size(); ++k) {
     const RouteWaypoint& w = route[k];
@@ -27,9 +31,12 @@ std::string validate(const std::vector<RouteWaypoint>& route) {
     if (!(w.switch_distance >= 0 && w.switch_distance <= 3.0)) why << "switch_distance must be in [0, 3] m; ";
     if (w.mode == WaypointMode::kStop && w.switch_distance > 0) why << "switch_distance is for pass waypoints only; ";
     if (w.mode == WaypointMode::kPass && k + 1 == route.size()) why << "the last waypoint must be STOP (a route ends stopping); ";
-    if (!why.str().empty()) os << "waypoint " << k << (w.name.empty() ? "" : " (" + w.name + ")") << ": " << why.str();
+    if (why.str().empty()) continue;
+    os << "waypoint " << k << (w.name.empty() ? "" : " (" + w.name + ")") << ": " << why.str();
+    if (c.first_bad < 0) c.first_bad = static_cast<int>(k);
   }
-  return os.str();
+  c.why = os.str();
+  return c;
 }
 
 RouteSession::RouteSession(std::vector<RouteWaypoint> route, const RouteParams& p, double now)

@@ -330,7 +330,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
     const double now = ros::Time::now().toSec();
     std::vector<RouteWaypoint> wps;
     for (const auto& w : goal->waypoints) wps.push_back(fromMsg(w));
-    const std::string bad = validate(wps);
+    const RouteCheck bad = check(wps);
     // a single goal running is preempted by the route, as by a new goal
     if (server_->isActive()) {
       session_.cancel("preempted by a route");
@@ -338,15 +338,15 @@ class NavigatorNodelet : public nodelet::Nodelet {
       navigator_.reset();
       finishAction(GoalEnd{GoalOutcome::kPreempted, "preempted by a route"}, now);
     }
-    if (!bad.empty()) {
+    if (!bad.why.empty()) {
       session_.cancel("refused");
       if (session_.cycle(now).publish_stop) cmd_pub_.publish(geometry_msgs::Twist());
       navigator_.reset();
       route_.reset();
       vs_nav_msgs::NavigateRouteResult r;
       r.outcome = vs_nav_msgs::NavigateRouteResult::FAILED;
-      r.reason = "route refused: " + bad;
-      r.failed_waypoint = firstBadWaypoint(wps);
+      r.reason = "route refused: " + bad.why;
+      r.failed_waypoint = bad.first_bad;
       r.position_error = -1.0;
       NODELET_ERROR("Navigator: %s", r.reason.c_str());
       route_server_->setAborted(r, r.reason);
@@ -365,15 +365,6 @@ class NavigatorNodelet : public nodelet::Nodelet {
     NODELET_INFO("Navigator: route of %zu waypoints (goal %u): %s first, waiting for the detector", wps.size(), id,
                  route_->label().c_str());
     step(ros::Time::now(), std::nullopt);
-  }
-
-  static int firstBadWaypoint(const std::vector<RouteWaypoint>& wps) {
-    for (std::size_t k = 0; k < wps.size(); ++k) {
-      std::vector<RouteWaypoint> upto(wps.begin(), wps.begin() + k + 1);
-      upto.back().mode = k + 1 == wps.size() ? upto.back().mode : WaypointMode::kStop;  // only the last may not pass
-      if (!validate(upto).empty()) return static_cast<int>(k);
-    }
-    return -1;
   }
 
   /// After a cycle of a route's navigator: the hand-over to the next waypoint (its reference
