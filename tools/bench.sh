@@ -23,6 +23,9 @@
 #   nav        the scenario benchmark: every run of every scenario (default: all in
 #              vs_nav_sim/scenarios/) through navigate.launch, scored against the ground
 #              truth into results/nav/ (runs.csv, summary.md); nav [SCENARIO|DIR...] [--runs N]
+#              [--jobs N] [--shard i/N] (docs/benchmark.md: many runs, shards on a cluster)
+#   merge      the outputs of nav --shard i/N into one, as the sequential run's (no build,
+#              no ROS): merge --out DIR [--partial] SHARD_DIR...
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN="$ROOT/.build/devel/lib"
@@ -71,10 +74,14 @@ case "$what" in
     shift
     /usr/bin/python3 "$ROOT/tools/nav_bench.py" "$@"
     ;;
+  merge)
+    shift
+    /usr/bin/python3 "$ROOT/tools/nav_merge.py" "$@"
+    ;;
   -h|--help)
     sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
   "")
-    echo "usage: ./vsnav bench {sim|obstacles|perception|features|control|spherical|vo|nav} (--help)" >&2; exit 2 ;;
+    echo "usage: ./vsnav bench {sim|obstacles|perception|features|control|spherical|vo|nav|merge} (--help)" >&2; exit 2 ;;
   *)
-    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception, features, control, spherical, vo, nav)" >&2; exit 2 ;;
+    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception, features, control, spherical, vo, nav, merge)" >&2; exit 2 ;;
 esac

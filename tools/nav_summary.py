@@ -268,12 +268,8 @@ def main():
     else:
         print(md, end="")
     if args.csv:
-        from nav_bench import COLUMNS, csv_row
-        with open(args.csv, "w", newline="") as f:
-            wr = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
-            wr.writeheader()
-            for r in rows:
-                wr.writerow(csv_row(r))
+        from nav_bench import write_csv
+        write_csv(args.csv, rows)
 
 
 if __name__ == "__main__":

@@ -2,7 +2,8 @@
 """Writes docs/results.md from the latest results (sections whose results are not on this machine are
 kept as they were): results/nav/summary.md (./vsnav bench nav),
 results/nav_spherical/summary.md (the same with positioning:=spherical) and the two
-runs.csv compared run by run, results/nav_size_none and results/nav_size_wrong (the poster's
+runs.csv compared run by run, results/nav_routes (the route scenarios), results/nav_faults and results/nav_hog (one fault per
+run, a CPU hog beside), results/nav_size_none and results/nav_size_wrong (the poster's
 size not given, given 1.5x too large), results/nav_wheel_est and results/nav_stereo (the lost poster
 estimated from the wheel odometry or the stereo VO, run by run), results/vo/summary.md
 (./vsnav bench vo), results/demo/
@@ -14,6 +15,7 @@ import statistics
 import json
 import os
 import shutil
+import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -254,6 +256,55 @@ plots = [p for p in ("sibvs_appendix_c_z.png", "sibvs_appendix_c_x.png", "sibvs_
 if plots:
     out += ["## Spherical IBVS: Appendix C and §3.6.4 (`./vsnav bench spherical`)", ""]
     out += ["![%s](img/%s)" % (p, p) for p in plots]
+    out.append("")
+# routes: the route scenarios' own benchmark (results/nav_routes)
+routes = os.path.join(ROOT, "results", "nav_routes", "summary.md")
+if os.path.exists(routes):
+    text = open(routes).read()
+    part = text.split("## Routes", 1)[1].strip("\n") if "## Routes" in text else ""
+    n = len(run_jsons("nav_routes"))
+    out += ["## Routes: room to room (`./vsnav bench nav vs_nav_sim/scenarios/route_three_rooms.yaml "
+            "vs_nav_sim/scenarios/route_loop.yaml --runs 10 --out results/nav_routes`)", "",
+            "%d runs, real time, stereo on. The world (three_rooms.yaml) and its routes were made with the route "
+            "work: these figures hold on the shipped cases; their doors lie on the straight way between waypoints "
+            "(the kinematic harness's gtests move the door along the partition)." % n, "", part, ""]
+# faults: one scenario per fault on the thesis experiment (results/nav_faults)
+faults = list(run_jsons("nav_faults").values())
+if faults:
+    sys.path.insert(0, os.path.join(ROOT, "vs_nav_sim", "src"))
+    from vs_nav_sim import scenario as scn
+    by = {}
+    for r in faults:
+        by.setdefault(r["scenario"], []).append(r)
+    out += ["## Faults (`./vsnav bench nav vs_nav_sim/scenarios/faults --out results/nav_faults`)", "",
+            "The thesis experiment with one fault each (vs_nav_sim/README.md, \"Faults\"); randomized starts and box. "
+            "Success: GOAL_REACHED within 10 cm / 5 deg by the truth, no collision. Command-to-stop: from the fault "
+            "to the navigator's first zero command naming the missing input (worst over the runs; – : it did not "
+            "stop, nothing was missing to it). Never a non-finite or over-limit command (the monitor's checks).", "",
+            "| fault | runs | success | collisions | command-to-stop, worst (s) | what the navigator said | final error median (cm) | time median (s) |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for name in sorted(by):
+        rs = by[name]
+        f = os.path.join(ROOT, "vs_nav_sim", "scenarios", "faults", name + ".yaml")
+        what = ", ".join(scn.load_scenario(f).faults) if os.path.exists(f) else name
+        stops = [x["after_s"] for r in rs for x in r.get("fault_stops", []) if x.get("after_s") is not None]
+        said = sorted({x["missing"] for r in rs for x in r.get("fault_stops", []) if x.get("missing")})
+        fails = sorted({r.get("failure") or r.get("behaviour") for r in rs if not r.get("success")})
+        ok = [r for r in rs if r.get("success")]
+        err = statistics.median([100 * r["final_position_error"] for r in ok]) if ok else float("nan")
+        tm = statistics.median([r["time"] for r in rs if r.get("time") is not None]) if rs else float("nan")
+        out.append("| `%s` | %d | %d/%d | %d | %s | %s | %.1f | %.0f |" % (
+            what, len(rs), len(ok), len(rs), sum(1 for r in rs if r.get("collision")),
+            "%.2f" % max(stops) if stops else "–",
+            "; ".join(["missing " + m for m in said] + ["failed: " + x for x in fails]) or "–", err, tm))
+    hog = list(run_jsons("nav_hog").values())
+    if hog:
+        ok = [r for r in hog if r.get("success")]
+        out += ["", "Starvation (`--cpu-hog 1 --out results/nav_hog`: a busy loop at nice 0 beside every run, on one "
+                "of the two cores): %d/%d reached, %d collisions, time median %.0f s, image-to-command latency median "
+                "%.0f ms." % (len(ok), len(hog), sum(1 for r in hog if r.get("collision")),
+                              statistics.median([r["time"] for r in hog]),
+                              statistics.median([r.get("image_latency_median_ms") or 0 for r in hog]))]
     out.append("")
 # sections whose results are not on this machine are kept as they were (each benchmark is
 # run where it was run; regenerating one must not drop the others)

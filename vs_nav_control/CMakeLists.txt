@@ -43,6 +43,7 @@ add_library(vs_nav_control_core
   src/core/passage.cpp
   src/core/odometric_leg.cpp
   src/core/route_session.cpp
+  src/core/odometry_continuity.cpp
   src/core/goal_session.cpp)
 target_include_directories(vs_nav_control_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 # no ROS in the core: the obstacle core (same workspace) and OpenCV only

@@ -18,6 +18,7 @@ add_service_files(FILES
   SetRobotPose.srv
   RenderCamera.srv
   SetSensorEnabled.srv
+  InjectFault.srv
 )
 add_action_files(FILES NavigateToReference.action NavigateRoute.action)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs actionlib_msgs)

@@ -24,6 +24,7 @@ catkin_package(
 # ---- ROS-free core -------------------------------------------------------------------
 set(CORE_SOURCES
   src/core/scan.cpp
+  src/core/scan_text.cpp
   src/core/laser_mounting.cpp
   src/core/segmentation.cpp
   src/core/chains.cpp
@@ -101,7 +102,10 @@ if(CATKIN_ENABLE_TESTING)
 
   # libFuzzer over the whole core pipeline, built with clang outside this (gcc) build
   # and run for a bounded time; writes its own JUnit result
+  # (the first byte's bit 32: a line of text for scan_text.h, seeded from test/fuzz/seeds)
+  file(GLOB FUZZ_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
+  string(REPLACE ";" " " FUZZ_CORE_SOURCES "${FUZZ_CORE_SOURCES}")
   catkin_run_tests_target("fuzz" "obstacles_pipeline" "fuzz-obstacles_pipeline.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/run_fuzz.sh ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz 15 ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-obstacles_pipeline.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/../tools/run_fuzz.sh obstacles_pipeline vs_nav_obstacles.fuzz ${CMAKE_CURRENT_BINARY_DIR}/fuzz 15 ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-obstacles_pipeline.xml ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/seeds -- ${FUZZ_CORE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/fuzz_pipeline.cpp -I${CMAKE_CURRENT_SOURCE_DIR}/include -I${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_common/include -I/usr/include/eigen3"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endif()

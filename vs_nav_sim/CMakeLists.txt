@@ -30,6 +30,7 @@ catkin_package(
 add_library(vs_nav_sim_core
   src/core/world.cpp
   src/core/scenario.cpp
+  src/core/faults.cpp
   src/core/geometry.cpp
   src/core/camera.cpp
   src/core/lens_distortion.cpp
@@ -66,6 +67,7 @@ install(DIRECTORY config launch worlds scenarios rviz DESTINATION ${CATKIN_PACKA
 catkin_install_python(PROGRAMS scripts/nav_monitor.py scripts/bench_node.py scripts/render_reference.py
   scripts/scripted_drive.py test/test_scenario.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/record_bag.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES test/scenarios_install_drive.yaml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test)
 
 # ---- tests ---------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
@@ -73,6 +75,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_sim_core
     test/main.cpp
     test/test_world.cpp
+    test/test_faults.cpp
     test/test_unicycle.cpp
     test/test_laser.cpp
     test/test_camera.cpp
@@ -93,8 +96,21 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target("rosunit" "visibility" "rosunit-visibility.xml"
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_visibility.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-visibility.xml"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  # libFuzzer over the C++ world and scenario parsers (the simulator's), built with clang
+  # outside this build and run for a bounded time; writes its own JUnit result
+  catkin_run_tests_target("fuzz" "world_files" "fuzz-world_files.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/../tools/run_fuzz.sh world_files vs_nav_sim.fuzz ${CMAKE_CURRENT_BINARY_DIR}/fuzz 10 ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-world_files.xml ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/seeds -- ${CMAKE_CURRENT_SOURCE_DIR}/src/core/world.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/core/scenario.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/fuzz_world.cpp -I${CMAKE_CURRENT_SOURCE_DIR}/include -I${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_common/include -I/usr/include/eigen3 -I/usr/include/opencv4 -lyaml-cpp -lopencv_imgcodecs -lopencv_core"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  catkin_run_tests_target("rosunit" "fuzz_inputs" "rosunit-fuzz_inputs.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_fuzz_inputs.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-fuzz_inputs.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   catkin_run_tests_target("rosunit" "monitor" "rosunit-monitor.xml"
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_monitor.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-monitor.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+
+  # the scenario benchmark's --jobs, shards and merge (tools/nav_bench.py, nav_shard.py, nav_merge.py), with a stand-in for the runs
+  catkin_run_tests_target("rosunit" "nav_bench" "rosunit-nav_bench.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_nav_bench.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-nav_bench.xml"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 
   add_rostest(test/sim_topics.test)
@@ -103,8 +119,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/nav_hidden_poster.test)
   add_rostest(test/nav_narrow_gap.test)
   add_rostest(test/nav_gallery_wrong.test)
-  add_rostest(test/fault_camera.test)
-  add_rostest(test/fault_laser.test)
+  add_rostest(test/fault_sensors.test)
   add_rostest(test/fault_no_poster.test)
   add_rostest(test/robot_bringup.test)
   add_rostest(test/goal_action.test)

@@ -251,6 +251,22 @@ class Bad(RouteBase):
         self.write_text(yaml.safe_dump(doc))
         self.assertEqual(route.load(self.path)[0].switch_distance, 3.0)
 
+    def test_switch_ratio(self):
+        self.assertRefused(self.route_with(switch_ratio=0.8),
+                           "waypoint 1 (hall): switch_ratio: only for a pass waypoint (this one is stop)")
+        doc = {"waypoints": [{"reference": "room1", "mode": "pass", "switch_ratio": 0.8}, {"reference": "refs/hall"}]}
+        for v in (-0.1, 2.01, "big", float("nan")):
+            doc["waypoints"][0]["switch_ratio"] = v
+            self.write_text(yaml.safe_dump(doc))
+            self.assertRefused(self.path, "waypoint 0 (room1): switch_ratio: must be a number in [0, 2.0]")
+        doc["waypoints"][0]["switch_ratio"] = 0.8
+        self.write_text(yaml.safe_dump(doc))
+        w = route.load(self.path)[0]
+        self.assertEqual(w.switch_ratio, 0.8)
+        # written back as read, and into the action's goal
+        route.write(self.path, route.load(self.path))
+        self.assertEqual(route.load(self.path)[0].switch_ratio, 0.8)
+
     def test_tolerances(self):
         for key, unit in (("position_tolerance", "m"), ("heading_tolerance", "rad")):
             for v in (-0.01, 0.51, float("nan"), "0.1"):
@@ -447,6 +463,7 @@ class Goal(RouteBase):
     mode: pass
     from_previous: [2.0, -0.5, 90]
     switch_distance: 0.6
+    switch_ratio: 0.85
   - reference: refs/hall
     from_previous: [1, 0, -180]
     position_tolerance: 0.04
@@ -464,6 +481,7 @@ class Goal(RouteBase):
         self.assertAlmostEqual(b.from_previous[2], -math.pi)
         self.assertEqual(list(c.from_previous), [])
         self.assertEqual((a.switch_distance, a.position_tolerance, a.heading_tolerance), (0.6, 0.0, 0.0))
+        self.assertEqual((a.switch_ratio, b.switch_ratio), (0.85, 0.0))
         self.assertEqual((b.switch_distance, b.position_tolerance, b.heading_tolerance), (0.0, 0.04, 0.02))
         self.assertEqual(list(a.region), REGION)
         self.assertEqual(list(a.poster_size), [0.56, 0.74])

@@ -464,3 +464,42 @@ TEST(Safety, BlindPositioningIsCheckedOnItsOwnRollOut) {
   EXPECT_TRUE(out.collision_predicted);
   EXPECT_EQ(nav.behaviour(), Behaviour::kCollisionAvoidance) << out.controller;
 }
+
+TEST(Inputs, AnOdometryResetToZeroIsBridged) {
+  // driving along x at 0.4 m/s, the odometry reset to zero at 2 s: what the navigator
+  // uses goes on from where the robot was, so its goal and obstacles in odom stay right
+  OdometryContinuity c;
+  std::string what;
+  Pose2D used;
+  for (int i = 0; i <= 200; ++i) {
+    const double t = 0.02 * i;
+    const Pose2D truth{1.0 + 0.4 * t, 0.5, 0.0};
+    // from 2 s on the odometry counts from zero where the robot was then (1.8, 0.5)
+    const Pose2D raw = i < 100 ? truth : Pose2D{truth.x - 1.8, 0.0, 0.0};
+    used = c.bridge(t, raw, 0.4, 0.0, &what);
+  }
+  EXPECT_EQ(c.resets(), 1);
+  EXPECT_NE(what.find("odometry reset to zero"), std::string::npos) << what;
+  EXPECT_NEAR(used.x, 1.0 + 0.4 * 4.0, 0.01);
+  EXPECT_NEAR(used.y, 0.5, 1e-9);
+  // a frozen odometry catching up is motion: kept, reported
+  OdometryContinuity f;
+  std::string said;
+  f.bridge(0.0, Pose2D{3.0, 1.0, 0.2}, 0.0, 0.0, &said);
+  const Pose2D caught = f.bridge(0.02, Pose2D{4.2, 1.0, 0.2}, 0.4, 0.0, &said);
+  EXPECT_EQ(f.resets(), 0);
+  EXPECT_NEAR(caught.x, 4.2, 1e-12);
+  EXPECT_NE(said.find("kept"), std::string::npos) << said;
+}
+
+TEST(Inputs, TheNavigatorSaysWhenItBridgedAnOdometryReset) {
+  Navigator nav(harness::defaultNavigatorParams());
+  nav.onOdometry(OdometrySample{0.0, Pose2D{2.0, 1.0, 0.3}, 0.0, 0.0});
+  EXPECT_EQ(nav.update(0.0).notice, "");
+  EXPECT_EQ(nav.onOdometry(OdometrySample{0.02, Pose2D{0.0, 0.0, 0.0}, 0.0, 0.0}), "");
+  const NavigatorOutput out = nav.update(0.02);
+  EXPECT_NE(out.notice.find("odometry reset to zero"), std::string::npos) << out.notice;
+  EXPECT_NEAR(out.robot.x, 2.0, 1e-9);
+  EXPECT_NEAR(out.robot.theta, 0.3, 1e-9);
+  EXPECT_EQ(nav.update(0.04).notice, "") << "said once";
+}

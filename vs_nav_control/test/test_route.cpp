@@ -131,6 +131,25 @@ TEST(RouteSession, StopWaypointsHandOverWhenReachedPassOnesWithinTheirSwitchDist
   EXPECT_NEAR(s.lastStopError().distance, 0.02, 1e-12);
 }
 
+TEST(RouteSession, APassWaypointMayHandOverByItsPostersImageSize) {
+  RouteWaypoint b = waypoint("b", WaypointMode::kPass, Pose2D{2, 0, 0}, 0.3);
+  b.switch_ratio = 0.8;
+  RouteSession s({b, waypoint("c", WaypointMode::kStop, Pose2D{1, 0, 0})}, RouteParams{}, 0.0);
+  NavigatorOutput o = output(Behaviour::kGoalDriven);  // no pose estimate: the image alone
+  o.image_scale = 0.75;
+  EXPECT_EQ(s.afterCycle(1.0, o, true), RouteSession::Step::kContinue);
+  o.image_scale = 0.85;
+  EXPECT_EQ(s.afterCycle(2.0, o, false), RouteSession::Step::kContinue) << "not tracked: no hand-over";
+  EXPECT_EQ(s.afterCycle(3.0, o, true), RouteSession::Step::kHandOver);
+  RouteWaypoint bad = waypoint("x");
+  bad.switch_ratio = 0.8;  // a stop waypoint
+  EXPECT_NE(validate(std::vector<RouteWaypoint>{bad}).find("switch_ratio is for pass waypoints only"), std::string::npos);
+  RouteWaypoint nan = waypoint("y", WaypointMode::kPass);
+  nan.switch_ratio = NAN;
+  EXPECT_NE(validate(std::vector<RouteWaypoint>{nan, waypoint("z")}).find("switch_ratio must be in [0, 2]"),
+            std::string::npos);
+}
+
 TEST(RouteSession, AFailedWaypointEndsTheRouteNamingIt) {
   RouteSession s({waypoint("a"), waypoint("lab", WaypointMode::kStop, Pose2D{2, 0, 0})}, RouteParams{}, 0.0);
   EXPECT_EQ(s.afterCycle(1.0, output(Behaviour::kGoalReached, Pose2D{}), true), RouteSession::Step::kHandOver);
@@ -295,6 +314,27 @@ TEST(RouteHarness, APassWaypointIsLeftWithoutStopping) {
   for (const auto& q : rr.run.trace)
     if (q.t > handover - 3.0 && q.t < handover + 1.0) slowest = std::min(slowest, std::abs(q.cmd.v) + std::abs(q.cmd.w));
   EXPECT_GT(slowest, 0.02);
+}
+
+TEST(RouteHarness, APassWaypointIsLeftWhenItsPosterLooksLargeEnough) {
+  // switch_ratio 0.8 and a switch distance too small to matter: the hand-over comes where
+  // the poster looks 0.8 times its reference's size, farther from it than the waypoint (its
+  // poster 2 m away; the robot coming from the side, it looks smaller there than head-on),
+  // by the image alone; the start is 1.9 m from the waypoint
+  const auto np = harness::defaultNavigatorParams();
+  TwoRoomRoute tr = twoRoomRoute(WaypointMode::kPass);
+  tr.route[0].switch_distance = 0.01;
+  tr.route[0].switch_ratio = 0.8;
+  harness::Harness h(twoRooms(), tr.truth[0].poster, tr.truth[0].goal, np.mount, np.safety.robot_radius,
+                     routeHarnessParams());
+  const auto rr = harness::runRoute(h, tr.truth, tr.route, RouteParams{}, np, Pose2D{0.0, -1.2, 1.2});
+  SCOPED_TRACE(describe(rr));
+  ASSERT_TRUE(rr.completed);
+  EXPECT_FALSE(rr.run.collided);
+  ASSERT_EQ(rr.position_errors.size(), 2u);
+  EXPECT_GT(rr.position_errors[0], 0.25) << "handed over by the image's size, before the switch distance";
+  EXPECT_LT(rr.position_errors[0], 1.6);
+  EXPECT_LT(rr.position_errors[1], 0.05);
 }
 
 TEST(RouteHarness, AWaypointWhosePosterCannotBeFoundFailsTheRouteNamingIt) {

@@ -1,7 +1,11 @@
+#include <cmath>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "vs_nav_obstacles/analytic_scene.h"
 #include "vs_nav_obstacles/scan.h"
+#include "vs_nav_obstacles/scan_text.h"
 #include "vs_nav_obstacles/segmentation.h"
 
 using namespace vs_nav_obstacles;
@@ -151,4 +155,36 @@ TEST(Segmentation, MergeRuleUsesTheAngularGap) {
   EXPECT_EQ(run(0.0, 0.7), 2u);   // small gap, 0.7 m > 0.6
   EXPECT_EQ(run(0.07, 0.0), 1u);  // large gap (0.08 rad ~ 0.16 m at 2 m) < 0.2 m
   EXPECT_EQ(run(0.2, 0.0), 2u);   // large gap, 0.42 m apart > 0.2 m
+}
+
+// ---- a scan as a line of text (scan_text.h) ------------------------------------------------
+
+TEST(ScanText, ALineGivesItsScan) {
+  const ScanTextLine t = parseScanLine("  -1.5 0.5 0.02 5.0 3 1.0 inf nan\r");
+  ASSERT_EQ(t.error, "");
+  EXPECT_FALSE(t.comment);
+  EXPECT_DOUBLE_EQ(t.scan.angle_min, -1.5);
+  EXPECT_DOUBLE_EQ(t.scan.angle_max, -0.5);
+  ASSERT_EQ(t.scan.ranges.size(), 3u);
+  EXPECT_TRUE(std::isinf(t.scan.ranges[1]));
+  EXPECT_TRUE(std::isnan(t.scan.ranges[2]));
+  EXPECT_TRUE(parseScanLine("   ").comment);
+  EXPECT_TRUE(parseScanLine(" # a comment").comment);
+  EXPECT_EQ(parseScanLine("0 0.1 0 5 0").scan.ranges.size(), 0u);
+}
+
+TEST(ScanText, ABadLineSaysWhy) {
+  EXPECT_NE(parseScanLine("0 0.1 0 5").error.find("need angle_min"), std::string::npos);
+  EXPECT_NE(parseScanLine("0 0.1 0 5 2 1.0").error.find("n = 2.000000 but 1 ranges follow"), std::string::npos);
+  EXPECT_NE(parseScanLine("0 0.1 0 5 x 1.0").error.find("not a number near 'x 1.0'"), std::string::npos);
+  // n huge, negative, fractional or not finite: refused before any cast (undefined there)
+  for (const char* n : {"1e300", "-1", "2.5", "nan", "inf", "1e6"})
+    EXPECT_NE(parseScanLine(std::string("0 0.1 0 5 ") + n + " 1 2").error.find("ranges follow"), std::string::npos)
+        << n;
+  // a range beyond float's: infinite, not undefined
+  const ScanTextLine big = parseScanLine("0 0.1 0 5 1 -1e300");
+  ASSERT_EQ(big.error, "");
+  EXPECT_TRUE(std::isinf(big.scan.ranges[0]) && big.scan.ranges[0] < 0);
+  // an embedded NUL is not the line's end
+  EXPECT_NE(parseScanLine(std::string("0 0.1 0 5 1 1\0 2", 16)).error, "");
 }

@@ -3,8 +3,7 @@
 //
 // (rosrun vs_nav_obstacles obstacles_offline --help)
 //
-// Text scans: `angle_min angle_increment range_min range_max n r_0 ... r_{n-1}` (rad, m,
-// whitespace-separated, inf/nan allowed); lines starting with '#' are comments.
+// Text scans: one per line, as scan_text.h parses them.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +20,7 @@
 #include <sensor_msgs/LaserScan.h>
 
 #include "../src/ros/conversions.h"
+#include "vs_nav_obstacles/scan_text.h"
 #include "vs_nav_common/cli.h"
 
 using namespace vs_nav_obstacles;
@@ -48,39 +48,12 @@ std::vector<Item> readText(const std::string& path) {
   int lineno = 0;
   while (std::getline(in, line)) {
     ++lineno;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
+    ScanTextLine t = parseScanLine(line);
+    if (t.comment) continue;
     Item it;
     it.where = path + ":" + std::to_string(lineno);
-    std::vector<double> v;
-    const char* p = line.c_str();
-    char* end = nullptr;
-    for (;;) {
-      while (*p == ' ' || *p == '\t' || *p == '\r') ++p;
-      if (!*p) break;
-      const double d = std::strtod(p, &end);
-      if (end == p) {
-        it.parse_error = "not a number near '" + std::string(p).substr(0, 12) + "'";
-        break;
-      }
-      v.push_back(d);
-      p = end;
-    }
-    if (it.parse_error.empty()) {
-      if (v.size() < 5) it.parse_error = "need angle_min angle_increment range_min range_max n and n ranges";
-      else if (v[4] < 0 || v[4] != static_cast<double>(static_cast<long>(v[4])) ||
-               v.size() != 5 + static_cast<std::size_t>(v[4]))
-        it.parse_error = "n = " + std::to_string(v[4]) + " but " + std::to_string(v.size() - 5) + " ranges follow";
-    }
-    if (it.parse_error.empty()) {
-      it.scan.angle_min = v[0];
-      it.scan.angle_increment = v[1];
-      it.scan.range_min = v[2];
-      it.scan.range_max = v[3];
-      const auto n = static_cast<std::size_t>(v[4]);
-      it.scan.angle_max = v[0] + (n > 0 ? (n - 1) * v[1] : 0.0);
-      for (std::size_t k = 0; k < n; ++k) it.scan.ranges.push_back(static_cast<float>(v[5 + k]));
-    }
+    it.scan = std::move(t.scan);
+    it.parse_error = t.error;
     it.stamp = out.size();
     out.push_back(std::move(it));
   }

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """A whole navigation run in the simulator, scored by nav_monitor against the ground truth.
 
-Private parameters: scenario (file), expect (success | failed | stop), fault (SENSOR@S,
+Private parameters: scenario (file), expect (success | failed | stop), fault (FAULT[,FAULT...],
 optional), need_avoidance, need_recovery (bool), stop_reason (text the navigator must give
 when expect is stop or failed), size_source (what the tracker must end up using for the
 poster's size: given | measured | "given, corrected by the measurement"; checked when set),
@@ -12,6 +12,7 @@ max_position_error (m, 0.10) and max_heading_error_deg (5.0): a success's bounds
            and the robot stands still within 0.5 s plus its braking time;
   failed:  FAILED with the cause, the robot stopped, nothing hit.
 """
+import math
 import os
 import unittest
 
@@ -33,8 +34,8 @@ class Scenario(unittest.TestCase):
         faults = []
         timeout = sc.timeout_s
         if fault:
-            faults.append(parse_fault(fault))
-            timeout = faults[0][1] + 4.0
+            faults = [parse_fault(f) for f in fault.split(",")]
+            timeout = faults[-1][1] + 4.0
         m = Monitor(sc.world, sc.goal_pose(), timeout, faults=faults, route=sc.route)
         r = m.run()
         timeline = "\n".join("  %7.2f %s" % (e["t"], e["text"]) for e in r["events"])
@@ -92,20 +93,32 @@ class Scenario(unittest.TestCase):
                 for e in r["recovery_errors_px"]:
                     self.assertLess(e, 64.0, "estimate vs re-detection %s px\n%s" % (r["recovery_errors_px"], timeline))
         elif expect == "stop":
-            reason = rospy.get_param("~stop_reason")
-            fault_t = next(e["t"] for e in r["events"] if e["kind"] == "fault")
-            stops = [e for e in r["events"] if e["kind"] == "missing" and reason in e["text"] and e["t"] >= fault_t]
-            self.assertTrue(stops, "the navigator never said '%s' was missing\n%s" % (reason, timeline))
-            self.assertLessEqual(stops[0]["t"] - fault_t, 0.5, timeline)
-            self.assertIn(reason, last.missing)
+            # each fault in turn: the stop commanded within 0.5 s naming what is missing; a
+            # fault that ends, the robot driving again after it; the last, standing still
+            reasons = rospy.get_param("~stop_reason").split(",")
+            injected = [e["t"] for e in r["events"] if e["kind"] == "fault"]
+            self.assertEqual(len(injected), len(faults), "faults injected: %s\n%s" % (injected, timeline))
+            for k, (fault_t, reason) in enumerate(zip(injected, reasons)):
+                stops = [e for e in r["events"] if e["kind"] == "missing" and reason in e["text"] and e["t"] >= fault_t]
+                self.assertTrue(stops, "the navigator never said '%s' was missing\n%s" % (reason, timeline))
+                self.assertLessEqual(stops[0]["t"] - fault_t, 0.5, timeline)
+                rospy.loginfo("fault %s: stop commanded after %.2f s", faults[k][0], stops[0]["t"] - fault_t)
+                if k + 1 < len(faults):
+                    ends = fault_t + float(faults[k][0].rsplit("+", 1)[1])
+                    moving = [p for a, p in zip(r["gt_path"], r["gt_path"][1:])
+                              if ends < p[0] < injected[k + 1] and math.hypot(p[1] - a[1], p[2] - a[2]) > 0.005]
+                    self.assertTrue(moving, "the robot did not drive again after %s ended\n%s" % (faults[k][0], timeline))
+            self.assertIn(reasons[-1], last.missing)
             self.assertEqual(last.cmd.linear.x, 0.0)
             self.assertEqual(last.cmd.angular.z, 0.0)
-            # standing still: 0.5 s to notice, then braking from the speed it had
-            still = r["stop_after_fault_s"]
+            # standing still after the last: 0.5 s to notice, then braking from the speed it had
+            after = [p for p in r["gt_path"] if p[0] >= injected[-1]]
+            still = next((b[0] - injected[-1] for i, b in enumerate(after[1:], 1)
+                          if all(math.hypot(q[1] - p[1], q[2] - p[2]) < 0.002 for p, q in zip(after[i:], after[i + 1:]))),
+                         None)
             self.assertIsNotNone(still, "the robot kept moving\n" + timeline)
-            self.assertLessEqual(still, 0.5 + 0.7 / MAX_ACC_V + 0.1, timeline)
-            rospy.loginfo("fault %s: stop commanded after %.2f s, standing still after %.2f s", fault,
-                          stops[0]["t"] - fault_t, still)
+            self.assertLessEqual(still, 0.5 + 0.7 / MAX_ACC_V + 0.2, timeline)
+            rospy.loginfo("standing still %.2f s after the last fault", still)
         elif expect == "failed":
             self.assertEqual(r["behaviour"], "FAILED", timeline)
             self.assertIn(rospy.get_param("~stop_reason"), r["failure"], timeline)

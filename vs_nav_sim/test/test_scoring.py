@@ -238,6 +238,15 @@ def route_score(rec, route=ROUTE):
     return scoring.score(rec, room(), (5.0, 1.0, 0.0), 100.0, route=route)
 
 
+class FaultStops(unittest.TestCase):
+    def test_the_first_zero_command_naming_what_is_missing_after_each_fault(self):
+        events = [(8.0, "fault", "fault injected: camera:silent+2"), (9.0, "transition", "x"),
+                  (20.0, "fault", "fault injected: camera:drop=0.3")]
+        states = [(8.1, "GOAL_DRIVEN", 0.3, 0.0, 0, 0, ""), (8.2, "GOAL_DRIVEN", 0.1, 0.0, 0, 0, "camera"),
+                  (8.35, "GOAL_DRIVEN", 0.0, 0.0, 0, 0, "camera"), (21.0, "GOAL_DRIVEN", 0.3, 0.0, 0, 0, "")]
+        self.assertEqual(scoring.fault_stops(events, states), [(0.35, "camera"), (None, "")])
+
+
 class RouteScoring(unittest.TestCase):
     def test_the_truth_at_a_moment_and_the_hand_overs(self):
         gt = [(0.0, 0.0, 0.0, math.radians(170.0)), (1.0, 1.0, 2.0, math.radians(-170.0))]

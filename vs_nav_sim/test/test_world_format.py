@@ -180,7 +180,7 @@ class WorldFormat(unittest.TestCase):
         self.assertRefused(ok + "randomize: {obstacles: [{dx: 1}]}\n", "randomize.obstacles[0].index: missing",
                            name="s.yaml", load=load)
         self.assertRefused(ok + "runs: 0\n", "runs must be >= 1", name="s.yaml", load=load)
-        self.assertRefused(ok + "faults: [camera]\n", "SENSOR@SECONDS", name="s.yaml", load=load)
+        self.assertRefused(ok + "faults: [camera:explode@3]\n", "unknown kind 'explode'", name="s.yaml", load=load)
         head = "world: w.yaml\nstart: [0, 0, 0]\n"
         for text, said in [
                 (ok + "route: [[1, 0, 0]]\n", "either 'goal' or 'route', not both"),

@@ -74,12 +74,18 @@ def load(path):
         doc = {}
         if os.path.exists(meta):
             try:
-                doc = yaml.safe_load(open(meta)) or {}
+                with open(meta, encoding="utf-8") as f:
+                    doc = yaml.safe_load(f) or {}
             except yaml.YAMLError as e:
                 raise ReferenceError("%s is not YAML: %s" % (meta, e))
+            except UnicodeDecodeError as e:
+                raise ReferenceError("%s is not UTF-8 text: %s" % (meta, e))
             if not isinstance(doc, dict):
                 raise ReferenceError("%s must be a mapping (image:, region:, poster_size:, ...)" % meta)
-        image = os.path.join(path, doc.get("image", "reference.png"))
+        name = doc.get("image", "reference.png")
+        if not isinstance(name, str) or not name:
+            raise ReferenceError("%s: image must be the image file's name, got %r" % (meta, name))
+        image = os.path.join(path, name)
         try:
             region = [float(v) for v in doc.get("region", [])]
             size = [float(v) for v in doc.get("poster_size", [])]

@@ -10,6 +10,8 @@ by field: docs/robot.md, "Routes"):
         mode: stop                    # stop | pass (default stop)
         from_previous: [x, y, yaw_deg]  # m, m, DEGREES, in the previous waypoint's frame
         switch_distance: 0.6          # m, pass only, [0, 3]
+        switch_ratio: 0.8             # pass only, [0, 2]: also hand over once the poster looks
+                                      #   this large against its reference (linear size)
         position_tolerance: 0.0       # m, stop only, [0, 0.5]
         heading_tolerance: 0.0        # rad, stop only, [0, 0.5]
         name: hall                    # default: the folder's name
@@ -28,11 +30,12 @@ import yaml
 from vs_nav_common import reference
 
 TOP_KEYS = ("start_odom", "waypoints")
-WAYPOINT_KEYS = ("reference", "name", "mode", "from_previous", "switch_distance", "position_tolerance",
+WAYPOINT_KEYS = ("reference", "name", "mode", "from_previous", "switch_distance", "switch_ratio", "position_tolerance",
                  "heading_tolerance", "taught_odom")
 MODES = ("stop", "pass")
 MAX_TOLERANCE = 0.5  # m / rad: the navigator's goal check (vs_nav_control goal_session.cpp)
 MAX_SWITCH_DISTANCE = 3.0  # m: the navigator's route check (vs_nav_control route_session.cpp)
+MAX_SWITCH_RATIO = 2.0  # the same's kMaxSwitchRatio
 MAX_LEG = 100.0  # m: from_previous farther is refused there too
 MIN_IMAGE = (64, 48)  # px, the navigator's smallest reference (goal_session.cpp)
 HEADER = ("# a vs_nav route (written by capture_reference --route; editable by hand): the waypoints in order.\n"
@@ -67,6 +70,7 @@ class Waypoint:
     mode: str = "stop"               # "stop" | "pass"
     from_previous: Optional[List[float]] = None  # [x m, y m, yaw deg]; None unknown
     switch_distance: float = 0.0     # m, pass; 0 the navigator's default
+    switch_ratio: float = 0.0        # pass: the poster's image size against its reference's; 0 not used
     position_tolerance: float = 0.0  # m, stop; 0 the navigator's
     heading_tolerance: float = 0.0   # rad, stop; 0 the navigator's
     taught_odom: Optional[List[float]] = field(default=None)  # [x m, y m, yaw deg] at capture; None unknown
@@ -173,6 +177,7 @@ def _check_entry(path, entry, k, base, load_reference=True):
             taught = [float(v) for v in taught]
     values = {}
     for key, only, hi, unit in (("switch_distance", "pass", MAX_SWITCH_DISTANCE, "m"),
+                                ("switch_ratio", "pass", MAX_SWITCH_RATIO, "(of the reference's size)"),
                                 ("position_tolerance", "stop", MAX_TOLERANCE, "m"),
                                 ("heading_tolerance", "stop", MAX_TOLERANCE, "rad")):
         values[key] = 0.0
@@ -221,6 +226,7 @@ def _check_entry(path, entry, k, base, load_reference=True):
     return Waypoint(name=str(name) if name is not None else (os.path.basename(folder) if folder else ""),
                     folder=folder or "", image=image, region=list(region), poster_size=list(size), mode=mode,
                     from_previous=from_previous, switch_distance=values["switch_distance"],
+                    switch_ratio=values["switch_ratio"],
                     position_tolerance=values["position_tolerance"], heading_tolerance=values["heading_tolerance"],
                     taught_odom=taught), []
 
@@ -231,10 +237,12 @@ def _read(path, missing_ok=False):
     if missing_ok and not os.path.exists(path):
         return {}
     try:
-        with open(path) as f:
+        with open(path, encoding="utf-8") as f:
             doc = yaml.safe_load(f)
     except OSError as e:
         raise RouteError("%s: cannot read the route file: %s" % (path, e.strerror or e))
+    except UnicodeDecodeError as e:
+        raise RouteError("%s: not UTF-8 text: %s" % (path, e))
     except yaml.YAMLError as e:
         raise RouteError("%s: not YAML: %s" % (path, str(e).replace("\n", " ")))
     if doc is None:
@@ -290,7 +298,7 @@ def _entry_of(w, base):
         e["mode"] = w.mode
         if w.from_previous is not None:
             e["from_previous"] = list(w.from_previous)
-        for key in ("switch_distance", "position_tolerance", "heading_tolerance"):
+        for key in ("switch_distance", "switch_ratio", "position_tolerance", "heading_tolerance"):
             if getattr(w, key):
                 e[key] = getattr(w, key)
         if w.taught_odom is not None:
@@ -421,6 +429,7 @@ def to_goal(waypoints):
         m.from_previous = [] if w.from_previous is None else \
             [float(w.from_previous[0]), float(w.from_previous[1]), math.radians(w.from_previous[2])]
         m.switch_distance = float(w.switch_distance)
+        m.switch_ratio = float(w.switch_ratio)
         m.position_tolerance = float(w.position_tolerance)
         m.heading_tolerance = float(w.heading_tolerance)
         goal.waypoints.append(m)

@@ -29,6 +29,7 @@
 #include "vs_nav_control/avoidance_supervisor.h"
 #include "vs_nav_control/laser_memory.h"
 #include "vs_nav_control/odometric_leg.h"
+#include "vs_nav_control/odometry_continuity.h"
 #include "vs_nav_control/passage.h"
 #include "vs_nav_control/positioning.h"
 #include "vs_nav_control/safety.h"
@@ -138,6 +139,7 @@ struct NavigatorOutput {
   std::string controller = "none";    ///< the active controller
   std::string missing;                ///< inputs missing or stale ("odometry", "laser", "camera"), comma-separated
   std::string rejected;               ///< the last input refused and why
+  std::string notice;                 ///< an input fault handled since the last cycle (an odometry reset bridged), for the log
   std::string failure;                ///< FAILED: the reason
   bool emergency_stop = false;
   Command go, co;                     ///< goal-driven and avoidance commands
@@ -151,6 +153,7 @@ struct NavigatorOutput {
   double w_virtual = 0.0;
   EnvelopeErrors errors;
   double feature_error = -1.0;        ///< |s - s*| (normalized), -1: no features
+  double image_scale = -1.0;          ///< tracked: the poster's image size over the reference's (linear, √ of the areas), -1: not tracked
   bool request_detection = false;     ///< the navigator is looking for the poster: the detector should run on every frame
   std::string goal_check;             ///< at the goal by the pose: why the image did not confirm it (last time)
   std::optional<Pose2D> goal_pose;    ///< the robot in the goal frame (homography + plane)
@@ -304,6 +307,8 @@ class Navigator {
   double target_received_ = -1e9;
   double obstacles_stamp_ = -1e9;
   std::vector<ObstacleModel> obstacles_;  ///< odom
+  OdometryContinuity continuity_;          ///< an odometry reset bridged (the odom-frame state kept)
+  std::string notice_;                     ///< for the next output's notice
   vs_nav_obstacles::Points scan_points_;   ///< odom: all of the latest scan's obstacle points
   LaserMemory memory_;
   double missing_since_ = -1.0;

@@ -25,7 +25,12 @@ struct RouteWaypoint {
   WaypointMode mode = WaypointMode::kStop;
   std::optional<Pose2D> from_previous;   ///< m, m, rad: its pose in the previous waypoint's frame (the first: the start's), as taught
   double switch_distance = 0.0;          ///< m, pass: the hand-over this close (0: RouteParams')
+  /// pass: also the hand-over once the tracked poster's image is this large relative to the
+  /// reference's (linear, NavigatorOutput::image_scale; 1 at the waypoint); 0: not used
+  double switch_ratio = 0.0;
 };
+
+constexpr double kMaxSwitchRatio = 2.0;  ///< a pass waypoint's switch_ratio: at most twice the reference's size
 
 struct RouteParams {
   double switch_distance = 0.6;  ///< m: a pass waypoint's hand-over distance when it gives none

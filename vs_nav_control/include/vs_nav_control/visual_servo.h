@@ -64,6 +64,9 @@ class GoalDrivenController {
 
   const ServoParams& params() const { return params_; }
   const DesiredFeatures& desired() const { return desired_; }
+  /// The poster's size in the image with these corners over its size at the goal (linear:
+  /// the square root of the areas' ratio); 0 when either has no area.
+  double imageScale(const std::vector<Vec2>& corners) const;
 
   /// (3.12) for given stacked features, errors and interaction matrices (exposed for tests).
   static double omegaFor(const Eigen::VectorXd& e, const Eigen::VectorXd& L_v, const Eigen::VectorXd& L_w, double v,

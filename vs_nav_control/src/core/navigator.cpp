@@ -95,11 +95,14 @@ std::string Navigator::onOdometry(const OdometrySample& s) {
   if (!std::isfinite(s.stamp) || !std::isfinite(s.pose.x) || !std::isfinite(s.pose.y) || !std::isfinite(s.pose.theta) ||
       !std::isfinite(s.v) || !std::isfinite(s.w))
     why = "odometry with non-finite values";
-  else if (!odom_.empty() && s.stamp == odom_.newest().stamp)
-    odom_.replaceNewest(s);  // the same instant again: the newer word on it
-  else if (!odom_.add(s.stamp, s))
+  else if (!odom_.empty() && s.stamp < odom_.newest().stamp)
     why = "odometry stamp went backwards (" + fmt(s.stamp, 3) + " < " + fmt(odom_.newest().stamp, 3) + ")";
-  return why.empty() ? "" : rejected_ = why;
+  if (!why.empty()) return rejected_ = why;
+  OdometrySample c = s;
+  c.pose = continuity_.bridge(s.stamp, s.pose, s.v, s.w, &notice_);
+  if (!odom_.empty() && s.stamp == odom_.newest().stamp) odom_.replaceNewest(c);  // the same instant: the newer word
+  else odom_.add(s.stamp, c);
+  return "";
 }
 
 std::string Navigator::onTarget(const TargetObservation& t) {
@@ -227,6 +230,7 @@ void Navigator::locateTarget(const Pose2D& robot, bool camera_fresh, NavigatorOu
         }
         servo_ = std::make_unique<GoalDrivenController>(d, p_.mount, p_.servo);
       }
+      out.image_scale = servo_->imageScale(target_->corners);
     }
     if (haveCorners()) {
       rememberTarget(seen_from);
@@ -261,6 +265,8 @@ NavigatorOutput Navigator::update(double now) {
   const std::string missing = missingInputs(now);
   out.missing = missing;
   out.rejected = rejected_;
+  out.notice = notice_;
+  notice_.clear();
   const Pose2D robot = odom_.empty() ? Pose2D{} : poseAt(now).value_or(odom_.newest().value.pose);
   out.robot = robot;
   if (leg_pending_ && !odom_.empty()) {

@@ -21,6 +21,7 @@ void Navigator::startLeg(const Pose2D& from_robot) {
 std::unique_ptr<Navigator> Navigator::handOver(const NavigatorParams& p, const std::optional<Pose2D>& from_previous) const {
   auto n = std::make_unique<Navigator>(p);
   n->odom_ = odom_;
+  n->continuity_ = continuity_;  // an odometry reset's bridge goes on
   n->obstacles_ = obstacles_;
   n->scan_points_ = scan_points_;
   n->obstacles_stamp_ = obstacles_stamp_;

@@ -30,6 +30,8 @@ RouteCheck check(const std::vector<RouteWaypoint>& route) {
       why << "from_previous is more than 100 m away; ";
     if (!(w.switch_distance >= 0 && w.switch_distance <= 3.0)) why << "switch_distance must be in [0, 3] m; ";
     if (w.mode == WaypointMode::kStop && w.switch_distance > 0) why << "switch_distance is for pass waypoints only; ";
+    if (!(w.switch_ratio >= 0 && w.switch_ratio <= kMaxSwitchRatio)) why << "switch_ratio must be in [0, 2]; ";
+    if (w.mode == WaypointMode::kStop && w.switch_ratio > 0) why << "switch_ratio is for pass waypoints only; ";
     if (w.mode == WaypointMode::kPass && k + 1 == route.size()) why << "the last waypoint must be STOP (a route ends stopping); ";
     if (why.str().empty()) continue;
     os << "waypoint " << k << (w.name.empty() ? "" : " (" + w.name + ")") << ": " << why.str();
@@ -67,6 +69,9 @@ RouteSession::Step RouteSession::afterCycle(double now, const NavigatorOutput& o
   bool reached = out.behaviour == Behaviour::kGoalReached;
   if (!reached && w.mode == WaypointMode::kPass && out.goal_pose)
     reached = std::hypot(out.goal_pose->x, out.goal_pose->y) < switchDistance(current_);
+  // by the image alone: no plane needed (a poster whose size is not known yet)
+  if (!reached && w.mode == WaypointMode::kPass && w.switch_ratio > 0 && tracking)
+    reached = out.image_scale >= w.switch_ratio;
   if (!reached) return Step::kContinue;
   records_.push_back(WaypointRecord{now - start_, now - leg_start_, losses_, searches_});
   if (w.mode == WaypointMode::kStop) last_stop_error_ = goalError(out.goal_pose);

@@ -93,6 +93,12 @@ double GoalDrivenController::error(const VisualState& s) const {
   return std::sqrt(e2);
 }
 
+double GoalDrivenController::imageScale(const std::vector<Vec2>& corners) const {
+  const double a = area(corners), a_star = area(desired_.x);
+  if (!(a > 0) || !(a_star > 0) || !std::isfinite(a)) return 0.0;
+  return std::sqrt(a / a_star);
+}
+
 double GoalDrivenController::direction(const VisualState& s) const {
   // forward while the poster looks smaller than at the goal. Its area says so only while
   // it is roughly ahead: corners estimated far out of the view (beyond 45°) project onto a

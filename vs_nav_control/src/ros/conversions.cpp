@@ -21,6 +21,7 @@ RouteWaypoint fromMsg(const vs_nav_msgs::RouteWaypoint& m) {
   if (m.from_previous.size() == 3) w.from_previous = Pose2D{m.from_previous[0], m.from_previous[1], m.from_previous[2]};
   else if (!m.from_previous.empty()) w.from_previous = Pose2D{NAN, NAN, NAN};
   w.switch_distance = m.switch_distance;
+  w.switch_ratio = m.switch_ratio;
   return w;
 }
 

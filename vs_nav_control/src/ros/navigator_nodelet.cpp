@@ -37,6 +37,31 @@
 namespace vs_nav_control {
 
 class NavigatorNodelet : public nodelet::Nodelet {
+ public:
+  /// Unloaded mid-goal: the base must not keep driving on the last command (a base's own
+  /// cmd_vel watchdog is the guard when the manager dies instead, docs/robot.md), and the
+  /// action's clients hear that the goal ended.
+  ~NavigatorNodelet() override {
+    timer_.stop();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (cmd_pub_ && navigator_) cmd_pub_.publish(geometry_msgs::Twist());
+    if (server_ && server_->isActive()) {
+      vs_nav_msgs::NavigateToReferenceResult r;
+      r.outcome = vs_nav_msgs::NavigateToReferenceResult::FAILED;
+      r.reason = "the navigator was unloaded";
+      r.position_error = -1.0;
+      server_->setAborted(r, r.reason);
+    }
+    if (route_server_ && route_server_->isActive()) {
+      vs_nav_msgs::NavigateRouteResult r;
+      r.outcome = vs_nav_msgs::NavigateRouteResult::FAILED;
+      r.reason = "the navigator was unloaded";
+      r.failed_waypoint = route_ ? static_cast<int>(route_->current()) : -1;
+      r.position_error = -1.0;
+      route_server_->setAborted(r, r.reason);
+    }
+  }
+
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
@@ -585,6 +610,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
       if (out.transition->to == Behaviour::kFailed) NODELET_ERROR("Navigator: %s", last_transition_.c_str());
       else NODELET_INFO("Navigator: %s", last_transition_.c_str());
     }
+    if (!out.notice.empty()) NODELET_WARN("Navigator: %s", out.notice.c_str());
     if (!out.missing.empty()) NODELET_WARN_THROTTLE(2.0, "Navigator: stopped, missing input: %s", out.missing.c_str());
     if (out.emergency_stop) NODELET_WARN_THROTTLE(1.0, "Navigator: emergency stop (something in the robot's way)");
     auto state = toStateMsg(out, last_transition_, last_transition_time_, us);

@@ -1,6 +1,7 @@
-// libFuzzer target over the whole obstacle core: arbitrary scan geometry and ranges, then
-// every stage, the spline queries and collision prediction. Built with clang by
-// run_fuzz.sh (-fsanitize=fuzzer,address,undefined).
+// libFuzzer target over the whole obstacle core: arbitrary scan geometry and ranges (or a
+// line of text for the text scan parser, scan_text.h), then every stage, the spline queries
+// and collision prediction. Built with clang by tools/run_fuzz.sh
+// (-fsanitize=fuzzer,address,undefined).
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -8,6 +9,7 @@
 
 #include "vs_nav_obstacles/collision.h"
 #include "vs_nav_obstacles/pipeline.h"
+#include "vs_nav_obstacles/scan_text.h"
 
 using namespace vs_nav_obstacles;
 
@@ -28,8 +30,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   size_t n = size;
   ScanInput s;
   const uint8_t mode = n ? (n--, *p++) : 0;
-  // half of the inputs get a sane geometry so that the deeper stages are reached
-  if (mode & 1) {
+  if (mode & 32) {
+    // the rest is a line of text: parsed, then through the pipeline when it parses
+    const ScanTextLine t = parseScanLine(std::string(reinterpret_cast<const char*>(p), n));
+    if (t.comment && !t.error.empty()) __builtin_trap();
+    if (!t.error.empty() || t.comment) return 0;
+    if (t.scan.ranges.size() > kMaxTextRanges) __builtin_trap();
+    s = t.scan;
+  } else if (mode & 1) {
+    // half of the inputs get a sane geometry so that the deeper stages are reached
     s.angle_increment = 2 * M_PI / 1024;
     s.angle_min = -0.5 * M_PI;
     s.range_min = 0.02;
@@ -41,7 +50,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     s.range_max = takeFloat(p, n);
   }
   // ranges: quantised 16-bit values (dense, realistic) or raw floats (NaN, inf, denormals)
-  while (n >= 2 && s.ranges.size() < 4096) {
+  while (!(mode & 32) && n >= 2 && s.ranges.size() < 4096) {
     if (mode & 2) {
       s.ranges.push_back(takeFloat(p, n));
     } else {
@@ -52,7 +61,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       s.ranges.push_back(q == 0xffff ? INFINITY : q * (6.0f / 65535.0f));
     }
   }
-  s.angle_max = s.angle_min + (s.ranges.empty() ? 0.0 : (s.ranges.size() - 1) * s.angle_increment);
+  if (!(mode & 32)) s.angle_max = s.angle_min + (s.ranges.empty() ? 0.0 : (s.ranges.size() - 1) * s.angle_increment);
   if (mode & 4) s.intensities = s.ranges.size() / 2;
   ExtractorParams params;
   params.refine_segments = (mode & 8) != 0;

@@ -5,12 +5,14 @@
 // the simulator's render) or a goal's (landmark/goal from the navigator's action, answered
 // on landmark/goal_status); without either it waits for a goal.
 #include <atomic>
+#include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <optional>
 #include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <image_transport/image_transport.h>
@@ -34,9 +36,21 @@ namespace vs_nav_perception {
 class LandmarkDetectorNodelet : public nodelet::Nodelet {
  public:
   ~LandmarkDetectorNodelet() override {
-    stop_ = true;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);  // else the wake-up can be lost (up to 100 ms)
+      stop_ = true;
+    }
     cv_.notify_all();
-    if (worker_.joinable()) worker_.join();
+    if (!worker_.joinable()) return;
+    // a detection that never ended would keep the manager at 100 % of a core for good,
+    // orphaned (issue 22): after 10 s, a crash with the stuck stack is the better outcome
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!cv_.wait_for(lock, std::chrono::seconds(10), [this] { return finished_; })) {
+      std::fprintf(stderr, "LandmarkDetector: the detection thread did not stop within 10 s of the unload: aborting\n");
+      std::abort();
+    }
+    lock.unlock();
+    worker_.join();
   }
 
  private:
@@ -107,7 +121,18 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     if (!from_sim_ && reference_file_.empty())
       NODELET_INFO("LandmarkDetector: no reference at start: waiting for a goal (landmark/goal)");
     requested_ = true;  // at start
-    worker_ = std::thread([this] { run(); });
+    worker_ = std::thread([this] {
+      try {
+        run();
+      } catch (const std::exception& e) {  // the detector stops, not std::terminate of the whole manager
+        NODELET_FATAL("LandmarkDetector: the detection thread stopped: %s", e.what());
+        std::lock_guard<std::mutex> lock(mutex_);
+        start_problem_ = std::string("the detection thread stopped: ") + e.what();
+      }
+      std::lock_guard<std::mutex> lock(mutex_);
+      finished_ = true;
+      cv_.notify_all();
+    });
   }
 
   /// /diagnostics: what the detector can do now, and why not.
@@ -214,7 +239,11 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
     } else {
       // the goal's reference image: the simulator renders the camera at the goal pose
       ros::NodeHandle nh;
-      if (!ros::service::waitForService(render_service_, ros::Duration(30.0))) {
+      // waiting for the simulator, but not past an unload (stop_)
+      const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(30.0);
+      while (!stop_ && ros::ok() && !ros::service::exists(render_service_, false) && ros::WallTime::now() < give_up)
+        ros::WallDuration(0.1).sleep();
+      if (stop_ || !ros::service::exists(render_service_, false)) {
         NODELET_FATAL("LandmarkDetector: no service %s to render the reference image", render_service_.c_str());
         return false;
       }
@@ -315,6 +344,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
         if (!rectifier) {
           NODELET_WARN_THROTTLE(5.0, "LandmarkDetector: %s",
                                 camera_problem_.empty() ? "waiting for camera_info" : camera_problem_.c_str());
+          last = img->header.stamp;  // this image is spent: else the wait above returns at once (100 % CPU)
           continue;
         }
         requested_ = false;
@@ -382,6 +412,7 @@ class LandmarkDetectorNodelet : public nodelet::Nodelet {
   std::unique_ptr<vs_nav_common::NodeHealth> health_;
   bool camera_rectified_ = false;              ///< the camera topic is image_rect (P used as it comes)
   bool requested_ = false;
+  bool finished_ = false;  ///< the worker has returned (mutex_)
   std::atomic<bool> stop_{false};
   std::thread worker_;
 };

@@ -46,6 +46,8 @@ struct Scenario {
 /// scenario file, exactly one of `goal` and `route`, a route ends with a stop waypoint.
 /// Throws WorldError naming the file and the field (and a waypoint by its index).
 Scenario loadScenario(const std::string& path);
+/// The same from the file's text; `path` names it in errors and places a relative `world`.
+Scenario parseScenario(const std::string& yaml_text, const std::string& path);
 
 /// The poses to reach in order: the route's, or the goal alone.
 std::vector<Pose2D> scenarioGoals(const Scenario& s);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <set>
 
 #include <yaml-cpp/yaml.h>
@@ -21,7 +23,7 @@ Pose2D pose3(const YAML::Node& n, const std::string& where) {
 double nonNegative(const YAML::Node& n, const char* key, const std::string& where) {
   if (!n[key]) return 0.0;
   const double v = n[key].as<double>();
-  if (!(v >= 0)) throw WorldError(where + "." + key + ": must be >= 0");
+  if (!(v >= 0) || !std::isfinite(v)) throw WorldError(where + "." + key + ": must be a finite number >= 0");
   return v;
 }
 
@@ -68,9 +70,17 @@ void onlyKeys(const YAML::Node& n, const std::set<std::string>& keys, const std:
 }  // namespace
 
 Scenario loadScenario(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw WorldError(path + ": cannot open the scenario file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parseScenario(text.str(), path);
+}
+
+Scenario parseScenario(const std::string& yaml_text, const std::string& path) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw WorldError(path + ": " + e.what());
   }

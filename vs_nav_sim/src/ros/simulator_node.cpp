@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <sstream>
 
@@ -25,6 +26,7 @@
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 #include <vs_nav_msgs/CollisionEvent.h>
+#include <vs_nav_msgs/InjectFault.h>
 #include <vs_nav_msgs/RenderCamera.h>
 #include <vs_nav_msgs/SetRobotPose.h>
 #include <vs_nav_msgs/SetSensorEnabled.h>
@@ -34,6 +36,8 @@
 #include "sim_params.h"
 #include "vs_nav_common/ros/param_reader.h"
 #include "world_markers.h"
+#include "vs_nav_sim/delay_line.h"
+#include "vs_nav_sim/faults.h"
 #include "vs_nav_sim/pacing.h"
 #include "vs_nav_sim/scenario.h"
 #include "vs_nav_sim/simulation.h"
@@ -81,6 +85,7 @@ class SimulatorNode : public SensorSink {
     pose_srv_ = pnh.advertiseService("set_pose", &SimulatorNode::onSetPose, this);
     render_srv_ = pnh.advertiseService("render_camera", &SimulatorNode::onRender, this);
     sensor_srv_ = pnh.advertiseService("set_sensor_enabled", &SimulatorNode::onSetSensor, this);
+    fault_srv_ = pnh.advertiseService("inject_fault", &SimulatorNode::onInjectFault, this);
     publishStatic();
     publishWorldMarkers();
   }
@@ -109,6 +114,7 @@ class SimulatorNode : public SensorSink {
       }
       publishClock(sim_.nextEventTime());
       sim_.processNextEvent(*this);
+      for (auto& publish : delayed_.due(stamp(sim_.now()).toSec())) publish();
       const auto now = std::chrono::steady_clock::now();
       if (now - last_stats >= std::chrono::seconds(1)) {
         const SimTiming& t = sim_.timing();
@@ -132,25 +138,40 @@ class SimulatorNode : public SensorSink {
 
   // ---- sensor outputs -------------------------------------------------------------
   void onCamera(std::int64_t t, const cv::Mat& im) override {
-    if (muted_camera_) return;
     const auto st = stamp(t);
-    cam_pub_.publish(toImage(im, st, "camera_optical"));
-    cam_info_pub_.publish(cameraInfo(sim_.config().camera.K, st, "camera_optical", 0.0, sim_.config().camera.distortion));
+    if (muted_camera_ || faults_.dropped("camera", st.toSec())) return;
+    auto image = toImage(im, st, "camera_optical");
+    auto info = cameraInfo(sim_.config().camera.K, st, "camera_optical", 0.0, sim_.config().camera.distortion);
+    const double scale = faults_.infoScale(st.toSec());
+    if (scale != 1.0) {  // a driver's camera_info of another mode than its images
+      info.width = static_cast<uint32_t>(std::lround(info.width * scale));
+      info.height = static_cast<uint32_t>(std::lround(info.height * scale));
+    }
+    later("camera", st, [this, image, info] {
+      cam_pub_.publish(image);
+      cam_info_pub_.publish(info);
+    });
   }
 
   void onStereo(std::int64_t t, const cv::Mat& l, const cv::Mat& r) override {
-    if (muted_stereo_) return;
     const auto st = stamp(t);
+    if (muted_stereo_ || faults_.dropped("stereo", st.toSec())) return;
     const auto& s = sim_.config().stereo;
-    left_pub_.publish(toImage(l, st, "stereo_left_optical"));
     const ros::Time st_right = st + ros::Duration(s.right_stamp_offset);
-    right_pub_.publish(toImage(r, st_right, "stereo_right_optical"));
-    left_info_pub_.publish(cameraInfo(s.K, st, "stereo_left_optical"));
-    right_info_pub_.publish(cameraInfo(s.K, st_right, "stereo_right_optical", -s.K.fx * s.baseline));
+    auto left = toImage(l, st, "stereo_left_optical");
+    auto right = toImage(r, st_right, "stereo_right_optical");
+    auto left_info = cameraInfo(s.K, st, "stereo_left_optical");
+    auto right_info = cameraInfo(s.K, st_right, "stereo_right_optical", -s.K.fx * s.baseline);
+    later("stereo", st, [this, left, right, left_info, right_info] {
+      left_pub_.publish(left);
+      right_pub_.publish(right);
+      left_info_pub_.publish(left_info);
+      right_info_pub_.publish(right_info);
+    });
   }
 
   void onScan(std::int64_t t, const std::vector<float>& ranges) override {
-    if (muted_laser_) return;
+    if (muted_laser_ || faults_.dropped("laser", stamp(t).toSec())) return;
     const auto& L = sim_.config().laser.model;
     sensor_msgs::LaserScan s;
     s.header.stamp = stamp(t);
@@ -169,12 +190,17 @@ class SimulatorNode : public SensorSink {
     s.scan_time = static_cast<float>(1.0 / sim_.config().laser.rate);
     s.range_min = static_cast<float>(L.range_min);
     s.range_max = static_cast<float>(L.range_max);
-    scan_pub_.publish(s);
+    faults_.corruptScan(s.header.stamp.toSec(), s.ranges, s.range_min, s.range_max);
+    later("laser", s.header.stamp, [this, s] { scan_pub_.publish(s); });
   }
 
-  void onOdometry(std::int64_t t, const OdometryOutput& o) override {
+  void onOdometry(std::int64_t t, const OdometryOutput& given) override {
     const auto st = stamp(t);
     const auto& m = sim_.config().odometry;
+    // a fault's odometry (reset, frozen) in what is published; the truth as it is
+    OdometryOutput o = given;
+    o.odom_pose = faults_.odometry(st.toSec(), given.odom_pose, o.odom_twist);
+    const bool odom_dropped = faults_.dropped("odom", st.toSec());
     nav_msgs::Odometry od;
     od.header.stamp = st;
     od.header.frame_id = "odom";
@@ -191,7 +217,6 @@ class SimulatorNode : public SensorSink {
     od.twist.covariance[0] = cov.v;
     od.twist.covariance[35] = cov.w;
     od.twist.covariance[7] = od.twist.covariance[14] = od.twist.covariance[21] = od.twist.covariance[28] = 1e6;
-    odom_pub_.publish(od);
 
     tf2_msgs::TFMessage tf;
     tf.transforms.push_back(transform(st, "odom", "base_link", planar(o.odom_pose)));
@@ -201,7 +226,11 @@ class SimulatorNode : public SensorSink {
       const Pose2D map_odom = compose(o.true_pose, inverse(o.odom_pose));
       tf.transforms.push_back(transform(st, "map", "odom", planar(map_odom)));
     }
-    tf_pub_.publish(tf);
+    if (!odom_dropped)
+      later("odom", st, [this, od, tf] {
+        odom_pub_.publish(od);
+        tf_pub_.publish(tf);
+      });
 
     if (ground_truth_) {
       nav_msgs::Odometry gt;
@@ -245,6 +274,30 @@ class SimulatorNode : public SensorSink {
   }
 
  private:
+  /// Publishes now, or as late as a delay fault on `sensor` says.
+  template <class F>
+  void later(const char* sensor, const ros::Time& taken, F&& publish) {
+    const double d = faults_.delay(sensor, taken.toSec());
+    if (d > 0) delayed_.push(taken.toSec() + d, std::function<void()>(std::forward<F>(publish)));
+    else publish();
+  }
+
+  bool onInjectFault(vs_nav_msgs::InjectFault::Request& req, vs_nav_msgs::InjectFault::Response& res) {
+    try {
+      Fault f = parseFault(req.fault);
+      f.start += stamp(sim_.now()).toSec();  // from now
+      faults_.add(f);
+      res.success = true;
+      res.message = toString(f) + " (s of sim time)";
+      ROS_WARN("simulator: fault injected: %s", res.message.c_str());
+    } catch (const std::invalid_argument& e) {
+      res.success = false;
+      res.message = e.what();
+      ROS_ERROR("simulator: %s", e.what());
+    }
+    return true;
+  }
+
   ros::Time stamp(std::int64_t t) const {
     ros::Time s;
     s.fromNSec(static_cast<uint64_t>(epoch_ + t));
@@ -342,7 +395,9 @@ class SimulatorNode : public SensorSink {
   ros::Publisher clock_pub_, cam_info_pub_, left_pub_, right_pub_, left_info_pub_, right_info_pub_, scan_pub_,
       odom_pub_, tf_pub_, gt_pub_, path_pub_, collision_pub_, stats_pub_, markers_pub_;
   ros::Subscriber cmd_sub_;
-  ros::ServiceServer reset_srv_, pose_srv_, render_srv_, sensor_srv_;
+  ros::ServiceServer reset_srv_, pose_srv_, render_srv_, sensor_srv_, fault_srv_;
+  FaultSchedule faults_;                      // injected by inject_fault, in ROS time (s)
+  DelayLine<std::function<void()>> delayed_;  // messages a delay fault holds back
   std::atomic<bool> muted_camera_{false}, muted_stereo_{false}, muted_laser_{false};
   tf2_ros::StaticTransformBroadcaster static_tf_;
 };
@@ -351,6 +406,8 @@ bool SimulatorNode::onReset(std_srvs::Empty::Request&, std_srvs::Empty::Response
   epoch_ += sim_.now();
   sim_.reset();
   path_.poses.clear();
+  faults_ = FaultSchedule();  // a new run: no fault carried over, nothing held back
+  delayed_.clear();
   resetPacing();
   reset_requested_ = true;
   ROS_INFO("simulator reset to the world's start");

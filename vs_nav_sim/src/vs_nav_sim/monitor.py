@@ -16,7 +16,7 @@ import rospy
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Image
 from vs_nav_msgs.msg import CollisionEvent, Detection, NavigateRouteActionResult, NavigatorState, ObstacleArray, Target
-from vs_nav_msgs.srv import SetSensorEnabled
+from vs_nav_msgs.srv import InjectFault
 
 from vs_nav_sim import scoring
 from vs_nav_sim.geometry import wrap
@@ -344,14 +344,15 @@ class Monitor:
             sub.unregister()
         return self.result(begin)
 
-    def inject(self, sensor, now):
-        """Silences a sensor through the simulator's service; the outcome is an event."""
+    def inject(self, what, now):
+        """Starts a fault (scenario.fault's `what`: "camera", "laser:delay=0.3+5", ...) now,
+        through the simulator's service; the outcome is an event."""
         try:
-            rospy.wait_for_service("/simulator/set_sensor_enabled", 5.0)
-            r = rospy.ServiceProxy("/simulator/set_sensor_enabled", SetSensorEnabled)(sensor, False)
+            rospy.wait_for_service("/simulator/inject_fault", 5.0)
+            r = rospy.ServiceProxy("/simulator/inject_fault", InjectFault)(what)
             with self.lock:
                 self.event(now, "fault" if r.success else "fault refused",
-                           "fault injected: %s silent (%s)" % (sensor, r.message))
+                           "fault injected: %s (%s)" % (what, r.message))
         except (rospy.ROSException, rospy.ServiceException) as e:
             with self.lock:
                 self.event(now, "fault refused", "fault injection failed: %s" % e)

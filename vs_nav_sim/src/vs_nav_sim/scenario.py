@@ -5,6 +5,7 @@ its, held to it by test/test_world_format.py). Values are kept as the file gives
 import math
 import os
 import random
+import re
 from dataclasses import dataclass, field
 
 from vs_nav_sim import geometry
@@ -49,13 +50,47 @@ class Scenario:
         return [(x, y, math.radians(yaw)) for x, y, yaw in poses]
 
 
+# SENSOR[:KIND[=VALUE]][@START][+DURATION] (the simulator's faults.h parses the same, and
+# refuses what this lets through)
+FAULT_KINDS = {"silent": None, "drop": (0.0, 1.0), "delay": (0.0, 5.0), "outliers": (0.0, 1.0), "jump": None,
+               "freeze": None, "resize": (0.1, 10.0)}
+FAULT_SENSORS = {"silent": ("camera", "stereo", "laser", "odom"), "drop": ("camera", "stereo", "laser", "odom"),
+                 "delay": ("camera", "stereo", "laser", "odom"), "outliers": ("laser",), "jump": ("odom",),
+                 "freeze": ("odom",), "resize": ("camera",)}
+_FAULT = re.compile(r"^(?P<what>(?P<sensor>[a-z_]+)(:(?P<kind>[a-z]+)(=(?P<value>[^@+]+))?)?)"
+                    r"(@(?P<start>[^+]+))?(?P<dur>\+[^+]+)?$")
+
+
 def fault(text):
-    """(sensor, s) from "SENSOR@S": the sensor falls silent S s into the run."""
-    sensor, _, seconds = str(text).partition("@")
+    """(what, start s) from "SENSOR[:KIND[=VALUE]][@START][+DURATION]": what (the text
+    without @START, as the simulator's inject_fault takes it) begins START s into the run.
+    "camera@9": the camera silent from 9 s, for good (vs_nav_sim/README.md, "Faults")."""
+    m = _FAULT.match(str(text).strip())
+    if not m:
+        raise WorldError("a fault is SENSOR[:KIND[=VALUE]][@START][+DURATION], got %r" % (text,))
+    kind = m.group("kind") or "silent"
+    if kind not in FAULT_KINDS:
+        raise WorldError("fault %r: unknown kind %r (%s)" % (text, kind, ", ".join(FAULT_KINDS)))
+    if m.group("sensor") not in FAULT_SENSORS[kind]:
+        raise WorldError("fault %r: %s is for %s" % (text, kind, ", ".join(FAULT_SENSORS[kind])))
+    rng = FAULT_KINDS[kind]
+    if rng is None and m.group("value") is not None:
+        raise WorldError("fault %r: %s takes no value" % (text, kind))
+    if rng is not None:
+        try:
+            v = float(m.group("value"))
+        except (TypeError, ValueError):
+            raise WorldError("fault %r: %s needs =VALUE in [%g, %g]" % (text, kind, rng[0], rng[1])) from None
+        if not (rng[0] <= v <= rng[1]) or (kind == "delay" and v <= 0):
+            raise WorldError("fault %r: %s's VALUE must be in [%g, %g]" % (text, kind, rng[0], rng[1]))
     try:
-        return sensor, float(seconds)
+        start = float(m.group("start")) if m.group("start") is not None else 0.0
+        dur = float(m.group("dur")[1:]) if m.group("dur") else math.inf
     except ValueError:
-        raise WorldError("a fault is SENSOR@SECONDS, got %r" % (text,)) from None
+        raise WorldError("fault %r: START and DURATION are numbers of seconds" % (text,)) from None
+    if not (math.isfinite(start) and start >= 0) or not dur > 0:
+        raise WorldError("fault %r: START must be >= 0 s and DURATION > 0 s" % (text,))
+    return m.group("what") + (m.group("dur") or ""), start
 
 
 def _pose(v, where):
@@ -113,6 +148,8 @@ def _randomize(r, path):
     for k in r:
         if k not in RANDOMIZE:
             raise WorldError("%s: randomize: unknown key '%s'" % (path, k))
+    if not isinstance(r.get("obstacles") or [], list):
+        raise WorldError("%s: randomize.obstacles: must be a list of {index, dx, dy}" % path)
     parts = [("start", "randomize.start", r.get("start") or {})]
     parts += [("obstacles", "randomize.obstacles[%d]" % i, j) for i, j in enumerate(r.get("obstacles") or [])]
     for kind, where, d in parts:
@@ -121,9 +158,10 @@ def _randomize(r, path):
         for k, v in d.items():
             if k not in RANDOMIZE[kind]:
                 raise WorldError("%s: %s: unknown key '%s'" % (path, where, k))
-            ok = isinstance(v, int) if k == "index" else (isinstance(v, (int, float)) and v >= 0)
+            ok = isinstance(v, int) if k == "index" else (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0)
             if isinstance(v, bool) or not ok:
-                raise WorldError("%s: %s.%s: must be %s" % (path, where, k, "an index" if k == "index" else ">= 0"))
+                raise WorldError("%s: %s.%s: must be %s" % (path, where, k,
+                                                           "an index" if k == "index" else "a finite number >= 0"))
         if kind == "obstacles" and "index" not in d:
             raise WorldError("%s: %s.index: missing" % (path, where))
     return r

@@ -126,6 +126,19 @@ def stop_after_fault(events, gt):
     return 0.0 if after else None
 
 
+def fault_stops(events, states):
+    """For each injected fault: (s from it to the navigator's first zero command saying what
+    is missing, what it said), or (None, "") when it never did so in the 5 s after; the
+    navigator's states are (t, behaviour, v, w, lambda, latency, missing)."""
+    out = []
+    for t, kind, _ in events:
+        if kind != "fault":
+            continue
+        said = next((s for s in states if t <= s[0] <= t + 5.0 and s[6] and s[2] == 0.0 and s[3] == 0.0), None)
+        out.append((round(said[0] - t, 3), said[6]) if said else (None, ""))
+    return out
+
+
 def thin(samples, begin):
     """(t, x, y, yaw) samples at 10 Hz at most, t from `begin`, rounded for the document."""
     out, last_t = [], -1e9
@@ -330,6 +343,7 @@ def score(rec, world, goal, begin, d0=0.5, route=None):
     r["recovery_error_median_px"] = upper_median(sorted(rec.recovery_errors))
     r["events"] = [{"t": round(t - begin, 2), "kind": k, "text": x} for t, k, x in sorted(rec.events)]
     r["stop_after_fault_s"] = stop_after_fault(rec.events, rec.gt)
+    r["fault_stops"] = [{"after_s": a, "missing": m} for a, m in fault_stops(sorted(rec.events), rec.states)]
     # paths, thinned to 10 Hz, the true one with the behaviour
     r["gt_path"] = [p + [behaviour_at(rec.states, p[0] + begin)] for p in thin(rec.gt, begin)]
     if route:  # and the waypoint the robot was on (-1 before the route began)

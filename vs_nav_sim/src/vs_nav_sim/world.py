@@ -170,10 +170,12 @@ def _join(a, b):
 def read_document(path):
     """A world (or scenario) file's YAML mapping, as it is; errors name the file."""
     try:
-        with open(path) as f:
+        with open(path, encoding="utf-8") as f:
             doc = yaml.safe_load(f)
     except OSError as e:
         raise WorldError("%s: cannot open: %s" % (path, e.strerror))
+    except UnicodeDecodeError as e:
+        raise WorldError("%s: not UTF-8 text: %s" % (path, e))
     except yaml.YAMLError as e:
         raise WorldError("%s: YAML does not parse: %s" % (path, e))
     if not isinstance(doc, dict):
@@ -208,7 +210,7 @@ def parse_world(doc, origin, base_dir):
             r.fail(where, "must be a mapping")
         if "type" not in n:
             r.fail(where + ".type", "missing (box or cylinder)")
-        if n["type"] not in OBSTACLE_TYPES:
+        if not isinstance(n["type"], str) or n["type"] not in OBSTACLE_TYPES:
             r.fail(where + ".type", "unknown obstacle type %r (box or cylinder)" % (n["type"],))
         w.obstacles.append(r.read(OBSTACLE_TYPES[n["type"]], n, where, extra=("type",)))
     if "floor" in doc:
