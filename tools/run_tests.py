@@ -65,6 +65,29 @@ def count(results_dir):
     return passed, failed, skipped, failures, details
 
 
+# test types that are neither real-time nor holding a port: two at a time on the machine's
+# two cores (the rostests run one at a time: each starts its own master and simulator, and
+# their closed loops need the machine)
+PARALLEL_TYPES = ("gtest", "rosunit", "fuzz")
+
+
+def test_targets(root, build):
+    """(parallel, sequential): catkin's per-test run targets (run_tests_PKG_TYPE_NAME), the
+    ones of PARALLEL_TYPES and the others (rostests, and any type not known here)."""
+    out = subprocess.run(["make", "-C", os.path.join(build, "build"), "help"], capture_output=True, text=True).stdout
+    names = [l.split()[1] for l in out.splitlines() if l.startswith("... run_tests_")]
+    packages = sorted((d for d in os.listdir(root) if os.path.exists(os.path.join(root, d, "package.xml"))),
+                      key=len, reverse=True)
+    parallel, sequential = [], []
+    for t in names:
+        pkg = next((p for p in packages if t.startswith("run_tests_%s_" % p)), None)
+        rest = t[len("run_tests_%s_" % pkg):].split("_", 1) if pkg else []
+        if len(rest) != 2:
+            continue  # a package's or a type's meta target
+        (parallel if rest[0] in PARALLEL_TYPES else sequential).append(t)
+    return parallel, sequential
+
+
 def slowest(results_dir, n=8):
     """The n slowest suites (gtest binaries and rostests, by their result files' time): one
     line, for keeping `./vsnav test` within its budget."""
@@ -100,8 +123,14 @@ def main():
         print("0 passed, 1 failed")
         return 1
     t1 = time.time()
-    # one test at a time: rostests start their own master and simulator
-    catkin_make(args.root, args.build, ["run_tests", "-j1"])
+    parallel, sequential = test_targets(args.root, args.build)
+    if parallel or sequential:
+        if parallel:
+            catkin_make(args.root, args.build, parallel + ["-j" + args.jobs])
+        if sequential:
+            catkin_make(args.root, args.build, sequential + ["-j1"])
+    else:  # no per-test targets found (make's help changed?): catkin's own, one at a time
+        catkin_make(args.root, args.build, ["run_tests", "-j1"])
     # the install space on its own: `catkin_make install`, then the thesis scenario against it
     t_install = time.time()
     rc = subprocess.call([os.path.join(args.root, "tools", "install_check.sh"), args.root, args.build])
@@ -113,9 +142,6 @@ def main():
     if failed_install:
         failed += 1
         failures.append("install space: tools/install_check.sh failed (its output above)")
-    print("\nvsnav test: built tests in %.0f s, ran them in %.0f s (the install-space check %.0f s of it)"
-          % (t1 - t0, t2 - t1, t2 - t_install))
-    print("slowest: " + slowest(results))
     # what each failure said beyond its first line (a scenario's timeline and the navigator's
     # trace): the CI log keeps only the tail, so it comes last, bounded
     for first, rest in details[:3]:
@@ -125,6 +151,10 @@ def main():
         print("failures:")
         for f in failures:
             print("  " + f)
+    # the timing last, before the count: the CI log keeps only the tail
+    print("\nvsnav test: built tests in %.0f s, ran them in %.0f s (the install-space check %.0f s of it)"
+          % (t1 - t0, t2 - t1, t2 - t_install))
+    print("slowest: " + slowest(results))
     line = "%d passed, %d failed" % (passed, failed)
     if skipped:
         line += ", %d skipped" % skipped

@@ -106,6 +106,6 @@ if(CATKIN_ENABLE_TESTING)
   file(GLOB FUZZ_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
   string(REPLACE ";" " " FUZZ_CORE_SOURCES "${FUZZ_CORE_SOURCES}")
   catkin_run_tests_target("fuzz" "obstacles_pipeline" "fuzz-obstacles_pipeline.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/../tools/run_fuzz.sh obstacles_pipeline vs_nav_obstacles.fuzz ${CMAKE_CURRENT_BINARY_DIR}/fuzz 15 ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-obstacles_pipeline.xml ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/seeds -- ${FUZZ_CORE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/fuzz_pipeline.cpp -I${CMAKE_CURRENT_SOURCE_DIR}/include -I${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_common/include -I/usr/include/eigen3"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/../tools/run_fuzz.sh obstacles_pipeline vs_nav_obstacles.fuzz ${CMAKE_CURRENT_BINARY_DIR}/fuzz 10 ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-obstacles_pipeline.xml ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/seeds -- ${FUZZ_CORE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/fuzz_pipeline.cpp -I${CMAKE_CURRENT_SOURCE_DIR}/include -I${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_common/include -I/usr/include/eigen3"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endif()

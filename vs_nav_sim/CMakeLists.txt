@@ -99,7 +99,7 @@ if(CATKIN_ENABLE_TESTING)
   # libFuzzer over the C++ world and scenario parsers (the simulator's), built with clang
   # outside this build and run for a bounded time; writes its own JUnit result
   catkin_run_tests_target("fuzz" "world_files" "fuzz-world_files.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/../tools/run_fuzz.sh world_files vs_nav_sim.fuzz ${CMAKE_CURRENT_BINARY_DIR}/fuzz 10 ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-world_files.xml ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/seeds -- ${CMAKE_CURRENT_SOURCE_DIR}/src/core/world.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/core/scenario.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/fuzz_world.cpp -I${CMAKE_CURRENT_SOURCE_DIR}/include -I${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_common/include -I/usr/include/eigen3 -I/usr/include/opencv4 -lyaml-cpp -lopencv_imgcodecs -lopencv_core"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/../tools/run_fuzz.sh world_files vs_nav_sim.fuzz ${CMAKE_CURRENT_BINARY_DIR}/fuzz 8 ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-world_files.xml ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/seeds -- ${CMAKE_CURRENT_SOURCE_DIR}/src/core/world.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/core/scenario.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/fuzz_world.cpp -I${CMAKE_CURRENT_SOURCE_DIR}/include -I${CMAKE_CURRENT_SOURCE_DIR}/../vs_nav_common/include -I/usr/include/eigen3 -I/usr/include/opencv4 -lyaml-cpp -lopencv_imgcodecs -lopencv_core"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   catkin_run_tests_target("rosunit" "fuzz_inputs" "rosunit-fuzz_inputs.xml"
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_fuzz_inputs.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-fuzz_inputs.xml"

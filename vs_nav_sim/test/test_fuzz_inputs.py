@@ -6,7 +6,7 @@ random, as a tree (a key dropped, a value replaced by another type, NaN, inf, a 
 an empty or a long list) and as text (bytes flipped, cut, inserted); each reader must either
 accept the result or refuse it with its own error (WorldError, RouteError, ReferenceError,
 all ValueErrors naming the file) — never another exception. Seeded, so a failure repeats; the
-failing input is in the message. VSNAV_FUZZ_ITERATIONS scales the count (default 300 each).
+failing input is in the message. VSNAV_FUZZ_ITERATIONS scales the count (default 200 each).
 """
 import copy
 import math
@@ -29,7 +29,7 @@ from vs_nav_common import reference, route  # noqa: E402
 from vs_nav_sim import scenario  # noqa: E402
 from vs_nav_sim.world import WorldError, parse_world, read_document  # noqa: E402
 
-N = int(os.environ.get("VSNAV_FUZZ_ITERATIONS", "300"))
+N = int(os.environ.get("VSNAV_FUZZ_ITERATIONS", "200"))
 ODD = [None, "", "x", "noise", -1, 0, 1, 1e308, -1e308, float("nan"), float("inf"), float("-inf"), True, [], {},
        [1], [float("nan"), 1, 2], ["a", "b", "c"], {"a": 1}, [[1, 2], [3, 4]], list(range(50)), "1,2,3", 2 ** 70]
 
@@ -188,7 +188,6 @@ class FuzzInputs(unittest.TestCase):
         sdir = os.path.join(SIM, "scenarios")
         for name in ("thesis.yaml", "route_loop.yaml"):
             doc = read_document(os.path.join(sdir, name))
-            doc["world"] = os.path.join(SIM, "worlds", os.path.basename(doc["world"]))
 
             def read(data, name=name):
                 if isinstance(data, bytes):

@@ -113,6 +113,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"name: x\nrobot: {start: [0,0,0]}\nposters: [{image: posters/SOURCES.md, center: [1,0,1], yaw_deg: 0, width: 1, height: 1}]", "cannot be read"},
         BadCase{"name: x\nrobot: {start: [0,0,0]}\nposters: [{image: posters/starry_night_portrait.jpg, center: [1,0,1], width: 1, height: 1}]", "posters[0].yaw_deg"},
         BadCase{"name: x\nseed: -3\nrobot: {start: [0,0,0]}", "seed"},
+        BadCase{"name: x\nseed: 1e300\nrobot: {start: [0,0,0]}", "seed"},  // a cast out of range: undefined
+        BadCase{"name: x\n? [1, 2]\n: 3\nrobot: {start: [0,0,0]}", "a key must be text"},
+        BadCase{"name: x\nrobot: {start: {a: 1}}", "robot.start"},
         BadCase{"name: x\nrobot: {start: [0,0,.nan]}", "robot.start[2]"}));
 
 TEST(World, MissingFile) {

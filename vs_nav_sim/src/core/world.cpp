@@ -40,6 +40,7 @@ std::string idx(const std::string& a, std::size_t i) { return a + "[" + std::to_
 void checkKeys(const Ctx& c, const YAML::Node& n, const std::string& field, const std::set<std::string>& allowed) {
   if (!n.IsMap()) c.fail(field, "must be a mapping");
   for (const auto& kv : n) {
+    if (!kv.first.IsScalar()) c.fail(field, "a key must be text");
     const auto key = kv.first.as<std::string>();
     if (!allowed.count(key)) {
       std::string list;
@@ -122,16 +123,8 @@ Pose2D pose(const Ctx& c, const YAML::Node& n, const std::string& field) {
   return {v[0], v[1], wrapAngle(deg2rad(v[2]))};
 }
 
-}  // namespace
-
-World parseWorld(const std::string& yaml_text, const std::string& origin, const std::string& base_dir) {
-  const Ctx c(origin, base_dir);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    c.fail("", std::string("YAML does not parse: ") + e.what());
-  }
+/// The world from its parsed document (parseWorld's, inside its YAML exception guard).
+World parseRoot(const Ctx& c, const YAML::Node& root) {
   if (!root || root.IsNull()) c.fail("", "file is empty");
   checkKeys(c, root, "", {"name", "seed", "walls", "posters", "obstacles", "robot", "floor", "background"});
 
@@ -140,7 +133,9 @@ World parseWorld(const std::string& yaml_text, const std::string& origin, const 
   w.name = root["name"].as<std::string>();
   if (root["seed"]) {
     const double s = num(c, root["seed"], "seed");
-    if (s < 0 || s != std::floor(s)) c.fail("seed", "must be a non-negative integer");
+    // beyond 2^53 a double holds no exact integer, and a cast out of range is undefined
+    if (!(s >= 0 && s <= 9007199254740992.0) || s != std::floor(s))
+      c.fail("seed", "must be a non-negative integer (at most 2^53)");
     w.seed = static_cast<std::uint64_t>(s);
   }
 
@@ -235,6 +230,25 @@ World parseWorld(const std::string& yaml_text, const std::string& origin, const 
     w.background = color(c, holder, "background", w.background);
   }
   return w;
+}
+
+}  // namespace
+
+World parseWorld(const std::string& yaml_text, const std::string& origin, const std::string& base_dir) {
+  const Ctx c(origin, base_dir);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    c.fail("", std::string("YAML does not parse: ") + e.what());
+  }
+  // a document yaml-cpp reads but that is no world (a key that is a list, a scalar asked
+  // for as a map, ...) throws from yaml-cpp: refused like any bad field
+  try {
+    return parseRoot(c, root);
+  } catch (const YAML::Exception& e) {
+    c.fail("", std::string("not a world file: ") + e.what());
+  }
 }
 
 World loadWorld(const std::string& path) {

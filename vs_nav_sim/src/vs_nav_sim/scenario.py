@@ -174,7 +174,7 @@ def parse_scenario(doc, path, base_dir):
         raise WorldError("%s: a scenario is a YAML mapping" % path)
     bad = set(doc) - KEYS
     if bad:
-        raise WorldError("%s: unknown keys %s" % (path, sorted(bad)))
+        raise WorldError("%s: unknown keys %s" % (path, sorted(str(k) for k in bad)))
     for k in ("world", "start"):
         if k not in doc:
             raise WorldError("%s: '%s' is required" % (path, k))

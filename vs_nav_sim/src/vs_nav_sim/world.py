@@ -196,8 +196,8 @@ def parse_world(doc, origin, base_dir):
     w = World(name=name, robot=r.read(Robot, doc["robot"], "robot"))
     if "seed" in doc:
         w.seed = r.number(doc["seed"], "seed")
-        if w.seed < 0 or w.seed != math.floor(w.seed):
-            r.fail("seed", "must be a non-negative integer")
+        if not 0 <= w.seed <= 2 ** 53 or w.seed != math.floor(w.seed):
+            r.fail("seed", "must be a non-negative integer (at most 2^53)")
     for i, n in r.items(doc, "walls"):
         wall = r.read(Wall, n, "walls[%d]" % i)
         if math.hypot(wall.end[0] - wall.start[0], wall.end[1] - wall.start[1]) < 1e-3:
