@@ -287,16 +287,21 @@ if faults:
         rs = by[name]
         f = os.path.join(ROOT, "vs_nav_sim", "scenarios", "faults", name + ".yaml")
         what = ", ".join(scn.load_scenario(f).faults) if os.path.exists(f) else name
+        # a fault from the start meets the start-up's own "missing" (nothing has come yet): no stop to time
+        from_start = any(scn.fault(x)[1] == 0 for x in what.split(", "))
         stops = [x["after_s"] for r in rs for x in r.get("fault_stops", []) if x.get("after_s") is not None]
         said = sorted({x["missing"] for r in rs for x in r.get("fault_stops", []) if x.get("missing")})
+        if from_start:
+            stops, said = [], []
         fails = sorted({r.get("failure") or r.get("behaviour") for r in rs if not r.get("success")})
         ok = [r for r in rs if r.get("success")]
         err = statistics.median([100 * r["final_position_error"] for r in ok]) if ok else float("nan")
         tm = statistics.median([r["time"] for r in rs if r.get("time") is not None]) if rs else float("nan")
-        out.append("| `%s` | %d | %d/%d | %d | %s | %s | %.1f | %.0f |" % (
+        out.append("| `%s` | %d | %d/%d | %d | %s | %s | %s | %.0f |" % (
             what, len(rs), len(ok), len(rs), sum(1 for r in rs if r.get("collision")),
-            "%.2f" % max(stops) if stops else "–",
-            "; ".join(["missing " + m for m in said] + ["failed: " + x for x in fails]) or "–", err, tm))
+            "%.2f" % max(stops) if stops else ("(from the start)" if from_start else "–"),
+            "; ".join(["missing " + m for m in said] + ["failed: " + x for x in fails]) or "–",
+            "%.1f" % err if ok else "–", tm))
     hog = list(run_jsons("nav_hog").values())
     if hog:
         ok = [r for r in hog if r.get("success")]

@@ -22,7 +22,8 @@ from vs_nav_sim.world import Box, Cylinder, Floor, Robot, Wall, WorldError  # no
 WORLDS = sorted(glob.glob(os.path.join(PKG, "worlds", "*.yaml")) +
                 glob.glob(os.path.join(PKG, "test", "worlds", "*.yaml")) +
                 glob.glob(os.path.join(PKG, "..", "vs_nav_obstacles", "test", "worlds", "*.yaml")))
-SCENARIOS = sorted(glob.glob(os.path.join(PKG, "scenarios", "*.yaml")) + glob.glob(os.path.join(PKG, "test", "*.yaml")))
+SCENARIOS = sorted(glob.glob(os.path.join(PKG, "scenarios", "*.yaml")) + glob.glob(os.path.join(PKG, "scenarios", "faults", "*.yaml")) +
+                   glob.glob(os.path.join(PKG, "test", "*.yaml")))
 
 
 def source(name):
