@@ -262,12 +262,17 @@ routes = os.path.join(ROOT, "results", "nav_routes", "summary.md")
 if os.path.exists(routes):
     text = open(routes).read()
     part = text.split("## Routes", 1)[1].strip("\n") if "## Routes" in text else ""
-    n = len(run_jsons("nav_routes"))
+    got = {}
+    for (name, _k) in run_jsons("nav_routes"):
+        got[name] = got.get(name, 0) + 1
+    n = ", ".join("%s %d" % kv for kv in sorted(got.items()))
     out += ["## Routes: room to room (`./vsnav bench nav vs_nav_sim/scenarios/route_three_rooms.yaml "
             "vs_nav_sim/scenarios/route_loop.yaml --runs 10 --out results/nav_routes`)", "",
-            "%d runs, real time, stereo on. The world (three_rooms.yaml) and its routes were made with the route "
+            "Runs measured: %s (of 10 each%s), "
+            "real time, stereo on. The world (three_rooms.yaml) and its routes were made with the route "
             "work: these figures hold on the shipped cases; their doors lie on the straight way between waypoints "
-            "(the kinematic harness's gtests move the door along the partition)." % n, "", part, ""]
+            "(the kinematic harness's gtests move the door along the partition)." % (
+                n, "" if "route_loop" in got else "; route_loop's not yet"), "", part, ""]
 # faults: one scenario per fault on the thesis experiment (results/nav_faults)
 faults = list(run_jsons("nav_faults").values())
 if faults:
@@ -276,11 +281,14 @@ if faults:
     by = {}
     for r in faults:
         by.setdefault(r["scenario"], []).append(r)
-    out += ["## Faults (`./vsnav bench nav vs_nav_sim/scenarios/faults --out results/nav_faults`)", "",
+    out += ["## Faults (`./vsnav bench nav vs_nav_sim/scenarios/faults --runs %d --out results/nav_faults`)"
+            % max(len(v) for v in by.values()), "",
             "The thesis experiment with one fault each (vs_nav_sim/README.md, \"Faults\"); randomized starts and box. "
             "Success: GOAL_REACHED within 10 cm / 5 deg by the truth, no collision. Command-to-stop: from the fault "
             "to the navigator's first zero command naming the missing input (worst over the runs; – : it did not "
-            "stop, nothing was missing to it). Never a non-finite or over-limit command (the monitor's checks).", "",
+            "stop, nothing was missing to it; a fault from the start meets the start-up's own waiting for its inputs). "
+            "A run's log says what the navigator did with an odometry reset (\"odometry reset to zero (it jumped …): "
+            "bridged\") or a frozen odometry catching up (\"odometry jumped … (motion it had not reported): kept\").", "",
             "| fault | runs | success | collisions | command-to-stop, worst (s) | what the navigator said | final error median (cm) | time median (s) |",
             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for name in sorted(by):
@@ -306,10 +314,12 @@ if faults:
     if hog:
         ok = [r for r in hog if r.get("success")]
         out += ["", "Starvation (`--cpu-hog 1 --out results/nav_hog`: a busy loop at nice 0 beside every run, on one "
-                "of the two cores): %d/%d reached, %d collisions, time median %.0f s, image-to-command latency median "
-                "%.0f ms." % (len(ok), len(hog), sum(1 for r in hog if r.get("collision")),
-                              statistics.median([r["time"] for r in hog]),
-                              statistics.median([r.get("image_latency_median_ms") or 0 for r in hog]))]
+                "of the two cores): %d/%d reached, %d collisions, time median %.0f s, image-to-command latency p95 "
+                "%.0f ms (worst run), detection %.0f ms median (median run)." % (
+                    len(ok), len(hog), sum(1 for r in hog if r.get("collision")),
+                    statistics.median([r["time"] for r in hog]),
+                    max(r.get("image_latency_p95_ms") or 0 for r in hog),
+                    statistics.median([r.get("detection_ms_median") or 0 for r in hog]))]
     out.append("")
 # sections whose results are not on this machine are kept as they were (each benchmark is
 # run where it was run; regenerating one must not drop the others)
