@@ -228,6 +228,8 @@ def run_one(s, k, seed, args, log_dir, stop):
         cmd += route_args(s)
         for f in s.faults:
             cmd += ["--fault", f]
+        if s.expect_stop_within_s is not None:
+            cmd += ["--expect-stop-within", str(s.expect_stop_within_s)]
         mon = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT)
         # the scorer has subscribed when it says so (it sets /nav_monitor_ready)
         import rosgraph
@@ -245,6 +247,9 @@ def run_one(s, k, seed, args, log_dir, stop):
             time.sleep(0.1)
         # a route: its waypoints from the run's copy of the scenario file
         route = ["scenario:=" + make_run_scenario(s, k, world, world_doc)] if s.route else []
+        # a process fault: the simulator must outlive the manager (not required) to show the stop
+        if any(scenario.is_process_fault(scenario.fault(f)[0]) for f in s.faults):
+            route.append("manager_required:=false")
         # the bag of record:=true (a --launch-arg) is the run's; unused otherwise
         launch = subprocess.Popen(
             ["roslaunch", "-p", str(port), "vs_nav_sim", "navigate.launch", "world:=" + world,

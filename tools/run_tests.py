@@ -69,23 +69,48 @@ def count(results_dir):
 # two cores (the rostests run one at a time: each starts its own master and simulator, and
 # their closed loops need the machine)
 PARALLEL_TYPES = ("gtest", "rosunit", "fuzz")
+# a rostest whose .test file says this has no simulator and no closed loop (its master on a
+# port of its own, as every rostest's): it runs beside the parallel ones, one at a time
+BESIDE_MARK = "./vsnav test runs this beside the gtests"
+
+
+def rostest_file(root, pkg, name):
+    """The .test file of a rostest's run target name (rostest_test_X.test -> PKG/test/X.test)."""
+    if not name.startswith("rostest_"):
+        return None
+    path = os.path.join(root, pkg, *name[len("rostest_"):].split("_", 1)) if "_" in name[8:] else None
+    return path if path and os.path.isfile(path) else None
+
+
+def beside(root, pkg, name):
+    path = rostest_file(root, pkg, name)
+    if not path:
+        return False
+    with open(path, errors="replace") as f:
+        return BESIDE_MARK in f.read()
 
 
 def test_targets(root, build):
-    """(parallel, sequential): catkin's per-test run targets (run_tests_PKG_TYPE_NAME), the
-    ones of PARALLEL_TYPES and the others (rostests, and any type not known here)."""
+    """(parallel, beside, sequential): catkin's per-test run targets (run_tests_PKG_TYPE_NAME),
+    the ones of PARALLEL_TYPES, the rostests marked BESIDE_MARK, and the others (rostests,
+    and any type not known here)."""
     out = subprocess.run(["make", "-C", os.path.join(build, "build"), "help"], capture_output=True, text=True).stdout
     names = [l.split()[1] for l in out.splitlines() if l.startswith("... run_tests_")]
     packages = sorted((d for d in os.listdir(root) if os.path.exists(os.path.join(root, d, "package.xml"))),
                       key=len, reverse=True)
-    parallel, sequential = [], []
+    parallel, side, sequential = [], [], []
     for t in names:
         pkg = next((p for p in packages if t.startswith("run_tests_%s_" % p)), None)
         rest = t[len("run_tests_%s_" % pkg):].split("_", 1) if pkg else []
         if len(rest) != 2:
             continue  # a package's or a type's meta target
-        (parallel if rest[0] in PARALLEL_TYPES else sequential).append(t)
-    return parallel, sequential
+        if rest[0] in PARALLEL_TYPES:
+            parallel.append(t)
+        elif beside(root, pkg, t[len("run_tests_%s_" % pkg):]):
+            side.append(t)
+        else:
+            sequential.append(t)
+    return parallel, side, sequential
 
 
 def slowest(results_dir, n=8):
@@ -123,10 +148,15 @@ def main():
         print("0 passed, 1 failed")
         return 1
     t1 = time.time()
-    parallel, sequential = test_targets(args.root, args.build)
-    if parallel or sequential:
+    parallel, side, sequential = test_targets(args.root, args.build)
+    if parallel or side or sequential:
+        # the marked rostests (mostly waiting on messages) one at a time beside the parallel ones
+        # (make itself, not catkin_make: the build is done, nothing to configure beside the other make)
+        side_run = subprocess.Popen(["make", "-C", os.path.join(args.build, "build"), "-j1"] + side) if side else None
         if parallel:
             catkin_make(args.root, args.build, parallel + ["-j" + args.jobs])
+        if side_run:
+            side_run.wait()
         if sequential:
             catkin_make(args.root, args.build, sequential + ["-j1"])
     else:  # no per-test targets found (make's help changed?): catkin's own, one at a time

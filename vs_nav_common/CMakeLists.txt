@@ -8,14 +8,14 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-find_package(catkin REQUIRED COMPONENTS roscpp diagnostic_updater diagnostic_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp diagnostic_updater diagnostic_msgs nav_msgs)
 find_package(Eigen3 REQUIRED)  # the header-only primitives (pose2d.h, pinhole.h, ...)
 catkin_python_setup()
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES vs_nav_common_core
-  CATKIN_DEPENDS roscpp diagnostic_updater diagnostic_msgs
+  CATKIN_DEPENDS roscpp diagnostic_updater diagnostic_msgs nav_msgs
   DEPENDS EIGEN3
 )
 
@@ -37,6 +37,9 @@ if(CATKIN_ENABLE_TESTING)
     test/test_stamped_buffer.cpp test/test_reference_format.cpp test/test_pinhole.cpp)
   target_include_directories(test_common_core PRIVATE ${EIGEN3_INCLUDE_DIRS})
   target_link_libraries(test_common_core vs_nav_common_core gtest_main)
+  catkin_add_gtest(test_common_ros test/test_odometry_check.cpp)
+  target_include_directories(test_common_ros PRIVATE include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_common_ros gtest_main)
   catkin_run_tests_target("rosunit" "reference" "rosunit-reference.xml"
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_reference.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-reference.xml"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

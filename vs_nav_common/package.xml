@@ -10,6 +10,7 @@
   <depend>roscpp</depend>
   <depend>diagnostic_updater</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>nav_msgs</depend>  <!-- ros/odometry_check.h -->
   <depend>boost</depend>  <!-- program_options: cli.h -->
   <depend>eigen</depend>  <!-- pose2d.h, pinhole.h -->
   <build_export_depend>yaml-cpp</build_export_depend>  <!-- yaml_parameters.h -->

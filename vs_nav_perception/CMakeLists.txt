@@ -62,7 +62,8 @@ target_link_libraries(vs_nav_stereo_odometry_core PUBLIC ${OpenCV_LIBS} PRIVATE 
 add_library(vs_nav_perception_nodelets
   src/ros/landmark_detector_nodelet.cpp
   src/ros/target_tracker_nodelet.cpp
-  src/ros/conversions.cpp)
+  src/ros/conversions.cpp
+  src/ros/image_message.cpp)
 target_include_directories(vs_nav_perception_nodelets PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(vs_nav_perception_nodelets vs_nav_perception_core ${catkin_LIBRARIES})
 add_dependencies(vs_nav_perception_nodelets ${catkin_EXPORTED_TARGETS})
@@ -76,7 +77,7 @@ add_library(vs_nav_image_transport_plugins src/ros/compressed_transport.cpp)
 target_include_directories(vs_nav_image_transport_plugins PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(vs_nav_image_transport_plugins vs_nav_image_codec ${catkin_LIBRARIES})
 
-add_library(vs_nav_stereo_odometry_nodelet src/ros/stereo_odometry_nodelet.cpp)
+add_library(vs_nav_stereo_odometry_nodelet src/ros/stereo_odometry_nodelet.cpp src/ros/image_message.cpp)
 target_include_directories(vs_nav_stereo_odometry_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(vs_nav_stereo_odometry_nodelet vs_nav_stereo_odometry_core ${catkin_LIBRARIES})
 add_dependencies(vs_nav_stereo_odometry_nodelet ${catkin_EXPORTED_TARGETS})

@@ -123,4 +123,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/robot_bringup.test)
   add_rostest(test/goal_action.test)
   add_rostest(test/nav_route.test)
+  # the six nodelets in one manager without the simulator: hostile messages, 50 load/unload cycles
+  add_rostest(test/hostile_messages.test)
 endif()

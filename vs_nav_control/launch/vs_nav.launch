@@ -59,6 +59,9 @@
        packages' defaults: e.g. "navigator: {safety: {v_max: 0.3}}". "" = none -->
   <arg name="config" default=""/>
   <arg name="manager" default="vs_nav_manager"/>
+  <!-- the manager's death ends the launch (true); false: the rest (a simulator) lives on, as the
+       fault benchmark's manager:kill needs to show the base stopping on its own cmd_vel watchdog -->
+  <arg name="manager_required" default="true"/>
   <arg name="gui" default="false"/>               <!-- rviz with the robot's view (fixed frame odom_frame) -->
 
   <arg name="estimation_odom" value="$(eval 'vo/odom' if arg('stereo') else 'odom')"/>
@@ -74,7 +77,7 @@
     <remap from="stereo/right/image_raw" to="$(arg stereo_right_image)"/>
     <remap from="stereo/right/camera_info" to="$(arg stereo_right_info)"/>
 
-    <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="true"/>
+    <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="$(arg manager_required)"/>
     <include file="$(find vs_nav_perception)/launch/perception.launch">
       <arg name="manager" value="$(arg manager)"/>
       <arg name="start_manager" value="false"/>

@@ -40,6 +40,7 @@
   <!-- a yaml of parameter overrides, one section per node (vs_nav.launch's config) -->
   <arg name="config" default=""/>
   <arg name="manager" default="vs_nav_manager"/>
+  <arg name="manager_required" default="true"/>  <!-- vs_nav.launch's: false for manager:kill -->
   <arg name="bag" default="$(find vs_nav_sim)/../results/nav/navigate.bag"/>
 
   <include file="$(find vs_nav_sim)/launch/sim.launch">
@@ -56,6 +57,7 @@
        publishes under vs_nav's own topic names; vs_nav waits for the goal -->
   <include file="$(find vs_nav_control)/launch/vs_nav.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="manager_required" value="$(arg manager_required)"/>
     <arg name="odom" value="$(arg odom_topic)"/>
     <arg name="stereo" value="$(arg stereo)"/>
     <arg name="laser_heading" value="$(arg laser_heading)"/>

@@ -58,6 +58,10 @@ def main():
     ap.add_argument("--snapshots", help="directory for camera snapshots at key moments")
     ap.add_argument("--fault", action="append", default=[], type=scenario.fault,
                     help="SENSOR@SECONDS: silence a sensor")
+    ap.add_argument("--expect-stop-within", type=float, metavar="S",
+                    help="s: the run succeeds when the robot stands still this soon after the first fault, "
+                    "without a collision (a fault vs_nav cannot drive through, e.g. manager:kill); it ends once "
+                    "the robot has stood still 2 s after the fault")
     ap.add_argument("--trace", help="text file: the navigator's state (behaviour, controller, positioning step, "
                     "command, goal pose, feature error, missing inputs) when it changes, else every 0.5 s")
     args = ap.parse_args(rospy.myargv()[1:])
@@ -70,7 +74,7 @@ def main():
         ap.error("--goal X Y YAW_DEG (or --waypoint ...) is required")
     try:
         m = Monitor(args.world, (goal[0], goal[1], math.radians(goal[2])), args.timeout, args.d0,
-                    args.snapshots, args.fault, route=route)
+                    args.snapshots, args.fault, route=route, expect_stop_within=args.expect_stop_within)
     except WorldError as e:
         sys.exit("nav_monitor: %s" % e)
     # the scorer may start before the launch file sets /use_sim_time: rospy reads it once

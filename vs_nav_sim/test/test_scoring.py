@@ -116,6 +116,23 @@ class Scoring(unittest.TestCase):
         self.assertEqual(scoring.stop_after_fault([(4.5, "fault", "laser")], gt), 0.0)  # already still
         self.assertIsNone(scoring.stop_after_fault([(5.0, "fault", "laser")], gt))  # no truth after it
 
+    def test_a_run_expected_to_stop(self):
+        """expect_stop_within: success is standing still soon enough after the fault, without a
+        collision, whatever the navigator said (it died with its manager)."""
+        rec = scoring.RunRecord()
+        rec.gt = straight(0.0, 2.0, 0.0) + [(4.0 + k / 50, 2.0, 0.0, 0.0) for k in range(1, 150)]  # still from 4 s
+        rec.states = [(0.5, "GOAL_DRIVEN", 0.4, 0.0, 0.0, 0.02, "")]
+        rec.behaviour, rec.failure, rec.done_at = "GOAL_DRIVEN", "", 6.0
+        rec.events = [(3.0, "fault", "fault injected: manager:kill")]
+        soon = scoring.score(rec, room(), (5.0, 0.0, 0.0), 0.0, expect_stop_within=1.5)
+        self.assertEqual(soon["stop_after_fault_s"], 1.0)
+        self.assertTrue(soon["success"])
+        self.assertFalse(soon["false_success"])
+        self.assertFalse(scoring.score(rec, room(), (5.0, 0.0, 0.0), 0.0, expect_stop_within=0.5)["success"])
+        self.assertFalse(scoring.score(rec, room(), (5.0, 0.0, 0.0), 0.0)["success"])  # not at the goal
+        rec.collisions = ["box"]
+        self.assertFalse(scoring.score(rec, room(), (5.0, 0.0, 0.0), 0.0, expect_stop_within=1.5)["success"])
+
     def test_thin_and_behaviour_at(self):
         kept = [p[0] for p in scoring.thin(straight(0.0, 1.0, 0.0, t0=100.0), 100.0)]  # 2 s at 50 Hz
         self.assertEqual(kept[0], 0.0)

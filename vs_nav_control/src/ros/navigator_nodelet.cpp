@@ -22,6 +22,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <vs_nav_common/ros/node_health.h>
+#include <vs_nav_common/ros/odometry_check.h>
 #include <vs_nav_common/ros/param_reader.h>
 #include <vs_nav_msgs/GoalReference.h>
 #include <vs_nav_msgs/GoalReferenceStatus.h>
@@ -200,6 +201,8 @@ class NavigatorNodelet : public nodelet::Nodelet {
   }
 
   void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    const std::string why = vs_nav_common::odometryProblem(*m);
+    if (!why.empty()) return refused("odometry: " + why);  // not a sample: the input goes stale
     health_->tick("odometry");
     std::lock_guard<std::mutex> lock(mutex_);
     if (navigator_) refused(navigator_->onOdometry(fromMsg(*m)));

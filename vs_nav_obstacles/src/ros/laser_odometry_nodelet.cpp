@@ -22,6 +22,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include <vs_nav_common/ros/node_health.h>
+#include <vs_nav_common/ros/odometry_check.h>
 #include "conversions.h"
 #include "ros_helpers.h"
 #include "vs_nav_obstacles/laser_odometry.h"
@@ -98,13 +99,14 @@ class LaserOdometryNodelet : public nodelet::Nodelet {
   }
 
   void onOdom(const nav_msgs::Odometry::ConstPtr& odom) {
+    const std::string why = vs_nav_common::odometryProblem(*odom);
+    if (!why.empty()) {
+      NODELET_WARN_THROTTLE(2.0, "LaserOdometry: wheel odometry ignored: %s", why.c_str());
+      return;
+    }
     health_->tick("odometry");
     std::lock_guard<std::mutex> lock(mutex_);
     const Pose2D w = poseOf(*odom);
-    if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.theta)) {
-      NODELET_WARN_THROTTLE(2.0, "LaserOdometry: non-finite wheel odometry ignored");
-      return;
-    }
     const double stamp = odom->header.stamp.toSec();
     if (!wheel_.add(stamp, w)) {
       NODELET_WARN("LaserOdometry: the wheel odometry went back in time (a reset, a bag looping): starting again");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <string>
 
 #include <opencv2/imgproc.hpp>
 
@@ -31,27 +32,6 @@ CameraCalibration toCalibration(const sensor_msgs::CameraInfo& ci) {
   std::copy(ci.R.begin(), ci.R.end(), c.R.begin());
   std::copy(ci.P.begin(), ci.P.end(), c.P.begin());
   return c;
-}
-
-cv::Mat toMat(const sensor_msgs::Image& img, std::string* why) {
-  int type;
-  bool rgb = false;
-  if (img.encoding == "mono8") type = CV_8UC1;
-  else if (img.encoding == "bgr8") type = CV_8UC3;
-  else if (img.encoding == "rgb8") type = CV_8UC3, rgb = true;
-  else {
-    if (why) *why = "unsupported encoding '" + img.encoding + "' (mono8, rgb8 or bgr8)";
-    return cv::Mat();
-  }
-  const std::size_t row = img.width * static_cast<std::size_t>(CV_ELEM_SIZE(type));
-  if (img.width == 0 || img.height == 0 || img.step < row || img.data.size() < img.step * img.height) {
-    if (why) *why = "malformed image (size, step or data)";
-    return cv::Mat();
-  }
-  cv::Mat m(static_cast<int>(img.height), static_cast<int>(img.width), type);
-  for (uint32_t r = 0; r < img.height; ++r) std::memcpy(m.ptr(static_cast<int>(r)), &img.data[r * img.step], row);
-  if (rgb) cv::cvtColor(m, m, cv::COLOR_RGB2BGR);
-  return m;
 }
 
 namespace {

@@ -11,6 +11,7 @@
 #include <vs_nav_msgs/Detection.h>
 #include <vs_nav_msgs/Target.h>
 
+#include "image_message.h"
 #include "vs_nav_perception/detector.h"
 #include "vs_nav_perception/rectifier.h"
 #include "vs_nav_perception/target.h"
@@ -18,10 +19,6 @@
 namespace vs_nav_perception {
 
 CameraCalibration toCalibration(const sensor_msgs::CameraInfo& ci);
-
-/// An 8-bit grey (mono8) or BGR (rgb8, bgr8) copy of the image; empty with `why` for any
-/// other encoding or a malformed message.
-cv::Mat toMat(const sensor_msgs::Image& img, std::string* why);
 
 /// A mono8 (1 channel) or bgr8 (3 channels) message of an 8-bit image.
 sensor_msgs::Image toImageMsg(const cv::Mat& image, const std_msgs::Header& h);

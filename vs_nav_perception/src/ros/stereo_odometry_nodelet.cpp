@@ -12,7 +12,7 @@
 #include <mutex>
 #include <optional>
 
-#include <cv_bridge/cv_bridge.h>
+#include <opencv2/imgproc.hpp>
 #include <message_filters/subscriber.h>
 #include <message_filters/sync_policies/approximate_time.h>
 #include <message_filters/synchronizer.h>
@@ -29,8 +29,10 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 #include <vs_nav_common/ros/node_health.h>
+#include <vs_nav_common/ros/odometry_check.h>
 #include <vs_nav_msgs/StereoOdometryInfo.h>
 
+#include "image_message.h"
 #include "vs_nav_common/ros/param_reader.h"
 #include "vs_nav_perception/stereo_pipeline.h"
 
@@ -110,14 +112,22 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
     right_info_ = m;
   }
   void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    if (refusedOdometry(*m, "wheel")) return;
     health_->tick("wheel odometry");
     std::lock_guard<std::mutex> lock(mutex_);
     if (pipeline_) pipeline_->addWheelPose(m->header.stamp.toSec(), poseOf(*m));
   }
   void onHeadingOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    if (refusedOdometry(*m, "heading")) return;
     health_->tick("heading odometry");
     std::lock_guard<std::mutex> lock(mutex_);
     if (pipeline_) pipeline_->addHeadingPose(m->header.stamp.toSec(), poseOf(*m));
+  }
+
+  bool refusedOdometry(const nav_msgs::Odometry& m, const char* which) {
+    const std::string why = vs_nav_common::odometryProblem(m);
+    if (!why.empty()) NODELET_WARN_THROTTLE(5.0, "StereoOdometry: %s odometry ignored: %s", which, why.c_str());
+    return !why.empty();
   }
 
   /// /diagnostics: trusted or not, and why; an error that stops the output.
@@ -205,16 +215,16 @@ class StereoOdometryNodelet : public nodelet::Nodelet {
       }
       NODELET_INFO("StereoOdometry: %dx%d, fx %.1f, baseline %.3f m", c.width, c.height, c.fx, c.baseline);
     }
-    cv_bridge::CvImageConstPtr l, r;
-    try {
-      l = cv_bridge::toCvShare(left, sensor_msgs::image_encodings::MONO8);
-      r = cv_bridge::toCvShare(right, sensor_msgs::image_encodings::MONO8);
-    } catch (const cv_bridge::Exception& e) {
-      complain(std::string("cannot read the images as mono8 (") + e.what() + ")");
-      return;
-    }
+    // toMat checks size, step and data against each other (cv_bridge's toCvShare does not)
+    std::string why;
+    cv::Mat l = toMat(*left, &why);
+    if (l.empty()) return complain("left image: " + why);
+    cv::Mat r = toMat(*right, &why);
+    if (r.empty()) return complain("right image: " + why);
+    if (l.channels() == 3) cv::cvtColor(l, l, cv::COLOR_BGR2GRAY);
+    if (r.channels() == 3) cv::cvtColor(r, r, cv::COLOR_BGR2GRAY);
     const double stamp = left->header.stamp.toSec();
-    const StereoOdometryPipeline::Output out = pipeline_->process(l->image, r->image, stamp);
+    const StereoOdometryPipeline::Output out = pipeline_->process(l, r, stamp);
     const StereoFrame& f = out.frame;
     if (f.refused) {
       complain("pair refused: " + f.reason);

@@ -15,6 +15,7 @@
 #include <std_msgs/Empty.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <vs_nav_common/ros/node_health.h>
+#include <vs_nav_common/ros/odometry_check.h>
 #include <vs_nav_msgs/GoalReferenceStatus.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -165,6 +166,11 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   }
 
   void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    const std::string why = vs_nav_common::odometryProblem(*m);
+    if (!why.empty()) {
+      NODELET_WARN_THROTTLE(5.0, "TargetTracker: odometry ignored: %s", why.c_str());
+      return;
+    }
     health_->tick("odometry");
     std::lock_guard<std::mutex> lock(mutex_);
     const OdometrySample o{toPose3(m->pose.pose), m->twist.twist.linear.x, m->twist.twist.angular.z, varianceOf(*m)};

@@ -90,7 +90,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& path) {
   try {
     onlyKeys(root,
              {"name", "description", "world", "start", "goal", "route", "poster_size", "runs", "timeout_s", "randomize",
-              "faults"},
+              "faults", "expect_stop_within_s"},
              path);
     if (!root["world"]) throw WorldError(path + ": 'world' is required");
     fs::path w(root["world"].as<std::string>());

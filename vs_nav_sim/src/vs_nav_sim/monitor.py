@@ -10,8 +10,11 @@ on the last waypoint (an intermediate stop waypoint's GOAL_REACHED is a hand-ove
 the action's result comes."""
 import math
 import os
+import signal
 import threading
+import xmlrpc.client
 
+import rosnode
 import rospy
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Image
@@ -20,6 +23,7 @@ from vs_nav_msgs.srv import InjectFault
 
 from vs_nav_sim import scoring
 from vs_nav_sim.geometry import wrap
+from vs_nav_sim.scenario import is_process_fault
 from vs_nav_sim.world import load_world
 
 TRACKING, ESTIMATED = Target.TRACKING, Target.ESTIMATED
@@ -33,7 +37,8 @@ def yaw_of(q):
 
 
 class Monitor:
-    def __init__(self, world_file, goal, timeout, d0=0.5, snapshots=None, faults=(), route=None):
+    def __init__(self, world_file, goal, timeout, d0=0.5, snapshots=None, faults=(), route=None,
+                 expect_stop_within=None):
         self.world = load_world(world_file)
         self.goal = goal  # x, y, yaw (rad)
         self.route = list(route or [])  # [{pose: [x, y, yaw_deg], mode, switch_distance}]; []: a single goal
@@ -43,6 +48,8 @@ class Monitor:
         self.d0 = d0
         self.snap_dir = snapshots
         self.faults = list(faults)  # (sensor, t)
+        self.expect_stop_within = expect_stop_within  # s, or None (scoring.score)
+        self.fault_at = None  # sim time of the first fault injected
         self.lock = threading.Lock()
         self.record = scoring.RunRecord()
         self.detections_found = 0
@@ -332,6 +339,10 @@ class Monitor:
                 self.inject(faults.pop(0)[0], now)
             if self.record.done_at is not None or now - begin > self.timeout:
                 break
+            if self.expect_stop_within is not None and self.stood_still_since_fault(now, 2.0):
+                with self.lock:
+                    self.record.done_at = now
+                break
             try:
                 rospy.sleep(0.1)
             except rospy.ROSInterruptException:
@@ -344,9 +355,42 @@ class Monitor:
             sub.unregister()
         return self.result(begin)
 
+    def stood_still_since_fault(self, now, hold):
+        """Whether a fault happened and the robot's true speed has stayed below STILL for
+        `hold` s (its last samples, after the fault)."""
+        if self.fault_at is None or now - self.fault_at < hold:
+            return False
+        with self.lock:
+            gt = [g for g in self.record.gt if g[0] >= now - hold]
+        if len(gt) < 2 or gt[0][0] < self.fault_at:
+            return False
+        return all(math.hypot(b[1] - a[1], b[2] - a[2]) / max(1e-6, b[0] - a[0]) < scoring.STILL
+                   for a, b in zip(gt, gt[1:]))
+
+    def kill_manager(self, what, now):
+        """manager:kill: vs_nav's nodelet manager (the node /vs_nav_manager) killed with
+        SIGKILL, as a crash would; the outcome is an event."""
+        try:
+            uri = rosnode.get_api_uri(rospy.get_master(), "/vs_nav_manager", skip_cache=True)
+            if not uri:
+                raise RuntimeError("no node /vs_nav_manager")
+            code, msg, pid = xmlrpc.client.ServerProxy(uri).getPid(rospy.get_name())
+            if code != 1:
+                raise RuntimeError(msg)
+            os.kill(pid, signal.SIGKILL)
+            with self.lock:
+                self.event(now, "fault", "fault injected: %s (pid %d, SIGKILL)" % (what, pid))
+        except (OSError, RuntimeError, rosnode.ROSNodeIOException, xmlrpc.client.Error) as e:
+            with self.lock:
+                self.event(now, "fault refused", "fault injection failed: %s: %s" % (what, e))
+
     def inject(self, what, now):
         """Starts a fault (scenario.fault's `what`: "camera", "laser:delay=0.3+5", ...) now,
-        through the simulator's service; the outcome is an event."""
+        through the simulator's service (a process fault: here); the outcome is an event."""
+        if self.fault_at is None:
+            self.fault_at = now
+        if is_process_fault(what):
+            return self.kill_manager(what, now)
         try:
             rospy.wait_for_service("/simulator/inject_fault", 5.0)
             r = rospy.ServiceProxy("/simulator/inject_fault", InjectFault)(what)
@@ -360,4 +404,5 @@ class Monitor:
     def result(self, begin):
         with self.lock:  # the callbacks are unregistered; a copy all the same
             rec = scoring.RunRecord(**{k: list(v) if isinstance(v, list) else v for k, v in vars(self.record).items()})
-        return scoring.score(rec, self.world, self.goal, begin, self.d0, route=self.route)
+        return scoring.score(rec, self.world, self.goal, begin, self.d0, route=self.route,
+                             expect_stop_within=self.expect_stop_within)

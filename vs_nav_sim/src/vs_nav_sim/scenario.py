@@ -13,7 +13,7 @@ from vs_nav_sim.world import WorldError, absolute_paths, load_world, read_docume
 
 UNKNOWN = "unknown"  # poster_size: no size is given, the tracker measures it
 KEYS = {"name", "description", "world", "start", "goal", "route", "poster_size", "runs", "timeout_s", "randomize",
-        "faults"}
+        "faults", "expect_stop_within_s"}
 MODES = ("stop", "pass")  # a waypoint's mode; the first is the default
 WAYPOINT_KEYS = {"pose", "mode", "switch_distance"}
 RANDOMIZE = {"start": {"dx", "dy", "dyaw_deg"}, "obstacles": {"index", "dx", "dy"}}
@@ -31,6 +31,9 @@ class Scenario:
     timeout_s: float = 180  # s of sim time
     randomize: dict = field(default_factory=dict)  # start: {dx, dy, dyaw_deg}, obstacles: [{index, dx, dy}]
     faults: list = field(default_factory=list)  # "SENSOR@S"
+    # s: the run succeeds when the robot stands still this soon after the first fault, without
+    # a collision (a fault vs_nav cannot drive through: its manager killed); None: reach the goal
+    expect_stop_within_s: object = None
     description: str = ""
     # a route scenario's waypoints, in order, each {"pose": [x, y, yaw_deg], "mode": "stop" |
     # "pass", "switch_distance": m (0: the navigator's)}, every key present; [] for one goal
@@ -51,12 +54,19 @@ class Scenario:
 
 
 # SENSOR[:KIND[=VALUE]][@START][+DURATION] (the simulator's faults.h parses the same, and
-# refuses what this lets through)
+# refuses what this lets through). A process fault (PROCESS_FAULTS) is the monitor's to do, not
+# the simulator's: manager:kill, vs_nav's nodelet manager killed (SIGKILL)
 FAULT_KINDS = {"silent": None, "drop": (0.0, 1.0), "delay": (0.0, 5.0), "outliers": (0.0, 1.0), "jump": None,
-               "freeze": None, "resize": (0.1, 10.0)}
+               "freeze": None, "resize": (0.1, 10.0), "kill": None}
 FAULT_SENSORS = {"silent": ("camera", "stereo", "laser", "odom"), "drop": ("camera", "stereo", "laser", "odom"),
                  "delay": ("camera", "stereo", "laser", "odom"), "outliers": ("laser",), "jump": ("odom",),
-                 "freeze": ("odom",), "resize": ("camera",)}
+                 "freeze": ("odom",), "resize": ("camera",), "kill": ("manager",)}
+PROCESS_FAULTS = ("manager:kill",)
+
+
+def is_process_fault(what):
+    """Whether a fault's `what` (fault()'s first) is a process fault, the monitor's to do."""
+    return what.split("+")[0] in PROCESS_FAULTS
 _FAULT = re.compile(r"^(?P<what>(?P<sensor>[a-z_]+)(:(?P<kind>[a-z]+)(=(?P<value>[^@+]+))?)?)"
                     r"(@(?P<start>[^+]+))?(?P<dur>\+[^+]+)?$")
 
@@ -202,9 +212,18 @@ def parse_scenario(doc, path, base_dir):
         raise WorldError("%s: faults must be a list of SENSOR@SECONDS" % path)
     for i, f in enumerate(s.faults):
         try:
-            fault(f)
+            what, _ = fault(f)
         except WorldError as e:
             raise WorldError("%s: faults[%d]: %s" % (path, i, e)) from None
+        if is_process_fault(what) and "+" in what:
+            raise WorldError("%s: faults[%d]: %s is for good (no +DURATION)" % (path, i, what.split("+")[0]))
+    e = doc.get("expect_stop_within_s")
+    if e is not None:
+        if not (_number(e) and math.isfinite(e) and e > 0):
+            raise WorldError("%s: expect_stop_within_s must be > 0 s" % path)
+        if not s.faults:
+            raise WorldError("%s: expect_stop_within_s needs a fault to stop after" % path)
+        s.expect_stop_within_s = float(e)
     return s
 
 

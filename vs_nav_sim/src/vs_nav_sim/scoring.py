@@ -297,11 +297,13 @@ def score_route(rec, route, begin, behaviour, collision):
             "pass_position_errors": [g["position_error"] for g in passes]}
 
 
-def score(rec, world, goal, begin, d0=0.5, route=None):
+def score(rec, world, goal, begin, d0=0.5, route=None, expect_stop_within=None):
     """The result document of a run: `rec` a RunRecord, `world` the World it ran in, `goal`
     (x, y, yaw rad), `begin` the sim time it began at, `d0` the envelope distance (m); `route`
     a route scenario's waypoints (Scenario.route; None or []: a single goal): then success is
-    score_route's and the document has its fields (single-goal documents are unchanged)."""
+    score_route's and the document has its fields (single-goal documents are unchanged).
+    `expect_stop_within` (s): success is the robot standing still that soon after the first
+    fault, without a collision (Scenario.expect_stop_within_s), whatever the navigator said."""
     said = rec.behaviour is not None
     r = {"world": world.name, "goal": [goal[0], goal[1], math.degrees(goal[2])]}
     behaviour = rec.behaviour if said else "NO_NAVIGATOR"
@@ -343,6 +345,11 @@ def score(rec, world, goal, begin, d0=0.5, route=None):
     r["recovery_error_median_px"] = upper_median(sorted(rec.recovery_errors))
     r["events"] = [{"t": round(t - begin, 2), "kind": k, "text": x} for t, k, x in sorted(rec.events)]
     r["stop_after_fault_s"] = stop_after_fault(rec.events, rec.gt)
+    if expect_stop_within is not None:
+        r["expect_stop_within_s"] = expect_stop_within
+        s = r["stop_after_fault_s"]
+        r["success"] = s is not None and s <= expect_stop_within and not r["collision"]
+        r["false_success"] = False
     r["fault_stops"] = [{"after_s": a, "missing": m} for a, m in fault_stops(sorted(rec.events), rec.states)]
     # paths, thinned to 10 Hz, the true one with the behaviour
     r["gt_path"] = [p + [behaviour_at(rec.states, p[0] + begin)] for p in thin(rec.gt, begin)]
