@@ -26,6 +26,14 @@
 #              [--jobs N] [--shard i/N] (docs/benchmark.md: many runs, shards on a cluster)
 #   merge      the outputs of nav --shard i/N into one, as the sequential run's (no build,
 #              no ROS): merge --out DIR [--partial] SHARD_DIR...
+#   soak       an hour of sim time (--minutes N) of one route driven lap after lap in one
+#              world through one navigate.launch, nothing restarted (default the loop
+#              vs_nav_sim/scenarios/route_loop.yaml): every lap scored against the ground
+#              truth; RSS, CPU and threads of every process sampled once a minute of wall
+#              time; the image-to-command latency's percentiles per 10 min of sim time; each
+#              process's RSS growth after a 5 min warm-up against 20 MB/hour; results/soak/
+#              (summary.md, samples.csv, latency.csv, laps.csv): soak [--minutes N]
+#              [--scenario FILE] [--out DIR] (--help; docs/benchmark.md, "Soak")
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN="$ROOT/.build/devel/lib"
@@ -78,10 +86,14 @@ case "$what" in
     shift
     /usr/bin/python3 "$ROOT/tools/nav_merge.py" "$@"
     ;;
+  soak)
+    shift
+    /usr/bin/python3 "$ROOT/tools/soak_bench.py" "$@"
+    ;;
   -h|--help)
     sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
   "")
-    echo "usage: ./vsnav bench {sim|obstacles|perception|features|control|spherical|vo|nav|merge} (--help)" >&2; exit 2 ;;
+    echo "usage: ./vsnav bench {sim|obstacles|perception|features|control|spherical|vo|nav|merge|soak} (--help)" >&2; exit 2 ;;
   *)
-    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception, features, control, spherical, vo, nav, merge)" >&2; exit 2 ;;
+    echo "vsnav bench: unknown benchmark '$what' (available: sim, obstacles, perception, features, control, spherical, vo, nav, merge, soak)" >&2; exit 2 ;;
 esac

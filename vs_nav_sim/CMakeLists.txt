@@ -112,6 +112,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target("rosunit" "nav_bench" "rosunit-nav_bench.xml"
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_nav_bench.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-nav_bench.xml"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  # the soak benchmark's figures (tools/soak_bench.py): /proc parsing, latency windows, RSS growth and its verdict, the summary
+  catkin_run_tests_target("rosunit" "soak" "rosunit-soak.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_soak.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-soak.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 
   add_rostest(test/sim_topics.test)
   add_rostest(test/sim_drive.test)

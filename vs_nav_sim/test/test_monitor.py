@@ -4,7 +4,8 @@ and no master: the poster's losses, recoveries and re-detections, the estimate s
 a re-detection on the same frame, the time the poster was not tracked, the odometry placed at
 the world's start, nothing counted after the navigator is done; a route run's bookkeeping
 (RouteBookkeeping): the waypoint changes and hand-overs, an intermediate stop waypoint's
-GOAL_REACHED not ending the run, a new waypoint's reference no loss, the action's result."""
+GOAL_REACHED not ending the run, a new waypoint's reference no loss, the action's result, an
+earlier goal's FAILED (repeated by the idle navigator before the route begins) not its end."""
 import math
 import os
 import sys
@@ -178,6 +179,29 @@ class RouteBookkeeping(unittest.TestCase):
         self.assertFalse(r["success"])
         self.assertEqual(r["waypoints_reached"], 2)
         self.assertIn("waypoint 2 (stop) not reached", r["route_failure"])
+
+    def test_an_earlier_goals_failed_is_not_this_routes_end(self):
+        # a monitor started on a running navigator (the soak's laps after a failed one): the idle
+        # navigator repeats the earlier goal's FAILED, with no route (-1), until the route begins
+        m = Monitor(WORLD, (5.0, 0.0, 0.0), 180.0, route=ROUTE)
+        m.on_state(state(0.5, "FAILED", -1, 0))
+        self.assertIsNone(m.record.done_at)
+        self.drive(m)
+        self.assertIsNone(m.record.done_at)
+        m.on_state(state(13.0, "GOAL_REACHED", 2, 3))
+        self.assertEqual(m.record.done_at, 13.0)
+        self.assertTrue(m.result(1.0)["success"], m.result(1.0)["route_failure"])
+        # FAILED during the route, and after it (the navigator back to -1), still end it
+        for t, k in ((11.0, 2), (11.0, -1)):
+            m = Monitor(WORLD, (5.0, 0.0, 0.0), 180.0, route=ROUTE)
+            m.on_state(state(0.5, "FAILED", -1, 0))
+            self.drive(m)
+            m.on_state(state(t, "FAILED", k, 3 if k >= 0 else 0))
+            self.assertEqual(m.record.done_at, 11.0, k)
+        # a single goal: FAILED ends it whatever the route fields say
+        m = Monitor(WORLD, (5.0, 0.0, 0.0), 180.0)
+        m.on_state(state(0.5, "FAILED", -1, 0))
+        self.assertEqual(m.record.done_at, 0.5)
 
     def test_a_single_goal_ignores_the_route_fields(self):
         m = Monitor(WORLD, (5.0, 0.0, 0.0), 180.0)

@@ -7,7 +7,9 @@ navigator's current waypoint (NavigatorState.route_waypoint) each time it change
 hand-overs, which scoring.score_route checks against the truth at their stamps — and the
 NavigateRoute action's result (navigate_route/result); it is done at FAILED, at GOAL_REACHED
 on the last waypoint (an intermediate stop waypoint's GOAL_REACHED is a hand-over), or when
-the action's result comes."""
+the action's result comes. A FAILED before the route began (route_waypoint -1 and none of its
+waypoints seen yet) is the end of a goal before it, which an idle navigator keeps repeating:
+not this run's end (a monitor started on a running system, as the soak's laps are)."""
 import math
 import os
 import threading
@@ -260,14 +262,18 @@ class Monitor:
         return w[-1][1] if w else -1
 
     def route_done(self, m):
-        """Whether a GOAL_REACHED or FAILED state ends the run: always for a single goal and
-        for FAILED; on a route, GOAL_REACHED only on its last waypoint (or after it, the
-        navigator back to no route): an intermediate stop waypoint's is its hand-over."""
-        if not self.route or m.behaviour == "FAILED":
+        """Whether a GOAL_REACHED or FAILED state ends the run: always for a single goal; on a
+        route, FAILED once the route has begun (before it, -1 and none of its waypoints seen, it
+        is an earlier goal's end that the idle navigator repeats), GOAL_REACHED only on its last
+        waypoint (or after it, the navigator back to no route): an intermediate stop waypoint's
+        is its hand-over."""
+        if not self.route:
             return True
         k = getattr(m, "route_waypoint", -1)
         n = getattr(m, "route_waypoints", 0) or len(self.route)
         began = any(w >= 0 for _, w in self.record.route_waypoints)
+        if m.behaviour == "FAILED":
+            return k >= 0 or began
         return k >= n - 1 or (k < 0 and began)
 
     def event(self, t, kind, text):
