@@ -34,7 +34,7 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_param_reader PRIVATE include ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_param_reader ${catkin_LIBRARIES})
   catkin_add_gtest(test_common_core test/test_input_stats.cpp test/test_pose2d.cpp test/test_unicycle.cpp
-    test/test_stamped_buffer.cpp test/test_reference_format.cpp test/test_pinhole.cpp)
+    test/test_stamped_buffer.cpp test/test_reference_format.cpp test/test_pinhole.cpp test/test_clock_jump.cpp)
   target_include_directories(test_common_core PRIVATE ${EIGEN3_INCLUDE_DIRS})
   target_link_libraries(test_common_core vs_nav_common_core gtest_main)
   catkin_add_gtest(test_common_ros test/test_odometry_check.cpp)

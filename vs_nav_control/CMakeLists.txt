@@ -113,4 +113,5 @@ if(CATKIN_ENABLE_TESTING)
 
   find_package(rostest REQUIRED)
   add_rostest(test/navigator_inputs.test)
+  add_rostest(test/clock_jump.test)
 endif()

@@ -17,7 +17,7 @@ TEST(OdometryCheck, AUnitQuaternionAndFiniteNumbersPass) {
   nav_msgs::Odometry m = atRest();
   m.pose.pose.orientation.z = std::sin(0.4);
   m.pose.pose.orientation.w = std::cos(0.4);
-  m.pose.covariance[0] = NAN;  // the consumer's to check
+  m.pose.covariance[0] = 1e-4;
   EXPECT_EQ(odometryProblem(m), "");
   m.pose.pose.orientation.w *= 1.005;  // a driver's rounding
   EXPECT_EQ(odometryProblem(m), "");
@@ -28,6 +28,17 @@ TEST(OdometryCheck, ZeroAndUnnormalisedQuaternionsAreRefused) {
     nav_msgs::Odometry m = atRest();
     m.pose.pose.orientation.w = s;
     EXPECT_NE(odometryProblem(m).find("not a unit quaternion"), std::string::npos) << s;
+  }
+}
+
+TEST(OdometryCheck, ANonFiniteCovarianceIsRefused) {
+  for (int i : {0, 35}) {
+    nav_msgs::Odometry m = atRest();
+    m.pose.covariance[i] = NAN;
+    EXPECT_EQ(odometryProblem(m), "a non-finite covariance");
+    m = atRest();
+    m.twist.covariance[i] = INFINITY;
+    EXPECT_EQ(odometryProblem(m), "a non-finite covariance");
   }
 }
 

@@ -5,9 +5,11 @@ tracked poster ahead for the navigator, one obstacle 3 m ahead. Stamps are the c
 import math
 import os
 import random
+import threading
 
 import cv2
 import numpy as np
+import rospy
 from geometry_msgs.msg import Point
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo, Image, LaserScan
@@ -93,3 +95,31 @@ def good_messages():
     g["goal"] = r
     return g
 
+
+
+class Feeder:
+    """Good inputs for every nodelet at 10 Hz, stamped now."""
+
+    def __init__(self, goods):
+        self.goods = goods
+        topics = [("/camera/image_raw", Image, "image"), ("/camera/camera_info", CameraInfo, "info"),
+                  ("/stereo/left/image_raw", Image, "left"), ("/stereo/right/image_raw", Image, "right"),
+                  ("/stereo/left/camera_info", CameraInfo, "left_info"),
+                  ("/stereo/right/camera_info", CameraInfo, "right_info"), ("/scan", LaserScan, "scan"),
+                  ("/odom", Odometry, "odom"), ("/nav_in/odom", Odometry, "odom"),
+                  ("/nav_in/target", Target, "target"), ("/nav_in/obstacles", ObstacleArray, "obstacles"),
+                  ("/nav_in/camera_info", CameraInfo, "info")]
+        self.pubs = [(rospy.Publisher(t, k, queue_size=5), key) for t, k, key in topics]
+        self.stop = False
+        self.thread = threading.Thread(target=self.run, daemon=True)
+        self.thread.start()
+
+    def run(self):
+        r = rospy.Rate(10)
+        while not self.stop and not rospy.is_shutdown():
+            now = rospy.Time.now()
+            for pub, key in self.pubs:
+                m = self.goods[key]
+                m.header.stamp = now
+                pub.publish(m)
+            r.sleep()

@@ -3,7 +3,7 @@ manager's process is using (/proc): the robustness tests' (hostile_messages.test
 import os
 import xmlrpc.client
 
-import rosnode
+import rosgraph
 import rospy
 from nodelet.srv import NodeletList, NodeletLoad, NodeletUnload
 
@@ -33,7 +33,7 @@ class Manager:
         self._load = rospy.ServiceProxy(node + "/load_nodelet", NodeletLoad)
         self._unload = rospy.ServiceProxy(node + "/unload_nodelet", NodeletUnload)
         self._list = rospy.ServiceProxy(node + "/list", NodeletList)
-        uri = rosnode.get_api_uri(rospy.get_master(), node, skip_cache=True)
+        uri = rosgraph.Master(rospy.get_name()).lookupNode(node)
         code, msg, self.pid = xmlrpc.client.ServerProxy(uri).getPid(rospy.get_name())
         if code != 1:
             raise RuntimeError("%s: getPid failed: %s" % (node, msg))

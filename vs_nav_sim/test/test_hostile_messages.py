@@ -130,11 +130,17 @@ class HostileMessages(unittest.TestCase):
                             ("/laser_odom", Odometry), ("/vo/odom", Odometry), ("/cmd_vel", Twist),
                             ("/navigator/state", NavigatorState)]:
             cls.outputs[topic] = []
-            rospy.Subscriber(topic, kind, lambda m, t=topic: cls.outputs[t].append((rospy.get_time(), m)),
-                             queue_size=1000)
+            rospy.Subscriber(topic, kind, lambda m, t=topic: cls.output(t, m), queue_size=1000)
         cls.manager = Manager()
         cls.manager.load_all()
         cls.goods = good_messages()
+
+    @classmethod
+    def output(cls, topic, m):
+        """A message of the nodelets (the manager's), not one of this test's own hostile ones
+        (it publishes on /detection and /laser_odom too, as inputs)."""
+        if m._connection_header.get("callerid") != rospy.get_name():
+            cls.outputs[topic].append((rospy.get_time(), m))
 
     @classmethod
     def tearDownClass(cls):
@@ -193,7 +199,8 @@ class HostileMessages(unittest.TestCase):
         rospy.sleep(1.0)
         self.assertTrue(self.manager.alive(), "the manager died")
         self.assertEqual(self.manager.loaded(), sorted(n for n in SOURCES), "nodelets lost")
-        self.assertEqual(self.non_finite_outputs(since, ALLOWED), [])
+        bad = self.non_finite_outputs(since, ALLOWED)
+        self.assertEqual(bad, [], "non-finite numbers published: " + ", ".join(bad))
         missing = set(SOURCES) - {"navigator"} - self.warned(since)
         self.assertEqual(missing, set(), "these nodelets said nothing of what they refused")
 
@@ -219,7 +226,8 @@ class HostileMessages(unittest.TestCase):
         cmds = [m for t, m in self.outputs["/cmd_vel"] if t >= since]
         moving = [c for c in cmds if c.linear.x != 0.0 or c.angular.z != 0.0]
         self.assertEqual(moving, [], "commands other than standstill on bad odometry")
-        self.assertEqual(self.non_finite_outputs(since, ALLOWED), [])
+        bad = self.non_finite_outputs(since, ALLOWED)
+        self.assertEqual(bad, [], "non-finite numbers published: " + ", ".join(bad))
         self.assertIn("navigator", self.warned(since), "the navigator said nothing of the odometry it refused")
         states = [m for t, m in self.outputs["/navigator/state"] if t >= since]
         self.assertTrue(states, "no navigator state")
@@ -289,7 +297,8 @@ class HostileMessages(unittest.TestCase):
         self.assertTrue(fresh("/vo/odom"), "no visual odometry from good stereo pairs")
         self.assertTrue(fresh("/detection", lambda m: m.found), "the reference not found in itself")
         self.assertTrue(fresh("/cmd_vel", lambda m: m.linear.x > 0.0), "the navigator does not drive")
-        self.assertEqual(self.non_finite_outputs(since, ALLOWED), [])
+        bad = self.non_finite_outputs(since, ALLOWED)
+        self.assertEqual(bad, [], "non-finite numbers published: " + ", ".join(bad))
 
 
 # outputs that may carry a non-finite value by their message's definition

@@ -7,7 +7,6 @@ grown by more than a bound in memory. Between a load and its unload good inputs 
 camera with its poster, a stereo pair, scans, odometry), so each nodelet's threads and
 callbacks are running when it is unloaded."""
 import math
-import threading
 import time
 import unittest
 
@@ -15,45 +14,19 @@ import rospy
 import rostest
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import CameraInfo, Image, LaserScan
-from vs_nav_msgs.msg import Detection, ObstacleArray, Target
+from vs_nav_msgs.msg import Detection, ObstacleArray
 
 from nodelet_manager import NODELETS, Manager
-from good_inputs import good_messages
+from good_inputs import Feeder, good_messages
 
 CYCLES = 50
 RUN = 0.3                # s between a load and its unload
 IDLE_WINDOW = 3.0        # s the manager is watched once everything is unloaded
 MAX_IDLE_CPU = 0.25      # of one core over IDLE_WINDOW (a spinning thread is 1.0)
-MAX_RSS_GROWTH = 150.0   # MB from the first cycle to the last (the detector's reference alone is ~10 MB a load)
-
-
-class Feeder:
-    """Good inputs for every nodelet at 10 Hz, stamped now."""
-
-    def __init__(self, goods):
-        self.goods = goods
-        topics = [("/camera/image_raw", Image, "image"), ("/camera/camera_info", CameraInfo, "info"),
-                  ("/stereo/left/image_raw", Image, "left"), ("/stereo/right/image_raw", Image, "right"),
-                  ("/stereo/left/camera_info", CameraInfo, "left_info"),
-                  ("/stereo/right/camera_info", CameraInfo, "right_info"), ("/scan", LaserScan, "scan"),
-                  ("/odom", Odometry, "odom"), ("/nav_in/odom", Odometry, "odom"),
-                  ("/nav_in/target", Target, "target"), ("/nav_in/obstacles", ObstacleArray, "obstacles"),
-                  ("/nav_in/camera_info", CameraInfo, "info")]
-        self.pubs = [(rospy.Publisher(t, k, queue_size=5), key) for t, k, key in topics]
-        self.stop = False
-        self.thread = threading.Thread(target=self.run, daemon=True)
-        self.thread.start()
-
-    def run(self):
-        r = rospy.Rate(10)
-        while not self.stop and not rospy.is_shutdown():
-            now = rospy.Time.now()
-            for pub, key in self.pubs:
-                m = self.goods[key]
-                m.header.stamp = now
-                pub.publish(m)
-            r.sleep()
+# MB over the last half of the cycles: the first ones fill the allocator's arenas and caches
+# (163 -> 228 MB in 10 cycles, then 235, 243, 244 at 20, 30, 40); a leak of the detector's
+# reference features or a nodelet's buffers would be MBs a cycle
+MAX_RSS_GROWTH = 25.0
 
 
 class NodeletCycles(unittest.TestCase):
@@ -90,14 +63,18 @@ class NodeletCycles(unittest.TestCase):
         time.sleep(IDLE_WINDOW)
         idle = (manager.cpu_seconds() - cpu0) / (time.time() - t0)
         print("nodelet cycles: %d in %.1f s; threads loaded %d-%d, unloaded after the first %d, after the last %d;"
-              " RSS %.0f MB after the first, %.0f MB after the last; idle CPU %.1f %% of a core; outputs %s" % (
+              " RSS %.0f MB after the first, %.0f MB after the last (every 10th: %s); idle CPU %.1f %% of a core; outputs %s" % (
                   CYCLES, wall, min(threads_loaded), max(threads_loaded), threads_unloaded[0], threads_unloaded[-1],
-                  rss[0], rss[-1], 100 * idle, counts))
-        self.assertLessEqual(max(threads_unloaded[1:]), threads_unloaded[0],
-                             "threads left behind by unloads: %s" % threads_unloaded)
+                  rss[0], rss[-1], " ".join("%.0f" % x for x in rss[::10]), 100 * idle, counts))
+        # a thread may still be ending just after an unload (a join elsewhere): the count after
+        # the last cycle, once settled, is the one that must not have grown
+        settled = manager.threads()
+        self.assertLessEqual(settled, threads_unloaded[0], "threads left behind by unloads: %s, now %d" % (
+            threads_unloaded, settled))
         self.assertGreater(min(threads_loaded), threads_unloaded[0], "loading started no thread: not measured")
         self.assertLess(idle, MAX_IDLE_CPU, "the manager is busy with nothing loaded")
-        self.assertLess(rss[-1] - rss[0], MAX_RSS_GROWTH, "memory grows with every cycle: %s" % rss[::10])
+        half = CYCLES // 2
+        self.assertLess(rss[-1] - rss[half], MAX_RSS_GROWTH, "memory grows with every cycle: %s" % rss[::10])
         for topic, n in counts.items():
             self.assertGreater(n, 0, "%s never came: the nodelets did not run between load and unload" % topic)
         self.assertTrue(all(math.isfinite(x) for x in rss))

@@ -15,7 +15,8 @@ inline std::string checkReferenceRegion(const std::vector<double>& region) {
   bool finite = true;
   for (double x : region) finite = finite && std::isfinite(x);
   if ((region.empty() || region.size() == 8) && finite) return "";
-  return "region must be 8 finite numbers (u0 v0 .. u3 v3, px) or empty, got " + std::to_string(region.size());
+  return "region must be 8 finite numbers (u0 v0 .. u3 v3, px) or empty, got " + std::to_string(region.size()) +
+         (finite ? "" : " with a non-finite one");
 }
 
 /// The four corners (u, v) in order make a convex quadrilateral, either orientation, with

@@ -6,6 +6,7 @@
 // in the core (vs_nav_control::Navigator), the goal's life in vs_nav_control::GoalSession, a
 // route's in vs_nav_control::RouteSession (with Navigator::handOver between waypoints).
 #include <atomic>
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -21,6 +22,7 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <vs_nav_common/clock_jump.h>
 #include <vs_nav_common/ros/node_health.h>
 #include <vs_nav_common/ros/odometry_check.h>
 #include <vs_nav_common/ros/param_reader.h>
@@ -139,16 +141,7 @@ class NavigatorNodelet : public nodelet::Nodelet {
     session_ = GoalSession(reference_timeout);
     goal_pub_ = nh.advertise<vs_nav_msgs::GoalReference>("landmark/goal", 1, true);
     goal_status_sub_ = nh.subscribe("landmark/goal_status", 5, &NavigatorNodelet::onGoalStatus, this);
-    server_ = std::make_unique<Server>(nh, "navigate_to_reference", false);
-    // actionlib calls these with its own lock held: they only flag, the cycle (holding ours,
-    // then actionlib's) does the work — one lock order, no deadlock
-    server_->registerGoalCallback([this] { goal_arrived_ = true; });
-    server_->registerPreemptCallback([this] { preempt_arrived_ = true; });
-    server_->start();
-    route_server_ = std::make_unique<RouteServer>(nh, "navigate_route", false);
-    route_server_->registerGoalCallback([this] { route_arrived_ = true; });
-    route_server_->registerPreemptCallback([this] { route_preempt_arrived_ = true; });
-    route_server_->start();
+    startActionServers();
     if (!wait_for_goal_) {
       // the launch's reference (the detector's ~reference_image or the simulator's): at once
       // (the navigator itself once the camera's mounting is known)
@@ -314,8 +307,53 @@ class NavigatorNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     const ros::Time now = ros::Time::now();
     if (now.isZero()) return;  // simulated clock not running yet
+    const double back = clock_.update(now.toSec());
+    if (back > 0) clockJumped(now, back);
+    if (!restart_servers_at_.isZero() && ros::WallTime::now() >= restart_servers_at_) {
+      restart_servers_at_ = ros::WallTime();
+      startActionServers();
+      NODELET_INFO("Navigator: action servers restarted after the clock's jump: goals stamped by the new time");
+    }
     if (!last_cycle_.isZero() && now >= last_cycle_ && (now - last_cycle_).toSec() < 0.5 / rate_) return;
     cycle(now, -1.0);
+  }
+
+  void startActionServers() {
+    ros::NodeHandle& nh = getNodeHandle();
+    server_ = std::make_unique<Server>(nh, "navigate_to_reference", false);
+    // actionlib calls these with its own lock held: they only flag, the cycle (holding ours,
+    // then actionlib's) does the work — one lock order, no deadlock
+    server_->registerGoalCallback([this] { goal_arrived_ = true; });
+    server_->registerPreemptCallback([this] { preempt_arrived_ = true; });
+    server_->start();
+    route_server_ = std::make_unique<RouteServer>(nh, "navigate_route", false);
+    route_server_->registerGoalCallback([this] { route_arrived_ = true; });
+    route_server_->registerPreemptCallback([this] { route_preempt_arrived_ = true; });
+    route_server_->start();
+  }
+
+  /// ROS time went back (use_sim_time: a bag looping, a simulator restarted): every input
+  /// buffered is of another time. The core starts afresh; an action's goal or route fails
+  /// saying so (its progress, an odometric leg, is void); the launch's reference drives on
+  /// once the inputs come again (mutex held).
+  void clockJumped(const ros::Time& now, double back) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the clock jumped back %.1f s (a bag looping, a simulator restarted): "
+                  "every input buffered is void", back);
+    const std::string why = buf;
+    navigator_.reset();
+    last_cycle_ = ros::Time();
+    cmd_pub_.publish(geometry_msgs::Twist());
+    if (session_.active() && session_.goalId() != 0) {
+      NODELET_WARN("Navigator: %s: goal %u fails", why.c_str(), session_.goalId());
+      session_.fail(why + "; send the goal again");
+      step(now, std::nullopt);
+    } else {
+      NODELET_WARN("Navigator: %s: starting afresh", why.c_str());
+    }
+    // actionlib's server recalls every goal stamped before its last one (all of them, now):
+    // new servers, once the result above has gone out (a wall-clock second)
+    restart_servers_at_ = ros::WallTime::now() + ros::WallDuration(1.0);
   }
 
   /// The action's events since the last cycle (mutex held).
@@ -661,6 +699,8 @@ class NavigatorNodelet : public nodelet::Nodelet {
   std::string last_transition_;
   double last_transition_time_ = 0.0;
   ros::Time last_cycle_;
+  vs_nav_common::ClockJump clock_;  // ROS time going back (use_sim_time): clockJumped
+  ros::WallTime restart_servers_at_;  // after a jump (zero: none due)
   ros::Publisher cmd_pub_, state_pub_, markers_pub_, request_pub_;
   std::string start_problem_;  ///< why it did not start ("" = it did)
   std::unique_ptr<vs_nav_common::NodeHealth> health_;

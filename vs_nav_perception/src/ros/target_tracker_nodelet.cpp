@@ -14,6 +14,7 @@
 #include <ros/ros.h>
 #include <std_msgs/Empty.h>
 #include <tf2_eigen/tf2_eigen.h>
+#include <vs_nav_common/clock_jump.h>
 #include <vs_nav_common/ros/node_health.h>
 #include <vs_nav_common/ros/odometry_check.h>
 #include <vs_nav_msgs/GoalReferenceStatus.h>
@@ -216,6 +217,15 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
   void onImage(const sensor_msgs::Image::ConstPtr& m) {
     health_->tick("camera image");
     std::lock_guard<std::mutex> lock(mutex_);
+    // use_sim_time and the clock gone back (a bag looping): the buffered frames, odometry and
+    // estimate are of another time; tracking starts afresh from the next detection
+    const double back = clock_.update(ros::Time::now().toSec());
+    if (back > 0) {
+      NODELET_WARN("TargetTracker: the clock jumped back %.1f s (a bag looping, a simulator restarted): "
+                   "tracking afresh", back);
+      manager_.reset();
+      odom_.clear();
+    }
     std::string why;
     cv::Mat frame = toMat(*m, &why);
     if (!rectifier_) {
@@ -262,6 +272,7 @@ class TargetTrackerNodelet : public nodelet::Nodelet {
 
   TargetParams params_;
   std::unique_ptr<TargetManager> manager_;
+  vs_nav_common::ClockJump clock_;
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::optional<Pose3> T_base_cam_;

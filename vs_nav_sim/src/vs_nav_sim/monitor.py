@@ -16,7 +16,7 @@ import signal
 import threading
 import xmlrpc.client
 
-import rosnode
+import rosgraph
 import rospy
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Image
@@ -377,16 +377,14 @@ class Monitor:
         """manager:kill: vs_nav's nodelet manager (the node /vs_nav_manager) killed with
         SIGKILL, as a crash would; the outcome is an event."""
         try:
-            uri = rosnode.get_api_uri(rospy.get_master(), "/vs_nav_manager", skip_cache=True)
-            if not uri:
-                raise RuntimeError("no node /vs_nav_manager")
+            uri = rosgraph.Master(rospy.get_name()).lookupNode("/vs_nav_manager")
             code, msg, pid = xmlrpc.client.ServerProxy(uri).getPid(rospy.get_name())
             if code != 1:
                 raise RuntimeError(msg)
             os.kill(pid, signal.SIGKILL)
             with self.lock:
                 self.event(now, "fault", "fault injected: %s (pid %d, SIGKILL)" % (what, pid))
-        except (OSError, RuntimeError, rosnode.ROSNodeIOException, xmlrpc.client.Error) as e:
+        except (OSError, RuntimeError, rosgraph.MasterException, xmlrpc.client.Error) as e:
             with self.lock:
                 self.event(now, "fault refused", "fault injection failed: %s: %s" % (what, e))
 
