@@ -204,6 +204,19 @@ class HostileMessages(unittest.TestCase):
         missing = set(SOURCES) - {"navigator"} - self.warned(since)
         self.assertEqual(missing, set(), "these nodelets said nothing of what they refused")
 
+    def spoil_the_navigators_inputs(self, odometry, rate):
+        """The navigator's target, obstacles and camera_info with every float spoilt in turn
+        (each followed by a good one) at `rate` Hz, beside the `odometry` stream; until all end."""
+        g = self.goods
+        streams = [odometry] + [Stream("/nav_in/" + name, kind, list(hostile.float_variants(g[key])), g[key], rate)
+                                for name, kind, key in (("target", Target, "target"),
+                                                        ("obstacles", ObstacleArray, "obstacles"),
+                                                        ("camera_info", CameraInfo, "info"))]
+        for s in streams:
+            s.start()
+        for s in streams:
+            s.done.wait(60)
+
     def test_2_navigator_never_moves_on_bad_odometry(self):
         """Only bad odometry (every float of the pose and the twist spoilt, non-unit
         quaternions), everything else as hostile as above: not one command but standstill."""
@@ -211,17 +224,7 @@ class HostileMessages(unittest.TestCase):
         since = rospy.get_time()
         odom_bad = [(d, m) for d, m in hostile.float_variants(g["odom"]) if "covariance" not in d]
         odom_bad += broken_odometry(g["odom"])
-        streams = [
-            Stream("/nav_in/odom", Odometry, odom_bad * 2, None, 60),
-            Stream("/nav_in/target", Target, list(hostile.float_variants(g["target"])), g["target"], 60),
-            Stream("/nav_in/obstacles", ObstacleArray, list(hostile.float_variants(g["obstacles"])),
-                   g["obstacles"], 60),
-            Stream("/nav_in/camera_info", CameraInfo, list(hostile.float_variants(g["info"])), g["info"], 60),
-        ]
-        for s in streams:
-            s.start()
-        for s in streams:
-            s.done.wait(60)
+        self.spoil_the_navigators_inputs(Stream("/nav_in/odom", Odometry, odom_bad * 2, None, 60), 60)
         rospy.sleep(0.5)
         cmds = [m for t, m in self.outputs["/cmd_vel"] if t >= since]
         moving = [c for c in cmds if c.linear.x != 0.0 or c.angular.z != 0.0]
@@ -238,17 +241,7 @@ class HostileMessages(unittest.TestCase):
         commands may come, but finite and within the limits."""
         g = self.goods
         since = rospy.get_time()
-        streams = [
-            Stream("/nav_in/odom", Odometry, [("good", g["odom"])] * 400, None, 60),
-            Stream("/nav_in/target", Target, list(hostile.float_variants(g["target"])), g["target"], 40),
-            Stream("/nav_in/obstacles", ObstacleArray, list(hostile.float_variants(g["obstacles"])),
-                   g["obstacles"], 40),
-            Stream("/nav_in/camera_info", CameraInfo, list(hostile.float_variants(g["info"])), g["info"], 40),
-        ]
-        for s in streams:
-            s.start()
-        for s in streams:
-            s.done.wait(60)
+        self.spoil_the_navigators_inputs(Stream("/nav_in/odom", Odometry, [("good", g["odom"])] * 400, None, 60), 40)
         cmds = [m for t, m in self.outputs["/cmd_vel"] if t >= since]
         self.assertTrue(cmds, "no command at all")
         v_max = rospy.get_param("/navigator/safety/v_max")
