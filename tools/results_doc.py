@@ -321,6 +321,28 @@ if faults:
                     max(r.get("image_latency_p95_ms") or 0 for r in hog),
                     statistics.median([r.get("detection_ms_median") or 0 for r in hog]))]
     out.append("")
+# process faults: vs_nav's nodelet manager killed while driving (results/nav_process_faults)
+killed = list(run_jsons("nav_process_faults").values())
+if killed:
+    ok = [r for r in killed if r.get("success")]
+    stops = sorted(r["stop_after_fault_s"] for r in killed if r.get("stop_after_fault_s") is not None)
+    bound = max(r.get("expect_stop_within_s") or 0 for r in killed)
+    out += ["## The nodelet manager killed (`./vsnav bench nav vs_nav_sim/scenarios/faults/manager_killed.yaml "
+            "--out results/nav_process_faults`)", "",
+            "vs_nav's nodelet manager killed with SIGKILL (as a crash) 10 s into the thesis experiment, the robot "
+            "driving; nothing of vs_nav is left to stop it: the base must, on its own cmd_vel watchdog (the "
+            "simulator's `cmd_timeout`, 0.5 s; docs/robot.md, \"Safety\"). Success: the true speed below 1 cm/s "
+            "within %.1f s of the kill, no collision." % bound, "",
+            "| runs | success | collisions | kill to standstill, median (s) | worst (s) |",
+            "| --- | --- | --- | --- | --- |",
+            "| %d | %d/%d | %d | %s | %s |" % (
+                len(killed), len(ok), len(killed), sum(1 for r in killed if r.get("collision")),
+                "%.2f" % statistics.median(stops) if stops else "–", "%.2f" % stops[-1] if stops else "–"), ""]
+# the soak: ./vsnav bench soak (results/soak/summary.md, tools/soak_bench.py)
+soak = os.path.join(ROOT, "results", "soak", "summary.md")
+if os.path.exists(soak):
+    text = open(soak).read().split("\n", 1)
+    out += ["## Soak (`./vsnav bench soak`)", "", text[1] if len(text) > 1 else text[0], ""]
 # sections whose results are not on this machine are kept as they were (each benchmark is
 # run where it was run; regenerating one must not drop the others)
 def sections(text):
