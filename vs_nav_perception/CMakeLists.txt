@@ -106,6 +106,11 @@ catkin_install_python(PROGRAMS scripts/capture_reference DESTINATION ${CATKIN_PA
 # robot install builds neither, and has no simulator, MRPT, Bullet or ViSP) ----------------
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  # libFuzzer over the images vs_nav reads from outside (compressed bytes, image messages whose
+  # size, step and data disagree), built with clang outside this build, run for a bounded time
+  catkin_run_tests_target("fuzz" "images" "fuzz-images.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/../tools/run_fuzz.sh images vs_nav_perception.fuzz ${CMAKE_CURRENT_BINARY_DIR}/fuzz 6 ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-images.xml ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/seeds -- ${CMAKE_CURRENT_SOURCE_DIR}/src/core/image_codec.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/ros/image_message.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/fuzz_images.cpp -I${CMAKE_CURRENT_SOURCE_DIR}/include -I/usr/include/opencv4 -lopencv_imgcodecs -lopencv_imgproc -lopencv_core"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   find_package(vs_nav_sim QUIET)
   find_package(vs_nav_obstacles QUIET)
   find_package(VISP QUIET COMPONENTS visp_core visp_tt)  # bench_perception: ViSP's plain ESM beside ours
