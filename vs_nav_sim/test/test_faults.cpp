@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "vs_nav_sim/delay_line.h"
@@ -122,4 +124,27 @@ TEST(DelayLine, ReleasesInTimeOrderWhenDue) {
   EXPECT_EQ(d.due(1.0), (std::vector<int>{0, 1, 2}));
   EXPECT_EQ(d.size(), 1u);
   EXPECT_EQ(d.due(10.0), (std::vector<int>{3}));
+}
+
+// test/data/fault_texts.txt: the texts the Python parser reads too, and what both must say
+TEST(Faults, TheSharedTextsAsTheFileSays) {
+  std::ifstream in(std::string(VS_NAV_SIM_DIR) + "/test/data/fault_texts.txt");
+  ASSERT_TRUE(in.good());
+  std::string line;
+  int cases = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string text, expect;
+    words >> text >> expect;
+    bool accepted = true;
+    try {
+      parseFault(text);
+    } catch (const std::invalid_argument&) {
+      accepted = false;
+    }
+    EXPECT_EQ(accepted, expect == "accepted") << text << " (" << expect << ")";
+    ++cases;
+  }
+  EXPECT_GT(cases, 40);
 }

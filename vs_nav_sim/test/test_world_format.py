@@ -251,6 +251,26 @@ class WorldFormat(unittest.TestCase):
         self.assertEqual(scenario.fault("laser@2.5"), ("laser", 2.5))
         self.assertRaises(WorldError, scenario.fault, "camera@soon")
 
+    def test_the_fault_texts_of_both_parsers(self):
+        """test/data/fault_texts.txt, which test_faults.cpp reads too: accepted, refused, or a
+        process fault (accepted here, the monitor's; the simulator refuses it)."""
+        cases = 0
+        with open(os.path.join(PKG, "test", "data", "fault_texts.txt")) as f:
+            for line in f:
+                if not line.strip() or line.startswith("#"):
+                    continue
+                text, expect = line.split()[:2]
+                try:
+                    what, _ = scenario.fault(text)
+                    accepted = True
+                except WorldError:
+                    accepted = False
+                self.assertEqual(accepted, expect in ("accepted", "process"), "%s (%s)" % (text, expect))
+                if accepted:
+                    self.assertEqual(scenario.is_process_fault(what), expect == "process", text)
+                cases += 1
+        self.assertGreater(cases, 40)
+
     def test_a_run_world_is_the_scenario_randomized_within_its_bounds_and_repeatable(self):
         s = scenario.load_scenario(os.path.join(PKG, "scenarios", "thesis.yaml"))
         nominal = scenario.run_world(s, 0, 8000)
