@@ -37,6 +37,7 @@ import subprocess
 import sys
 import threading
 import time
+import urllib.parse
 from concurrent import futures
 
 import yaml
@@ -338,18 +339,29 @@ def end_processes(launch, mon, master, master_uri):
     return kill_survivors(master_uri)
 
 
+def master_port(uri):
+    """The port of a ROS_MASTER_URI (None when it has none)."""
+    try:
+        return urllib.parse.urlsplit(uri).port
+    except ValueError:
+        return None
+
+
 def run_processes(master_uri):
-    """The processes whose environment has this ROS_MASTER_URI: the run's (roslaunch starts
-    every node in a session of its own, so process groups do not find them)."""
-    key = ("ROS_MASTER_URI=" + master_uri).encode()
+    """The processes whose environment has a ROS_MASTER_URI on this one's port: the run's
+    (roslaunch starts every node in a session of its own, so process groups do not find them;
+    and it gives them the master as http://HOSTNAME:PORT/, not as the runner wrote it)."""
+    port = master_port(master_uri)
     found = []
     for d in os.listdir("/proc"):
         if not d.isdigit() or int(d) == os.getpid():
             continue
         try:
             with open("/proc/%s/environ" % d, "rb") as f:
-                if key not in f.read().split(b"\0"):
-                    continue
+                uris = [e[len(b"ROS_MASTER_URI="):].decode(errors="replace") for e in f.read().split(b"\0")
+                        if e.startswith(b"ROS_MASTER_URI=")]
+            if not uris or master_port(uris[0]) != port:
+                continue
             with open("/proc/%s/comm" % d) as f:
                 found.append((int(d), f.read().strip()))
         except OSError:  # gone, or not ours

@@ -97,8 +97,10 @@ class ProcTest(unittest.TestCase):
         # by __name:=; another master's process is not one of them
         uri = "http://127.0.0.1:%d" % (1 + os.getpid() % 60000)
         env = dict(os.environ, ROS_MASTER_URI=uri)
+        # roslaunch gives its nodes the master by the host's name: the same port is the same master
+        host = dict(env, ROS_MASTER_URI=uri.replace("127.0.0.1", "vm") + "/")
         ours = [subprocess.Popen(["sleep", "30"], env=env),
-                subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)", "__name:=fake_node"], env=env)]
+                subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)", "__name:=fake_node"], env=host)]
         other = subprocess.Popen(["sleep", "30"], env=dict(env, ROS_MASTER_URI=uri + "1"))
         try:
             deadline = time.time() + 10
