@@ -121,8 +121,10 @@ class ClockJump(unittest.TestCase):
         self.assertTrue(wall_wait(lambda: driving("launch_reference", t2), 10),
                         "the launch's reference does not drive after the jump")
         # actionlib's server recalls a goal stamped before its last one: the navigator gives it
-        # new servers a second after the jump; a goal from then on is driven
-        time.sleep(max(0.0, t1 + 1.5 - time.time()))
+        # new servers a second after the jump, and says so; a goal from then on is driven
+        said = lambda: any("action servers restarted" in m.msg and m.name == "/goal/navigator" for m in logs)  # noqa: E731
+        self.assertTrue(wall_wait(said, 10), "the navigator never said its action servers were new")
+        time.sleep(0.5)  # the new servers' topics connected to this client
         client.send_goal(goal)
         t3 = time.time()
         self.assertTrue(wall_wait(lambda: driving("goal", t3), 20), "a goal after the jump is not driven (%s: %s; "

@@ -311,8 +311,13 @@ class NavigatorNodelet : public nodelet::Nodelet {
     if (back > 0) clockJumped(now, back);
     if (!restart_servers_at_.isZero() && ros::WallTime::now() >= restart_servers_at_) {
       restart_servers_at_ = ros::WallTime();
-      startActionServers();
-      NODELET_INFO("Navigator: action servers restarted after the clock's jump: goals stamped by the new time");
+      if (goal_arrived_ || route_arrived_) {
+        // a goal of the new time came and was not recalled: the servers take it as they are
+        NODELET_INFO("Navigator: a goal came after the clock's jump: the action servers kept");
+      } else {
+        startActionServers();
+        NODELET_INFO("Navigator: action servers restarted after the clock's jump: goals stamped by the new time");
+      }
     }
     if (!last_cycle_.isZero() && now >= last_cycle_ && (now - last_cycle_).toSec() < 0.5 / rate_) return;
     cycle(now, -1.0);
