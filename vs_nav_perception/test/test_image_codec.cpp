@@ -39,6 +39,18 @@ TEST(ImageCodec, BadInputsAreRefusedSayingWhy) {
   EXPECT_EQ(why, "no data");
   EXPECT_TRUE(decodeImage({1, 2, 3, 4, 5, 6, 7, 8}, &why).empty());
   EXPECT_NE(why.find("not a JPEG or PNG"), std::string::npos) << why;
+  // a few bytes of header claiming a huge image: refused before OpenCV allocates for it
+  // (the fuzz target found a JPEG's 30000 x 30000 let through by OpenCV's own 2^30 limit)
+  cv::Mat small(8, 8, CV_8UC3, cv::Scalar(50, 100, 150));
+  EncodedImage j = encodeImage(small, "bgr8", ImageCoding{});
+  for (std::size_t i = 2; i + 9 < j.data.size(); ++i)
+    if (j.data[i] == 0xFF && j.data[i + 1] == 0xC0) {  // SOF0: height, width
+      j.data[i + 5] = j.data[i + 7] = 0x75;
+      j.data[i + 6] = j.data[i + 8] = 0x30;  // 30000
+      break;
+    }
+  EXPECT_TRUE(decodeImage(j.data, &why).empty());
+  EXPECT_NE(why.find("declaring 30000 x 30000"), std::string::npos) << why;
   ImageCoding c;
   c.codec = "webp";
   EXPECT_NE(validate(c).find("jpeg or png"), std::string::npos);
